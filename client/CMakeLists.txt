@@ -1,0 +1,1 @@
+# client library and relayctl (not yet written)

@@ -1,0 +1,1 @@
+# relayplan::allocate (not yet written)

@@ -1,0 +1,1 @@
+# relayplan::comm (not yet written)

@@ -1,0 +1,1 @@
+# relayplan::fmm (not yet written)

@@ -1,0 +1,1 @@
+# relayplan::mission (not yet written)

@@ -1,0 +1,1 @@
+# relayplan::order (not yet written)

@@ -1,0 +1,1 @@
+# relayplan::planner (not yet written)

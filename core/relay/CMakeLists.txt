@@ -1,0 +1,1 @@
+# relayplan::relay (not yet written)

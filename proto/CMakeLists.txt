@@ -1,0 +1,1 @@
+# relayplan::proto and relayplan::api (not yet written)

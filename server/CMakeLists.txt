@@ -1,0 +1,1 @@
+# relayplan-server (not yet written)

@@ -1,0 +1,1 @@
+# Google Benchmark binaries (each also a ctest smoke run)

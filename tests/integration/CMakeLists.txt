@@ -1,0 +1,1 @@
+# integration tests against a real relayplan-server
