@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The whole test suite: installs what is missing, builds, runs every test
+# through ctest (unit, integration, and each benchmark once as a smoke run).
+#   tests/run.sh              normal build in build/
+#   tests/run.sh --sanitize   ASan+UBSan build of the tests in build-asan/
+#                             (benchmarks left out)
+set -euo pipefail
+top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$top"
+
+sanitize=0
+for arg in "$@"; do
+  case "$arg" in
+    --sanitize) sanitize=1 ;;
+    *) echo "usage: $0 [--sanitize]" >&2; exit 2 ;;
+  esac
+done
+
+bash docker/install-deps.sh test
+
+jobs="$(nproc)"
+if [ "$sanitize" -eq 1 ]; then
+  build_dir="${RELAYPLAN_BUILD_DIR:-build-asan}"
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DRELAYPLAN_SANITIZE=ON -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
+  ninja -C "$build_dir" -j "$jobs"
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --label-exclude benchmark
+else
+  build_dir="${RELAYPLAN_BUILD_DIR:-build}"
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  ninja -C "$build_dir" -j "$jobs"
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+fi
