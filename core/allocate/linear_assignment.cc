@@ -78,7 +78,7 @@ absl::StatusOr<bool> ShortestAugmentingPath(int nr, int nc, const double* cost,
         best_free = true;
       }
     }
-    if (best_col == kUnassigned) return false;  // a row of +inf only
+    if (Traits::IsUnreached(best)) return false;  // a row of +inf only (PlainCost)
     u[i] = best;
     if (best_free) {
       col4row[i] = best_col;
