@@ -1,0 +1,291 @@
+#include "core/relay/relay_tree_builder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "core/common/status_macros.h"
+#include "core/fmm/field_cache.h"
+
+namespace relayplan {
+namespace {
+
+// Coverage areas are kept in memory up to this many cell entries in total
+// (64 MiB); beyond it they are swept again when needed (the large scenario).
+constexpr int64_t kStoredCoverageBudget = int64_t{16} << 20;
+constexpr int kStopCheckInterval = 32;
+
+GridPosition PositionOf(const OccupancyGrid& grid, CellIndex index) {
+  return GridPosition{index, grid.CellOf(index), grid.CellCentre(index)};
+}
+
+// A cell holding goals that still need an x_mc.
+struct GoalCell {
+  CellIndex cell = 0;
+  std::vector<int> goals;      // request indices, ascending
+  std::vector<CellIndex> area;  // coverage area, when stored
+  bool connected = false;
+};
+
+struct Candidate {
+  int32_t count;
+  float distance;
+  CellIndex cell;
+};
+
+// Max-heap order: more goals first, then nearer the BS, then smaller index.
+struct CandidateLess {
+  bool operator()(const Candidate& a, const Candidate& b) const {
+    if (a.count != b.count) return a.count < b.count;
+    if (a.distance != b.distance) return a.distance > b.distance;
+    return a.cell > b.cell;
+  }
+};
+
+absl::StatusOr<std::vector<GridPosition>> BuildChain(const OccupancyGrid& grid, const CommunicationModel& model,
+                                                     CellIndex x_mc, CellIndex base_station,
+                                                     const std::vector<CellIndex>& path) {
+  if (path.empty() || path.front() != x_mc || path.back() != base_station) {
+    return absl::InternalError(absl::StrCat("the Voronoi path from cell ", x_mc, " does not run to the BS"));
+  }
+  const double range_cells = model.range_m() / grid.resolution();
+  const double max_squared = range_cells * range_cells * (1.0 + 1e-9);
+  std::vector<GridPosition> reversed;
+  size_t last = 0;
+  CellIndex current = x_mc;
+  while (!model.Linked(grid, current, base_station)) {
+    const Cell c = grid.CellOf(current);
+    size_t next = 0;
+    for (size_t j = path.size() - 1; j > last; --j) {
+      const Cell p = grid.CellOf(path[j]);
+      const double dx = p.x - c.x;
+      const double dy = p.y - c.y;
+      if (dx * dx + dy * dy > max_squared) continue;
+      if (model.Linked(grid, current, path[j])) {
+        next = j;
+        break;
+      }
+    }
+    if (next == 0) {
+      return absl::InternalError(absl::StrCat("the relay chain to cell ", x_mc, " cannot advance past cell ",
+                                              current, " along its Voronoi path"));
+    }
+    last = next;
+    current = path[next];
+    reversed.push_back(PositionOf(grid, current));
+  }
+  std::reverse(reversed.begin(), reversed.end());
+  return reversed;
+}
+
+}  // namespace
+
+const char* UnservedReasonName(UnservedReason reason) {
+  switch (reason) {
+    case UnservedReason::kOutsideMap:
+      return "outside the map";
+    case UnservedReason::kBlockedCell:
+      return "on a blocked cell";
+    case UnservedReason::kUnreachable:
+      return "unreachable from the base station";
+    case UnservedReason::kNotCoverable:
+      return "not coverable";
+    case UnservedReason::kTeamTooSmall:
+      return "team too small";
+  }
+  return "unknown";
+}
+
+absl::Status ValidateRelayTreeRequest(const OccupancyGrid& grid, const RelayTreeRequest& request,
+                                      const CommunicationModel& model) {
+  const Point2& bs = request.base_station;
+  if (!IsFinite(bs)) return absl::InvalidArgumentError("base_station: coordinates must be finite numbers");
+  const std::optional<Cell> bs_cell = grid.WorldToCell(bs);
+  if (!bs_cell) {
+    return absl::InvalidArgumentError(absl::StrFormat("base_station: (%g, %g) is outside the map", bs.x, bs.y));
+  }
+  if (grid.IsBlocked(bs_cell->x, bs_cell->y)) {
+    return absl::InvalidArgumentError(absl::StrFormat("base_station: (%g, %g) is on a blocked cell", bs.x, bs.y));
+  }
+  const double min_range = grid.resolution() * std::sqrt(2.0);
+  if (!std::isfinite(model.range_m()) || model.range_m() < min_range) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "comm_range_m: %g m is shorter than one cell diagonal (%g m) of this map", model.range_m(), min_range));
+  }
+  if (request.goals.empty()) return absl::InvalidArgumentError("goals: at least one goal is required");
+  std::unordered_map<std::string, size_t> seen;
+  seen.reserve(request.goals.size());
+  for (size_t i = 0; i < request.goals.size(); ++i) {
+    const Goal& goal = request.goals[i];
+    if (goal.id.empty()) return absl::InvalidArgumentError(absl::StrCat("goals[", i, "].id: must not be empty"));
+    auto [it, inserted] = seen.emplace(goal.id, i);
+    if (!inserted) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("goals[", i, "].id: \"", goal.id, "\" repeats goals[", it->second, "].id"));
+    }
+    if (!IsFinite(goal.position)) {
+      return absl::InvalidArgumentError(absl::StrCat("goals[", i, "].position: coordinates must be finite numbers"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, const RelayTreeRequest& request,
+                                                   const CommunicationModel& model, const RelayTreeFields& fields,
+                                                   const StopCondition& stop) {
+  RELAYPLAN_RETURN_IF_ERROR(ValidateRelayTreeRequest(grid, request, model));
+  if (static_cast<int>(fields.base_station_distance.size()) != grid.cell_count()) {
+    return absl::InternalError("the BS distance field does not match the grid");
+  }
+  const absl::Span<const float> distance = fields.base_station_distance;
+  const CellIndex bs = grid.Index(*grid.WorldToCell(request.base_station));
+
+  RelayTree tree;
+  tree.map_digest = grid.digest();
+  tree.blocking_rule = grid.blocking_rule();
+  tree.base_station = request.base_station;
+  tree.base_station_cell = PositionOf(grid, bs);
+  tree.range_m = model.range_m();
+  tree.goals = request.goals;
+  tree.goal_cells.assign(request.goals.size(), -1);
+
+  Cluster base_cluster;
+  base_cluster.id = 0;
+  base_cluster.at_base_station = true;
+  base_cluster.x_mc = tree.base_station_cell;
+
+  // Goals needing relays, grouped by cell (random goals repeat cells).
+  std::vector<GoalCell> goal_cells;
+  std::unordered_map<CellIndex, int> goal_cell_of;
+  for (size_t i = 0; i < request.goals.size(); ++i) {
+    const std::optional<Cell> cell = grid.WorldToCell(request.goals[i].position);
+    const int goal = static_cast<int>(i);
+    if (!cell) {
+      tree.unserved.push_back({goal, UnservedReason::kOutsideMap});
+      continue;
+    }
+    const CellIndex index = grid.Index(*cell);
+    tree.goal_cells[i] = index;
+    if (grid.IsBlocked(index)) {
+      tree.unserved.push_back({goal, UnservedReason::kBlockedCell});
+    } else if (!std::isfinite(distance[index])) {
+      tree.unserved.push_back({goal, UnservedReason::kUnreachable});
+    } else if (model.Linked(grid, index, bs)) {
+      base_cluster.goals.push_back(goal);
+    } else {
+      auto [it, inserted] = goal_cell_of.emplace(index, static_cast<int>(goal_cells.size()));
+      if (inserted) goal_cells.push_back(GoalCell{index, {}, {}, false});
+      goal_cells[it->second].goals.push_back(goal);
+    }
+  }
+
+  std::vector<uint8_t> reachable(grid.cell_count());
+  for (int c = 0; c < grid.cell_count(); ++c) reachable[c] = std::isfinite(distance[c]) ? 1 : 0;
+
+  // Coverage counts: the number of not-yet-connected goals covering a cell.
+  std::vector<int32_t> count(grid.cell_count(), 0);
+  std::vector<CellIndex> area;
+  int64_t stored = 0;
+  std::vector<Candidate> candidates;
+  for (size_t g = 0; g < goal_cells.size(); ++g) {
+    if (g % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
+    GoalCell& goal_cell = goal_cells[g];
+    RELAYPLAN_RETURN_IF_ERROR(CoverageArea(model, grid, goal_cell.cell, reachable, &area));
+    if (area.empty()) {
+      for (int goal : goal_cell.goals) tree.unserved.push_back({goal, UnservedReason::kNotCoverable});
+      goal_cell.connected = true;
+      continue;
+    }
+    const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
+    for (CellIndex c : area) {
+      if (count[c] == 0) candidates.push_back({0, distance[c], c});
+      count[c] += weight;
+    }
+    if (stored + static_cast<int64_t>(area.size()) <= kStoredCoverageBudget) {
+      stored += static_cast<int64_t>(area.size());
+      goal_cell.area = area;
+    }
+  }
+  for (Candidate& candidate : candidates) candidate.count = count[candidate.cell];
+  std::priority_queue<Candidate, std::vector<Candidate>, CandidateLess> heap(CandidateLess{},
+                                                                             std::move(candidates));
+
+  if (!base_cluster.goals.empty()) tree.clusters.push_back(std::move(base_cluster));
+  std::vector<CellIndex> linked;
+  int picks = 0;
+  while (!heap.empty()) {
+    const Candidate top = heap.top();
+    heap.pop();
+    const int32_t current = count[top.cell];
+    if (current == 0) continue;
+    if (current != top.count) {
+      heap.push({current, top.distance, top.cell});
+      continue;
+    }
+    if (++picks % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
+
+    // The goals x_mc covers are those linked to it (links are symmetric).
+    Cluster cluster;
+    cluster.id = static_cast<int>(tree.clusters.size());
+    cluster.x_mc = PositionOf(grid, top.cell);
+    model.LinkedCells(grid, top.cell, &linked);
+    int32_t taken = 0;
+    for (CellIndex c : linked) {
+      auto it = goal_cell_of.find(c);
+      if (it == goal_cell_of.end()) continue;
+      GoalCell& goal_cell = goal_cells[it->second];
+      if (goal_cell.connected) continue;
+      goal_cell.connected = true;
+      cluster.goals.insert(cluster.goals.end(), goal_cell.goals.begin(), goal_cell.goals.end());
+      const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
+      taken += weight;
+      if (goal_cell.area.empty()) {
+        RELAYPLAN_RETURN_IF_ERROR(CoverageArea(model, grid, goal_cell.cell, reachable, &area));
+      } else {
+        area.swap(goal_cell.area);
+      }
+      for (CellIndex a : area) count[a] -= weight;
+      std::vector<CellIndex>().swap(goal_cell.area);
+    }
+    if (taken != current || count[top.cell] != 0) {
+      return absl::InternalError(absl::StrCat("coverage count of cell ", top.cell, " was ", current, " but ",
+                                              taken, " goals are linked to it"));
+    }
+    std::sort(cluster.goals.begin(), cluster.goals.end());
+
+    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<CellIndex> path, fields.voronoi_path(top.cell));
+    RELAYPLAN_ASSIGN_OR_RETURN(cluster.chain, BuildChain(grid, model, top.cell, bs, path));
+    tree.clusters.push_back(std::move(cluster));
+  }
+  for (const GoalCell& goal_cell : goal_cells) {
+    if (!goal_cell.connected) return absl::InternalError("a coverable goal was left without a cluster");
+  }
+  std::sort(tree.unserved.begin(), tree.unserved.end(),
+            [](const UnservedGoal& a, const UnservedGoal& b) { return a.goal < b.goal; });
+  return tree;
+}
+
+absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayTreeRequest& request,
+                                         const CommunicationModel& model, FieldCache& cache,
+                                         const StopCondition& stop) {
+  RELAYPLAN_RETURN_IF_ERROR(ValidateRelayTreeRequest(grid, request, model));
+  const CellIndex bs = grid.Index(*grid.WorldToCell(request.base_station));
+  RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> bs_field,
+                             cache.GetCompleteField(grid, bs, SpeedKind::kUniform, stop));
+  RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<float> bs_distance, bs_field->Values(stop));
+  RelayTreeFields fields;
+  fields.base_station_distance = bs_distance;
+  fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs, from, stop));
+    return std::move(path.cells);
+  };
+  return BuildRelayTreeFromFields(grid, request, model, fields, stop);
+}
+
+}  // namespace relayplan

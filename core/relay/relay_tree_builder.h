@@ -1,0 +1,100 @@
+// BuildRelayTree: the first half of the paper's Algorithm 1 (lines 1–3,
+// Sect. 4.1–4.2) exactly as DESIGN.md's "Relay tree" defines it.
+//
+// 1. Each goal is classified, in this order: outside the map, on a blocked
+//    cell, unreachable from the BS (its free cell is not 4-connected to the
+//    BS cell, i.e. infinite in the BS's speed-1 field), linked directly to the
+//    BS (cluster 0, no relays), or needing relays.
+// 2. The coverage area of a goal needing relays is every free cell reachable
+//    from the BS that is linked to it under the communication model. A goal
+//    with an empty area is unserved, "not coverable". Under the line-of-sight
+//    model this cannot happen for a reachable goal (a free cell is linked to
+//    itself), so the reason only arises with other models; the tests use one.
+// 3. Greedy maximum connectivity: repeatedly pick the cell covered by the most
+//    goals not yet connected; ties go to the smaller geodesic distance from
+//    the BS (the speed-1 field, metres), then to the smaller cell index. Each
+//    pick `x_mc` takes the goals it covers as the next cluster (ids follow
+//    the base-station cluster, which comes first when present). Implemented as lazy greedy over a max-heap: counts only decrease, so a
+//    popped entry whose count is current is the true maximum.
+// 4. The chain of cluster k follows the Voronoi path (the descent, from x_mc
+//    to the BS, of the field from the BS with speed = distance to obstacles).
+//    Starting at x_mc, while the BS is not linked to the last relay, the next
+//    relay is the path point farthest along the path (anywhere after the last
+//    relay) that is linked to the last relay. The chain lists those relays BS
+//    → x_mc, x_mc excluded; the cluster needs len(chain) + 1 relay robots.
+//
+// Guarantees (checked by ValidateRelayTree and the property tests): every
+// served goal is linked to its cluster's x_mc (or to the BS for cluster 0);
+// consecutive chain positions, the first relay and the BS, and the last relay
+// and x_mc are linked; every relay position is a free cell reachable from the
+// BS; every coverable goal is in exactly one cluster; the clusters' goal
+// counts never increase with k.
+//
+// Complexity: three fields (BS speed-1, obstacle distance, BS clearance), one
+// coverage area per goal needing relays (O(range²) each), O(C log C) for the
+// greedy over the C covered cells, and per cluster a path descent plus
+// O(path · hops) distance checks with a line-of-sight test per candidate.
+//
+// Thread safety: BuildRelayTree is re-entrant; the field cache it uses is
+// thread-safe.
+#ifndef RELAYPLAN_CORE_RELAY_RELAY_TREE_BUILDER_H_
+#define RELAYPLAN_CORE_RELAY_RELAY_TREE_BUILDER_H_
+
+#include <functional>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "core/comm/communication_model.h"
+#include "core/common/geometry.h"
+#include "core/common/stop_condition.h"
+#include "core/grid/occupancy_grid.h"
+#include "core/relay/relay_tree.h"
+
+namespace relayplan {
+
+class FieldCache;
+
+inline constexpr double kDefaultCommRangeM = 10.0;
+
+struct RelayTreeRequest {
+  Point2 base_station;      // metres, map frame
+  std::vector<Goal> goals;  // ids unique and non-empty
+};
+
+// Checks a request against a grid without computing anything. InvalidArgument
+// naming the first offending field ("base_station", "goals[3].position",
+// "goals[3].id", "goals", "comm_range_m"): a non-finite coordinate, a BS
+// outside the map or on a blocked cell, no goals, an empty or duplicate goal
+// id, a range that is not finite or shorter than one cell diagonal (chains
+// along a path could not link).
+[[nodiscard]] absl::Status ValidateRelayTreeRequest(const OccupancyGrid& grid, const RelayTreeRequest& request,
+                                                    const CommunicationModel& model);
+
+// Builds the relay tree. Fields come from `cache` (computed once per map and
+// BS). Status codes: InvalidArgument as ValidateRelayTreeRequest;
+// DeadlineExceeded / Cancelled when `stop` fires; Internal for a broken
+// invariant (a descent that fails).
+[[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayTreeRequest& request,
+                                                       const CommunicationModel& model, FieldCache& cache,
+                                                       const StopCondition& stop = StopCondition());
+
+// The fields the construction reads, for callers that hold them already
+// (and for tests with hand-made fields).
+struct RelayTreeFields {
+  // Speed-1 distance from the BS, metres, row-major; +infinity unreachable.
+  absl::Span<const float> base_station_distance;
+  // The Voronoi path from a free reachable cell to the BS: cells from `from`
+  // (first) to the BS cell (last), consecutive cells 8-adjacent.
+  std::function<absl::StatusOr<std::vector<CellIndex>>(CellIndex from)> voronoi_path;
+};
+
+[[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid,
+                                                                 const RelayTreeRequest& request,
+                                                                 const CommunicationModel& model,
+                                                                 const RelayTreeFields& fields,
+                                                                 const StopCondition& stop = StopCondition());
+
+}  // namespace relayplan
+
+#endif  // RELAYPLAN_CORE_RELAY_RELAY_TREE_BUILDER_H_

@@ -1,0 +1,160 @@
+#include "core/relay/relay_tree_validator.h"
+
+#include <cmath>
+#include <deque>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+
+namespace relayplan {
+namespace {
+
+absl::Status Violation(const std::string& what) { return absl::FailedPreconditionError(what); }
+
+std::vector<uint8_t> ConnectedTo(const OccupancyGrid& grid, CellIndex start) {
+  std::vector<uint8_t> seen(grid.cell_count(), 0);
+  std::deque<CellIndex> queue{start};
+  seen[start] = 1;
+  while (!queue.empty()) {
+    const Cell c = grid.CellOf(queue.front());
+    queue.pop_front();
+    const Cell next[4] = {{c.x + 1, c.y}, {c.x - 1, c.y}, {c.x, c.y + 1}, {c.x, c.y - 1}};
+    for (const Cell& n : next) {
+      if (!grid.InBounds(n.x, n.y) || grid.IsBlocked(n.x, n.y)) continue;
+      const CellIndex index = grid.Index(n);
+      if (seen[index]) continue;
+      seen[index] = 1;
+      queue.push_back(index);
+    }
+  }
+  return seen;
+}
+
+absl::Status CheckPosition(const OccupancyGrid& grid, const GridPosition& p, const std::string& name) {
+  if (p.index < 0 || p.index >= grid.cell_count()) return Violation(absl::StrCat(name, " index is outside the map"));
+  if (!(grid.CellOf(p.index) == p.cell)) return Violation(absl::StrCat(name, " cell does not match its index"));
+  const Point2 centre = grid.CellCentre(p.cell);
+  if (std::abs(centre.x - p.position.x) > 1e-9 || std::abs(centre.y - p.position.y) > 1e-9) {
+    return Violation(absl::StrCat(name, " position is not its cell centre"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ValidateRelayTree(const OccupancyGrid& grid, const RelayTree& tree, const CommunicationModel& model) {
+  if (tree.map_digest != grid.digest()) return Violation("the tree was made for another map (digest differs)");
+  if (tree.blocking_rule != grid.blocking_rule()) return Violation("the tree was made with another blocking rule");
+  if (tree.range_m != model.range_m()) return Violation("the tree was made for another communication range");
+  const std::optional<Cell> bs_cell = grid.WorldToCell(tree.base_station);
+  if (!bs_cell || grid.Index(*bs_cell) != tree.base_station_cell.index) {
+    return Violation("the BS position does not snap to the recorded BS cell");
+  }
+  if (auto s = CheckPosition(grid, tree.base_station_cell, "the BS cell"); !s.ok()) return s;
+  const CellIndex bs = tree.base_station_cell.index;
+  if (grid.IsBlocked(bs)) return Violation("the BS cell is blocked");
+  if (tree.goal_cells.size() != tree.goals.size()) return Violation("goal_cells and goals differ in size");
+
+  const std::vector<uint8_t> reachable = ConnectedTo(grid, bs);
+  auto reachable_free = [&](CellIndex c) { return c >= 0 && c < grid.cell_count() && reachable[c] != 0; };
+
+  std::vector<int> placed(tree.goals.size(), 0);
+  for (size_t k = 0; k < tree.clusters.size(); ++k) {
+    const Cluster& cluster = tree.clusters[k];
+    const std::string name = absl::StrCat("cluster ", k);
+    if (cluster.id != static_cast<int>(k)) return Violation(absl::StrCat(name, " has id ", cluster.id));
+    if (cluster.goals.empty()) return Violation(absl::StrCat(name, " has no goals"));
+    if (auto s = CheckPosition(grid, cluster.x_mc, name + " x_mc"); !s.ok()) return s;
+    if (cluster.at_base_station) {
+      if (k != 0) return Violation(absl::StrCat(name, " stands at the BS but is not the first cluster"));
+      if (cluster.x_mc.index != bs || !cluster.chain.empty()) {
+        return Violation(absl::StrCat(name, " stands at the BS but has a chain or another x_mc"));
+      }
+    } else {
+      if (!reachable_free(cluster.x_mc.index)) {
+        return Violation(absl::StrCat(name, " x_mc is not a free cell reachable from the BS"));
+      }
+      CellIndex previous = bs;
+      for (size_t r = 0; r < cluster.chain.size(); ++r) {
+        const std::string relay = absl::StrCat(name, " relay ", r);
+        if (auto s = CheckPosition(grid, cluster.chain[r], relay); !s.ok()) return s;
+        if (!reachable_free(cluster.chain[r].index)) {
+          return Violation(absl::StrCat(relay, " is not a free cell reachable from the BS"));
+        }
+        if (!model.Linked(grid, previous, cluster.chain[r].index)) {
+          return Violation(absl::StrCat(relay, " is not linked to the position before it"));
+        }
+        previous = cluster.chain[r].index;
+      }
+      if (!model.Linked(grid, previous, cluster.x_mc.index)) {
+        return Violation(absl::StrCat(name, " x_mc is not linked to its last relay (or the BS)"));
+      }
+    }
+    for (size_t g = 0; g < cluster.goals.size(); ++g) {
+      const int goal = cluster.goals[g];
+      if (goal < 0 || goal >= static_cast<int>(tree.goals.size())) {
+        return Violation(absl::StrCat(name, " names goal ", goal, ", which does not exist"));
+      }
+      ++placed[goal];
+      const std::optional<Cell> cell = grid.WorldToCell(tree.goals[goal].position);
+      if (!cell || grid.Index(*cell) != tree.goal_cells[goal]) {
+        return Violation(absl::StrCat("goal ", goal, " does not snap to its recorded cell"));
+      }
+      if (!reachable_free(tree.goal_cells[goal])) {
+        return Violation(absl::StrCat("served goal ", goal, " is not on a free cell reachable from the BS"));
+      }
+      if (!model.Linked(grid, tree.goal_cells[goal], cluster.x_mc.index)) {
+        return Violation(absl::StrCat("goal ", goal, " is not linked to the x_mc of ", name));
+      }
+    }
+  }
+
+  const double range_cells = model.range_m() / grid.resolution();
+  const int reach = static_cast<int>(std::ceil(range_cells)) + 1;
+  for (const UnservedGoal& unserved : tree.unserved) {
+    const int goal = unserved.goal;
+    if (goal < 0 || goal >= static_cast<int>(tree.goals.size())) {
+      return Violation(absl::StrCat("unserved goal ", goal, " does not exist"));
+    }
+    ++placed[goal];
+    const std::optional<Cell> cell = grid.WorldToCell(tree.goals[goal].position);
+    const std::string name = absl::StrCat("unserved goal ", goal, " (", UnservedReasonName(unserved.reason), ")");
+    switch (unserved.reason) {
+      case UnservedReason::kOutsideMap:
+        if (cell) return Violation(name + " is inside the map");
+        break;
+      case UnservedReason::kBlockedCell:
+        if (!cell || !grid.IsBlocked(cell->x, cell->y)) return Violation(name + " is not on a blocked cell");
+        break;
+      case UnservedReason::kUnreachable:
+        if (!cell || grid.IsBlocked(cell->x, cell->y) || reachable[grid.Index(*cell)]) {
+          return Violation(name + " is not a free unreachable cell");
+        }
+        break;
+      case UnservedReason::kNotCoverable: {
+        if (!cell || !reachable[grid.Index(*cell)]) return Violation(name + " is not a reachable free cell");
+        const CellIndex g = grid.Index(*cell);
+        for (int y = cell->y - reach; y <= cell->y + reach; ++y) {
+          for (int x = cell->x - reach; x <= cell->x + reach; ++x) {
+            if (!grid.InBounds(x, y)) continue;
+            const CellIndex c = grid.Index(x, y);
+            if (reachable[c] && model.Linked(grid, g, c)) {
+              return Violation(absl::StrCat(name, " is linked to reachable cell ", c));
+            }
+          }
+        }
+        break;
+      }
+      case UnservedReason::kTeamTooSmall:
+        break;
+    }
+  }
+  for (size_t g = 0; g < placed.size(); ++g) {
+    if (placed[g] != 1) {
+      return Violation(absl::StrCat("goal ", g, " appears ", placed[g], " times among clusters and unserved"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace relayplan

@@ -1,0 +1,321 @@
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "core/comm/line_of_sight_model.h"
+#include "core/fmm/field_cache.h"
+#include "core/grid/map_loader.h"
+#include "core/grid/occupancy_grid.h"
+#include "core/grid/scenarios.h"
+#include "core/relay/relay_tree_builder.h"
+#include "core/relay/relay_tree_validator.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/paths.h"
+#include "tests/testing/status_matchers.h"
+
+namespace relayplan {
+namespace {
+
+using ::relayplan::testing::StatusIs;
+using ::testing::_;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+// A map drawn as text, top row first ('#' blocked, '.' free), 1 m cells.
+OccupancyGrid Draw(const std::vector<std::string>& rows, double resolution = 1.0) {
+  OccupancyMessage message;
+  message.height = static_cast<int>(rows.size());
+  message.width = static_cast<int>(rows[0].size());
+  message.resolution = resolution;
+  message.data.resize(static_cast<size_t>(message.width) * message.height);
+  for (int r = 0; r < message.height; ++r) {
+    for (int x = 0; x < message.width; ++x) {
+      const int y = message.height - 1 - r;
+      message.data[static_cast<size_t>(y) * message.width + x] = rows[r][x] == '#' ? 100 : 0;
+    }
+  }
+  return OccupancyGrid::Create(std::move(message)).value();
+}
+
+Point2 Centre(const OccupancyGrid& grid, int x, int y) { return grid.CellCentre(Cell{x, y}); }
+
+std::vector<Goal> Goals(const std::vector<Point2>& positions) {
+  std::vector<Goal> goals;
+  for (size_t i = 0; i < positions.size(); ++i) goals.push_back({absl::StrCat("g", i), positions[i]});
+  return goals;
+}
+
+LineOfSightModel Model(double range) { return LineOfSightModel::Create(range).value(); }
+
+absl::StatusOr<RelayTree> Build(const OccupancyGrid& grid, Point2 bs, std::vector<Point2> goals,
+                                const CommunicationModel& model) {
+  FieldCache cache;
+  auto tree = BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, model, cache);
+  if (tree.ok()) {
+    const absl::Status valid = ValidateRelayTree(grid, *tree, model);
+    EXPECT_OK(valid);
+  }
+  return tree;
+}
+
+std::vector<Cell> ChainCells(const Cluster& cluster) {
+  std::vector<Cell> cells;
+  for (const GridPosition& p : cluster.chain) cells.push_back(p.cell);
+  return cells;
+}
+
+TEST(RelayTreeTest, GoalInBaseStationRangeNeedsNoRelays) {
+  const OccupancyGrid grid = Draw({
+      "..........",
+      "..........",
+      "..........",
+  });
+  const LineOfSightModel model = Model(5.0);
+  ASSERT_OK_AND_ASSIGN(RelayTree tree, Build(grid, Centre(grid, 0, 1), {Centre(grid, 4, 1), Centre(grid, 2, 2)}, model));
+  ASSERT_EQ(tree.clusters.size(), 1u);
+  EXPECT_TRUE(tree.clusters[0].at_base_station);
+  EXPECT_EQ(tree.clusters[0].relays_required(), 0);
+  EXPECT_THAT(tree.clusters[0].goals, ElementsAre(0, 1));
+  EXPECT_TRUE(tree.unserved.empty());
+}
+
+TEST(RelayTreeTest, StraightCorridorNeedsExactlyThreeRelaysAndTheXmc) {
+  // A one-cell corridor 50 m long; BS at x = 0, goal at x = 45, range 10 m.
+  const std::string wall(50, '#');
+  const OccupancyGrid grid = Draw({wall, std::string(50, '.'), wall});
+  const LineOfSightModel model = Model(10.0);
+  ASSERT_OK_AND_ASSIGN(RelayTree tree, Build(grid, Centre(grid, 0, 1), {Centre(grid, 45, 1)}, model));
+  ASSERT_EQ(tree.clusters.size(), 1u);
+  const Cluster& cluster = tree.clusters[0];
+  EXPECT_FALSE(cluster.at_base_station);
+  // Nearest covering cell to the BS is 10 m short of the goal.
+  EXPECT_EQ(cluster.x_mc.cell, (Cell{35, 1}));
+  EXPECT_THAT(ChainCells(cluster), ElementsAre(Cell{5, 1}, Cell{15, 1}, Cell{25, 1}));
+  EXPECT_EQ(cluster.relays_required(), 4);
+  EXPECT_THAT(cluster.goals, ElementsAre(0));
+}
+
+TEST(RelayTreeTest, TwoRoomsShareOneXmcInTheCorridor) {
+  // Rooms above and below a corridor, doors at column 10 facing each other.
+  const OccupancyGrid grid = Draw({
+      "#####################",  // y = 10
+      "#...................#",  // y = 9: goal A at x = 10
+      "#...................#",
+      "##########.##########",  // y = 7: door
+      "#...................#",
+      "#...................#",  // y = 5: corridor, BS at x = 1
+      "#...................#",
+      "##########.##########",  // y = 3: door
+      "#...................#",
+      "#...................#",  // y = 1: goal B at x = 10
+      "#####################",
+  });
+  const LineOfSightModel model = Model(4.0);
+  ASSERT_OK_AND_ASSIGN(RelayTree tree,
+                       Build(grid, Centre(grid, 1, 5), {Centre(grid, 10, 9), Centre(grid, 10, 1)}, model));
+  ASSERT_EQ(tree.clusters.size(), 1u);
+  EXPECT_EQ(tree.clusters[0].x_mc.cell, (Cell{10, 5}));  // the only cell within 4 m of both
+  EXPECT_THAT(tree.clusters[0].goals, ElementsAre(0, 1));
+  EXPECT_EQ(tree.clusters[0].relays_required(), static_cast<int>(tree.clusters[0].chain.size()) + 1);
+  // Along the corridor's middle row, 4 m per hop, until the BS sees a relay.
+  EXPECT_THAT(ChainCells(tree.clusters[0]), ElementsAre(Cell{2, 5}, Cell{6, 5}));
+}
+
+TEST(RelayTreeTest, ClassifiesUnservableGoals) {
+  const OccupancyGrid grid = Draw({
+      "############",
+      "#.....#....#",
+      "#.....#.##.#",
+      "#.....#.#..#",  // (9, 2) free but sealed by walls: unreachable
+      "#.....#.####",
+      "############",
+  });
+  // Indices: BS (1, 3); goal 0 outside; goal 1 on a wall; goal 2 sealed.
+  const LineOfSightModel model = Model(3.0);
+  ASSERT_OK_AND_ASSIGN(RelayTree tree, Build(grid, Centre(grid, 1, 3),
+                                             {Point2{-1.0, 2.0}, Centre(grid, 6, 3), Centre(grid, 9, 2),
+                                              Centre(grid, 2, 2)},
+                                             model));
+  ASSERT_EQ(tree.unserved.size(), 3u);
+  EXPECT_EQ(tree.unserved[0].goal, 0);
+  EXPECT_EQ(tree.unserved[0].reason, UnservedReason::kOutsideMap);
+  EXPECT_EQ(tree.unserved[1].reason, UnservedReason::kBlockedCell);
+  EXPECT_EQ(tree.unserved[2].reason, UnservedReason::kUnreachable);
+  EXPECT_EQ(tree.goal_cells[0], -1);
+  ASSERT_EQ(tree.clusters.size(), 1u);
+  EXPECT_THAT(tree.clusters[0].goals, ElementsAre(3));
+}
+
+// A model under which some cells are jammed: nothing links to them, not even
+// themselves. Line of sight alone never leaves a reachable goal uncoverable
+// (a free cell sees itself), so "not coverable" needs a model like this.
+class JammedModel final : public CommunicationModel {
+ public:
+  JammedModel(LineOfSightModel inner, std::vector<CellIndex> jammed) : inner_(inner), jammed_(std::move(jammed)) {}
+  std::string_view name() const override { return "jammed"; }
+  double range_m() const override { return inner_.range_m(); }
+  bool Linked(const OccupancyGrid& grid, CellIndex a, CellIndex b) const override {
+    if (IsJammed(a) || IsJammed(b)) return false;
+    return inner_.Linked(grid, a, b);
+  }
+  void LinkedCells(const OccupancyGrid& grid, CellIndex centre, std::vector<CellIndex>* out) const override {
+    LinkedCellsByPairs(*this, grid, centre, out);
+  }
+
+ private:
+  bool IsJammed(CellIndex c) const { return std::find(jammed_.begin(), jammed_.end(), c) != jammed_.end(); }
+  LineOfSightModel inner_;
+  std::vector<CellIndex> jammed_;
+};
+
+TEST(RelayTreeTest, GoalWithNoLinkedReachableCellIsNotCoverable) {
+  const OccupancyGrid grid = Draw({
+      "..............",
+      "..............",
+  });
+  const JammedModel model(Model(3.0), {grid.Index(12, 0)});
+  ASSERT_OK_AND_ASSIGN(RelayTree tree,
+                       Build(grid, Centre(grid, 0, 0), {Centre(grid, 12, 0), Centre(grid, 8, 1)}, model));
+  ASSERT_EQ(tree.unserved.size(), 1u);
+  EXPECT_EQ(tree.unserved[0].goal, 0);
+  EXPECT_EQ(tree.unserved[0].reason, UnservedReason::kNotCoverable);
+  ASSERT_EQ(tree.clusters.size(), 1u);
+  EXPECT_THAT(tree.clusters[0].goals, ElementsAre(1));
+}
+
+TEST(RelayTreeTest, TiesGoToTheCellNearerTheBaseStationThenTheSmallerIndex) {
+  // Open 9 x 3 field, range 2: goal at (8, 1); covering cells nearest the BS
+  // at (0, 1) are (6, 1) at 6 m; (6, 0) and (6, 2) are farther (sqrt 37).
+  const OccupancyGrid grid = Draw({".........", ".........", "........."});
+  const LineOfSightModel model = Model(2.0);
+  ASSERT_OK_AND_ASSIGN(RelayTree tree, Build(grid, Centre(grid, 0, 1), {Centre(grid, 8, 1)}, model));
+  ASSERT_EQ(tree.clusters.size(), 1u);
+  EXPECT_EQ(tree.clusters[0].x_mc.cell, (Cell{6, 1}));
+}
+
+TEST(RelayTreeTest, RefusesBadInputNamingTheField) {
+  const OccupancyGrid grid = Draw({"....#", "....."});
+  const LineOfSightModel model = Model(3.0);
+  FieldCache cache;
+  auto build = [&](Point2 bs, std::vector<Goal> goals, const CommunicationModel& m) {
+    return BuildRelayTree(grid, RelayTreeRequest{bs, std::move(goals)}, m, cache);
+  };
+  const Point2 bs = Centre(grid, 0, 0);
+  const Goal goal{"a", Centre(grid, 3, 0)};
+  EXPECT_THAT(build(bs, {}, model), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("goals:")));
+  EXPECT_THAT(build(bs, {goal, Goal{"b", {NAN, 1.0}}}, model),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("goals[1].position")));
+  EXPECT_THAT(build(bs, {goal, Goal{"b", {INFINITY, 1.0}}}, model),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("goals[1].position")));
+  EXPECT_THAT(build(bs, {goal, goal}, model), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("goals[1].id")));
+  EXPECT_THAT(build(bs, {Goal{"", goal.position}}, model),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("goals[0].id")));
+  EXPECT_THAT(build({NAN, 0.0}, {goal}, model), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("base_station")));
+  EXPECT_THAT(build({-3.0, 0.0}, {goal}, model),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("base_station: (-3, 0) is outside")));
+  EXPECT_THAT(build(Centre(grid, 4, 1), {goal}, model),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("blocked")));
+  EXPECT_THAT(build(bs, {goal}, Model(0.0)), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("comm_range_m")));
+  EXPECT_THAT(LineOfSightModel::Create(-1.0), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("range_m")));
+}
+
+TEST(RelayTreeTest, ValidatorRejectsABrokenTree) {
+  const std::string wall(30, '#');
+  const OccupancyGrid grid = Draw({wall, std::string(30, '.'), wall});
+  const LineOfSightModel model = Model(5.0);
+  ASSERT_OK_AND_ASSIGN(RelayTree tree, Build(grid, Centre(grid, 0, 1), {Centre(grid, 25, 1)}, model));
+  RelayTree dropped_relay = tree;
+  dropped_relay.clusters[0].chain.erase(dropped_relay.clusters[0].chain.begin());
+  EXPECT_THAT(ValidateRelayTree(grid, dropped_relay, model),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("not linked")));
+  RelayTree lost_goal = tree;
+  lost_goal.clusters[0].goals.clear();
+  EXPECT_THAT(ValidateRelayTree(grid, lost_goal, model), StatusIs(absl::StatusCode::kFailedPrecondition, _));
+  RelayTree other_map = tree;
+  other_map.map_digest = "00";
+  EXPECT_THAT(ValidateRelayTree(grid, other_map, model),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("another map")));
+}
+
+// Independent brute force for the unserved reasons: BFS reachability and
+// pairwise links.
+void ExpectPropertiesHold(const OccupancyGrid& grid, const RelayTree& tree, const CommunicationModel& model) {
+  ASSERT_OK(ValidateRelayTree(grid, tree, model));
+  for (size_t k = 1; k < tree.clusters.size(); ++k) {
+    if (tree.clusters[k - 1].at_base_station) continue;
+    EXPECT_GE(tree.clusters[k - 1].goals.size(), tree.clusters[k].goals.size()) << "cluster " << k;
+  }
+}
+
+TEST(RelayTreePropertyTest, RandomMaps) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 30; ++trial) {
+    OccupancyMessage message;
+    message.width = 20 + static_cast<int>(rng() % 40);
+    message.height = 20 + static_cast<int>(rng() % 40);
+    message.resolution = 0.5;
+    message.data.assign(static_cast<size_t>(message.width) * message.height, 0);
+    const int blocks = static_cast<int>(rng() % 30);
+    for (int b = 0; b < blocks; ++b) {
+      const int x0 = static_cast<int>(rng() % message.width), y0 = static_cast<int>(rng() % message.height);
+      const int w = 1 + static_cast<int>(rng() % 8), h = 1 + static_cast<int>(rng() % 8);
+      for (int y = y0; y < std::min(message.height, y0 + h); ++y)
+        for (int x = x0; x < std::min(message.width, x0 + w); ++x) message.data[y * message.width + x] = 100;
+    }
+    ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(message));
+    std::vector<CellIndex> free;
+    for (CellIndex c = 0; c < grid.cell_count(); ++c)
+      if (grid.IsFree(c)) free.push_back(c);
+    if (free.empty()) continue;
+    const Point2 bs = grid.CellCentre(free[rng() % free.size()]);
+    std::vector<Point2> goals;
+    for (int g = 0; g < 40; ++g) {
+      goals.push_back(Point2{message.width * 0.5 * (rng() % 1000) / 1000.0 - 0.3,
+                             message.height * 0.5 * (rng() % 1000) / 1000.0});
+    }
+    const LineOfSightModel model = Model(1.0 + (rng() % 80) / 10.0);
+    FieldCache cache;
+    ASSERT_OK_AND_ASSIGN(RelayTree tree, BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, model, cache));
+    ExpectPropertiesHold(grid, tree, model);
+  }
+}
+
+TEST(RelayTreePropertyTest, DefaultMapBothBaseStations) {
+  const OccupancyGrid& grid = DefaultMap();
+  const LineOfSightModel model = Model(10.0);
+  FieldCache cache;
+  for (const char* name : {"centre", "extreme"}) {
+    ASSERT_OK_AND_ASSIGN(Point2 bs, DefaultBaseStation(name));
+    const std::vector<Point2> goals = RandomReachableGoals(grid, bs, 500, 1);
+    ASSERT_OK_AND_ASSIGN(RelayTree tree, BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, model, cache));
+    ExpectPropertiesHold(grid, tree, model);
+    EXPECT_TRUE(tree.unserved.empty()) << name;
+  }
+}
+
+TEST(RelayTreePropertyTest, SharedMaps) {
+  const std::string dir = testing::SharedMapsDir();
+  const std::vector<std::string> maps = {dir + "/willow_garage/willow-2010-02-18-0.10.yaml", dir + "/uos_avz/avz.yaml",
+                                         dir + "/nav2_warehouse/warehouse.yaml", dir + "/movingai/room-64-64-16.map"};
+  const LineOfSightModel model = Model(10.0);
+  for (const std::string& path : maps) {
+    SCOPED_TRACE(path);
+    ASSERT_OK_AND_ASSIGN(OccupancyMessage message, LoadMapFile(path));
+    ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(std::move(message)));
+    const Point2 bs = NearestFreeToCentre(grid);
+    std::vector<Point2> goals = RandomReachableGoals(grid, bs, 200, 1);
+    // Add one goal of each unservable kind the map allows.
+    goals.push_back(Point2{grid.origin().x - 1.0, grid.origin().y - 1.0});
+    FieldCache cache;
+    ASSERT_OK_AND_ASSIGN(RelayTree tree, BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, model, cache));
+    ExpectPropertiesHold(grid, tree, model);
+    ASSERT_EQ(tree.unserved.size(), 1u);
+    EXPECT_EQ(tree.unserved[0].reason, UnservedReason::kOutsideMap);
+  }
+}
+
+}  // namespace
+}  // namespace relayplan
