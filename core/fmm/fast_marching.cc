@@ -1,0 +1,414 @@
+#include "core/fmm/fast_marching.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <functional>
+#include <queue>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+
+namespace relayplan {
+namespace {
+
+// Bucket width as a fraction of the smallest step cost. Any width gives the
+// same field (see the header); this one minimises time on the default and
+// large maps.
+constexpr float kBucketWidthFactor = 1.0f;
+constexpr int64_t kMaxBuckets = int64_t{1} << 16;
+// Extra rows allocated beyond what the front needs when the band grows.
+constexpr int kMinGrowthRows = 16;
+
+// The Godunov update from the smaller horizontal (a) and vertical (b)
+// neighbour values with step cost h.
+template <typename Real>
+inline Real SolveQuadratic(Real a, Real b, Real h) {
+  if (a > b) std::swap(a, b);
+  const Real gap = b - a;
+  if (gap >= h) return a + h;  // also when b is +infinity
+  return Real(0.5) * (a + b + std::sqrt(Real(2) * h * h - gap * gap));
+}
+
+absl::Status ValidateSources(const OccupancyGrid& grid, absl::Span<const CellIndex> sources,
+                             const std::function<bool(CellIndex)>& passable) {
+  if (sources.empty()) return absl::InvalidArgumentError("a march needs at least one source cell");
+  for (const CellIndex s : sources) {
+    if (s < 0 || s >= grid.cell_count()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("source cell index ", s, " is outside the ", grid.width(), " x ", grid.height(), " map"));
+    }
+    if (!passable(s)) {
+      const Cell c = grid.CellOf(s);
+      return absl::InvalidArgumentError(
+          absl::StrCat("source cell (", c.x, ", ", c.y, ") is blocked or has speed 0"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ValidateSpeed(const OccupancyGrid& grid, absl::Span<const float> speed) {
+  if (static_cast<int64_t>(speed.size()) != grid.cell_count()) {
+    return absl::InvalidArgumentError(absl::StrCat("the speed field has ", speed.size(),
+                                                   " values, the map has ", grid.cell_count(), " cells"));
+  }
+  for (size_t i = 0; i < speed.size(); ++i) {
+    if (!std::isfinite(speed[i]) || speed[i] < 0.0f) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("speed[", i, "] = ", speed[i], " is not a finite non-negative number"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// SpeedGrid
+
+std::shared_ptr<const SpeedGrid> SpeedGrid::Uniform(const OccupancyGrid& grid) {
+  auto domain = std::shared_ptr<SpeedGrid>(new SpeedGrid());
+  domain->width_ = grid.width();
+  domain->height_ = grid.height();
+  domain->resolution_ = grid.resolution();
+  const int pw = grid.width() + 2;
+  domain->blocked_.assign(static_cast<size_t>(pw) * (grid.height() + 2), 1);
+  const std::vector<uint8_t>& mask = grid.blocked_mask();
+  bool any_free = false;
+  for (int y = 0; y < grid.height(); ++y) {
+    const uint8_t* row = mask.data() + static_cast<size_t>(y) * grid.width();
+    uint8_t* out = domain->blocked_.data() + static_cast<size_t>(y + 1) * pw + 1;
+    for (int x = 0; x < grid.width(); ++x) {
+      out[x] = row[x] != 0 ? 1 : 0;
+      any_free |= row[x] == 0;
+    }
+  }
+  const float r = static_cast<float>(grid.resolution());
+  domain->min_step_cost_ = any_free ? r : 0.0f;
+  domain->max_step_cost_ = any_free ? r : 0.0f;
+  return domain;
+}
+
+absl::StatusOr<std::shared_ptr<const SpeedGrid>> SpeedGrid::WithSpeed(const OccupancyGrid& grid,
+                                                                       absl::Span<const float> speed) {
+  if (absl::Status status = ValidateSpeed(grid, speed); !status.ok()) return status;
+  auto domain = std::shared_ptr<SpeedGrid>(new SpeedGrid());
+  domain->width_ = grid.width();
+  domain->height_ = grid.height();
+  domain->resolution_ = grid.resolution();
+  const int pw = grid.width() + 2;
+  const size_t padded = static_cast<size_t>(pw) * (grid.height() + 2);
+  domain->blocked_.assign(padded, 1);
+  domain->step_cost_.assign(padded, kInfiniteDistance);
+  const double r = grid.resolution();
+  float lo = kInfiniteDistance;
+  float hi = 0.0f;
+  for (int y = 0; y < grid.height(); ++y) {
+    for (int x = 0; x < grid.width(); ++x) {
+      const CellIndex i = grid.Index(x, y);
+      const size_t p = static_cast<size_t>(y + 1) * pw + x + 1;
+      if (grid.IsBlocked(i) || speed[i] <= 0.0f) continue;
+      const float cost = static_cast<float>(r / speed[i]);
+      if (!std::isfinite(cost)) continue;  // a denormal speed: treat as impassable
+      domain->blocked_[p] = 0;
+      domain->step_cost_[p] = cost;
+      lo = std::min(lo, cost);
+      hi = std::max(hi, cost);
+    }
+  }
+  domain->min_step_cost_ = hi > 0.0f ? lo : 0.0f;
+  domain->max_step_cost_ = hi;
+  return std::shared_ptr<const SpeedGrid>(std::move(domain));
+}
+
+int64_t SpeedGrid::bytes() const {
+  return static_cast<int64_t>(blocked_.capacity() + step_cost_.capacity() * sizeof(float) + sizeof(*this));
+}
+
+// ---------------------------------------------------------------------------
+// FastMarcher
+
+absl::StatusOr<FastMarcher> FastMarcher::Create(std::shared_ptr<const SpeedGrid> domain,
+                                                absl::Span<const CellIndex> sources) {
+  if (domain == nullptr) return absl::InvalidArgumentError("the march has no domain");
+  if (sources.empty()) return absl::InvalidArgumentError("a march needs at least one source cell");
+  const int64_t cells = int64_t{domain->width()} * domain->height();
+  for (const CellIndex s : sources) {
+    if (s < 0 || s >= cells) {
+      return absl::InvalidArgumentError(absl::StrCat("source cell index ", s, " is outside the ",
+                                                     domain->width(), " x ", domain->height(), " map"));
+    }
+    if (!domain->IsPassable(s)) {
+      return absl::InvalidArgumentError(absl::StrCat("source cell (", s % domain->width(), ", ",
+                                                     s / domain->width(), ") is blocked or has speed 0"));
+    }
+  }
+  FastMarcher m;
+  m.domain_ = std::move(domain);
+  m.padded_width_ = m.domain_->padded_width();
+  m.padded_height_ = m.domain_->padded_height();
+
+  const float min_cost = m.domain_->min_step_cost();
+  const float max_cost = m.domain_->max_step_cost();
+  float width = min_cost * kBucketWidthFactor;
+  if (static_cast<double>(max_cost) / width + 3.0 > static_cast<double>(kMaxBuckets)) {
+    width = max_cost / static_cast<float>(kMaxBuckets - 4);
+  }
+  m.bucket_width_ = width;
+  m.inverse_bucket_width_ = 1.0f / width;
+  const auto needed = static_cast<uint64_t>(std::floor(static_cast<double>(max_cost) / width)) + 3;
+  m.buckets_.resize(std::bit_ceil(needed));
+
+  int lo_row = m.padded_height_;
+  int hi_row = 0;
+  for (const CellIndex s : sources) {
+    const int row = s / m.domain_->width() + 1;
+    lo_row = std::min(lo_row, row);
+    hi_row = std::max(hi_row, row);
+  }
+  m.GrowRows(lo_row - 2 - kMinGrowthRows, hi_row + 3 + kMinGrowthRows);
+  for (const CellIndex s : sources) {
+    const int64_t p = m.domain_->Padded(s);
+    const size_t local = static_cast<size_t>(p - m.base_);
+    if (m.queued_[local]) continue;
+    m.values_[local] = 0.0f;
+    m.queued_[local] = 1;
+    m.buckets_[0].push_back(static_cast<int32_t>(p));
+    ++m.entries_;
+  }
+  return m;
+}
+
+void FastMarcher::GrowRows(int want_begin, int want_end) {
+  want_begin = std::max(0, want_begin);
+  want_end = std::min(padded_height_, want_end);
+  int new_begin = row_begin_;
+  int new_end = row_end_;
+  if (values_.empty()) {
+    new_begin = want_begin;
+    new_end = want_end;
+  } else {
+    const int extra = std::max(kMinGrowthRows, (row_end_ - row_begin_) / 2);
+    if (want_begin < row_begin_) new_begin = std::max(0, want_begin - extra);
+    if (want_end > row_end_) new_end = std::min(padded_height_, want_end + extra);
+    if (new_begin == row_begin_ && new_end == row_end_) return;
+  }
+  const int64_t w = padded_width_;
+  std::vector<float> values(static_cast<size_t>((new_end - new_begin) * w), kInfiniteDistance);
+  std::vector<uint8_t> queued(values.size(), 0);
+  if (!values_.empty()) {
+    const size_t offset = static_cast<size_t>((row_begin_ - new_begin) * w);
+    std::copy(values_.begin(), values_.end(), values.begin() + static_cast<std::ptrdiff_t>(offset));
+    if (!queued_.empty()) {
+      std::copy(queued_.begin(), queued_.end(), queued.begin() + static_cast<std::ptrdiff_t>(offset));
+    }
+  }
+  values_ = std::move(values);
+  queued_ = std::move(queued);
+  row_begin_ = new_begin;
+  row_end_ = new_end;
+  base_ = int64_t{row_begin_} * w;
+  end_ = int64_t{row_end_} * w;
+}
+
+bool FastMarcher::IsFrozenPadded(int64_t p) const {
+  if (complete_ || domain_->padded_blocked()[static_cast<size_t>(p)] != 0) return true;
+  const float v = ValuePadded(p);
+  return v < kInfiniteDistance && BucketOf(v) < current_bucket_;
+}
+
+bool FastMarcher::IsFrozen(CellIndex cell) const { return IsFrozenPadded(domain_->Padded(cell)); }
+
+float FastMarcher::frozen_below() const {
+  if (complete_) return kInfiniteDistance;
+  return static_cast<float>(current_bucket_) * bucket_width_;
+}
+
+std::vector<float> FastMarcher::FrozenValues() const {
+  const int w = domain_->width();
+  const int h = domain_->height();
+  std::vector<float> out(static_cast<size_t>(w) * h, kInfiniteDistance);
+  for (int y = 0; y < h; ++y) {
+    const int64_t row = int64_t{y + 1} * padded_width_ + 1;
+    if (row < base_ || row + w > end_) continue;
+    for (int x = 0; x < w; ++x) {
+      const int64_t p = row + x;
+      if (IsFrozenPadded(p)) out[static_cast<size_t>(y) * w + x] = values_[static_cast<size_t>(p - base_)];
+    }
+  }
+  return out;
+}
+
+int64_t FastMarcher::bytes_held() const {
+  int64_t bytes = static_cast<int64_t>(sizeof(*this) + values_.capacity() * sizeof(float) + queued_.capacity() +
+                                       buckets_.capacity() * sizeof(std::vector<int32_t>));
+  for (const auto& b : buckets_) bytes += static_cast<int64_t>(b.capacity() * sizeof(int32_t));
+  return bytes;
+}
+
+void FastMarcher::Finish() {
+  complete_ = true;
+  std::vector<uint8_t>().swap(queued_);
+  std::vector<std::vector<int32_t>>().swap(buckets_);
+  entries_ = 0;
+  slot_position_ = 0;
+}
+
+absl::Status FastMarcher::EnsureFrozen(absl::Span<const CellIndex> targets, const StopCondition& stop) {
+  const int64_t cells = int64_t{domain_->width()} * domain_->height();
+  std::vector<int64_t> padded;
+  padded.reserve(targets.size());
+  for (const CellIndex t : targets) {
+    if (t < 0 || t >= cells) {
+      return absl::InvalidArgumentError(absl::StrCat("target cell index ", t, " is outside the ",
+                                                     domain_->width(), " x ", domain_->height(), " map"));
+    }
+    padded.push_back(domain_->Padded(t));
+  }
+  if (complete_ || padded.empty()) return absl::OkStatus();
+  return domain_->uniform() ? March<true>(padded, stop) : March<false>(padded, stop);
+}
+
+absl::Status FastMarcher::Complete(const StopCondition& stop) {
+  if (complete_) return absl::OkStatus();
+  GrowRows(0, padded_height_);
+  return domain_->uniform() ? March<true>({}, stop) : March<false>({}, stop);
+}
+
+template <bool kUniform>
+absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCondition& stop) {
+  const int64_t w = padded_width_;
+  const int64_t total = int64_t{padded_height_} * w;
+  const uint8_t* blocked = domain_->padded_blocked().data();
+  const float* cost = kUniform ? nullptr : domain_->padded_step_cost().data();
+  const float uniform_cost = static_cast<float>(domain_->resolution());
+  const int64_t bucket_mask = static_cast<int64_t>(buckets_.size()) - 1;
+  const float inverse_width = inverse_bucket_width_;
+  float* t = values_.data();
+  uint8_t* q = queued_.data();
+  int64_t base = base_;
+
+  size_t cursor = 0;
+  const auto targets_frozen = [&] {
+    while (cursor < targets.size() && IsFrozenPadded(targets[cursor])) ++cursor;
+    return cursor == targets.size();
+  };
+  if (!targets.empty() && targets_frozen()) return absl::OkStatus();
+
+  while (entries_ > 0) {
+    std::vector<int32_t>& slot = buckets_[static_cast<size_t>(current_bucket_ & bucket_mask)];
+    while (slot_position_ < slot.size()) {
+      const int64_t c = slot[slot_position_++];
+      if ((c - 2 * w < base_ && base_ > 0) || (c + 2 * w + 1 > end_ && end_ < total)) {
+        const int row = static_cast<int>(c / w);
+        GrowRows(row - 2, row + 3);
+        t = values_.data();
+        q = queued_.data();
+        base = base_;
+      }
+      const int64_t lc = c - base;
+      if (!q[lc]) continue;
+      const float v = t[lc];
+      if (static_cast<int64_t>(v * inverse_width) != current_bucket_) continue;
+      q[lc] = 0;
+      ++pops_;
+      const int64_t offsets[4] = {-1, 1, -w, w};
+      for (const int64_t off : offsets) {
+        const int64_t n = c + off;
+        if (blocked[n]) continue;
+        const int64_t ln = lc + off;
+        const float tn = t[ln];
+        if (tn <= v) continue;
+        const float a = std::min(t[ln - 1], t[ln + 1]);
+        const float b = std::min(t[ln - w], t[ln + w]);
+        const float h = kUniform ? uniform_cost : cost[n];
+        // Mathematically candidate >= v whenever it improves tn; the max keeps
+        // float rounding from ever pushing into a bucket already closed.
+        const float candidate = std::max(SolveQuadratic(a, b, h), v);
+        if (candidate < tn) {
+          t[ln] = candidate;
+          const int64_t kb = static_cast<int64_t>(candidate * inverse_width);
+          if (!q[ln] || kb != static_cast<int64_t>(tn * inverse_width)) {
+            buckets_[static_cast<size_t>(kb & bucket_mask)].push_back(static_cast<int32_t>(n));
+            q[ln] = 1;
+            ++entries_;
+          }
+        }
+      }
+      if ((pops_ & 4095) == 0 && stop.ShouldStop()) return stop.Status();
+    }
+    entries_ -= static_cast<int64_t>(slot.size());
+    slot.clear();
+    slot_position_ = 0;
+    ++current_bucket_;
+    if (!targets.empty() && targets_frozen()) return absl::OkStatus();
+  }
+  Finish();
+  return absl::OkStatus();
+}
+
+// ---------------------------------------------------------------------------
+// Convenience and reference
+
+absl::StatusOr<std::vector<float>> SolveFastMarching(const OccupancyGrid& grid, absl::Span<const CellIndex> sources,
+                                                     const StopCondition& stop) {
+  absl::StatusOr<FastMarcher> marcher = FastMarcher::Create(SpeedGrid::Uniform(grid), sources);
+  if (!marcher.ok()) return marcher.status();
+  if (absl::Status status = marcher->Complete(stop); !status.ok()) return status;
+  return marcher->FrozenValues();
+}
+
+absl::StatusOr<std::vector<double>> ReferenceFastMarching(const OccupancyGrid& grid,
+                                                          absl::Span<const CellIndex> sources,
+                                                          absl::Span<const float> speed) {
+  if (!speed.empty()) {
+    if (absl::Status status = ValidateSpeed(grid, speed); !status.ok()) return status;
+  }
+  const auto passable = [&](CellIndex i) {
+    if (grid.IsBlocked(i)) return false;
+    if (speed.empty()) return true;
+    return speed[i] > 0.0f && std::isfinite(grid.resolution() / speed[i]);
+  };
+  if (absl::Status status = ValidateSources(grid, sources, passable); !status.ok()) return status;
+
+  const int w = grid.width();
+  const int h = grid.height();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> t(static_cast<size_t>(grid.cell_count()), inf);
+  std::vector<uint8_t> known(t.size(), 0);
+  using Entry = std::pair<double, CellIndex>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+  for (const CellIndex s : sources) {
+    t[s] = 0.0;
+    heap.push({0.0, s});
+  }
+  const auto known_value = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return inf;
+    const CellIndex i = grid.Index(x, y);
+    return known[i] ? t[i] : inf;
+  };
+  while (!heap.empty()) {
+    const auto [value, c] = heap.top();
+    heap.pop();
+    if (known[c] || value != t[c]) continue;
+    known[c] = 1;
+    const Cell cc = grid.CellOf(c);
+    const Cell neighbours[4] = {{cc.x - 1, cc.y}, {cc.x + 1, cc.y}, {cc.x, cc.y - 1}, {cc.x, cc.y + 1}};
+    for (const Cell& nb : neighbours) {
+      if (!grid.InBounds(nb.x, nb.y)) continue;
+      const CellIndex n = grid.Index(nb);
+      if (known[n] || !passable(n)) continue;
+      const double a = std::min(known_value(nb.x - 1, nb.y), known_value(nb.x + 1, nb.y));
+      const double b = std::min(known_value(nb.x, nb.y - 1), known_value(nb.x, nb.y + 1));
+      const double step = speed.empty() ? grid.resolution() : grid.resolution() / static_cast<double>(speed[n]);
+      const double candidate = SolveQuadratic(a, b, step);
+      if (candidate < t[n]) {
+        t[n] = candidate;
+        heap.push({candidate, n});
+      }
+    }
+  }
+  return t;
+}
+
+}  // namespace relayplan

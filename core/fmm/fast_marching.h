@@ -1,0 +1,228 @@
+// Fast Marching: the first-order upwind eikonal solver of the planner
+// (DESIGN.md "Motion": allocation costs are FMM distances, first-order,
+// 4-neighbour; paper Sect. 3).
+//
+// It solves |∇T(x)| · F(x) = 1 on the free cells of an OccupancyGrid with
+// T = 0 at the source cells, using the standard Godunov upwind discretisation
+// on the 4-neighbour stencil with grid spacing r (the resolution, metres):
+//
+//   max(T - a, 0)^2 + max(T - b, 0)^2 = (r / F)^2,
+//   a = min(T_left, T_right), b = min(T_down, T_up).
+//
+// Units: with the uniform speed (F = 1, dimensionless) T is a distance in
+// METRES. With a speed field F in m/s, T is in seconds; with the clearance
+// speed (F = distance to obstacles in metres, see obstacle_distance.h) T is
+// dimensionless (metres of path per metre of clearance). Blocked cells and free
+// cells whose speed is 0 never receive a value: they and every cell not
+// connected to a source by such cells stay +infinity.
+//
+// Algorithm. The queue is a circular array of buckets of width δ over T (a
+// Dial / untidy queue, Yatziv et al. 2006) instead of a binary heap, so a
+// push and a pop are O(1). Unlike the plain untidy FMM, a cell whose value
+// decreases after it was popped is pushed again (label correcting inside the
+// current bucket), so the solver converges to the exact solution of the
+// discrete upwind system above, the same field a heap-ordered FMM computes;
+// δ only trades re-pops for bucket scans, it does not change the result.
+// Storage is float, on a grid padded with one ring of blocked cells so that no
+// neighbour access needs a bounds check; the value array is allocated as a
+// band of rows that grows with the front (a partial field holds only the rows
+// it has reached).
+//
+// ERROR BOUND versus an exact heap-ordered FMM evaluated in double precision
+// (ReferenceFastMarching below): both compute the unique solution of the same
+// discrete system, so they differ only by float32 rounding:
+//
+//   |T_bucket − T_reference| ≤ kFastMarchingRelativeErrorBound · T_reference
+//                               + kFastMarchingAbsoluteErrorBound
+//
+// and both are +infinity on exactly the same cells. (The discretisation error
+// against the continuous eikonal solution is a different matter: the
+// first-order scheme overestimates off-axis distances; on an obstacle-free
+// grid, for a point source, 0 ≤ T − d ≤ kFirstOrderErrorCoefficient · r ·
+// (1 + ln(1 + d / r)) where d is the Euclidean distance in metres; tests check
+// both bounds.)
+//
+// Complexity: O(N) pushes and pops for N reached cells, plus O(T_max / δ)
+// bucket scans; memory 5 bytes per cell of the band while marching, 4 bytes
+// once complete.
+//
+// Early stop and resume: `EnsureFrozen(targets)` marches only until every
+// target is frozen (its value final); a later `EnsureFrozen` or `Complete`
+// continues from the saved front. Because the march stops only between pops,
+// the values of a resumed solve are bit-identical to those of an
+// uninterrupted one.
+//
+// Thread safety: SpeedGrid is immutable and safe to share. A FastMarcher is
+// NOT thread-safe (use a cached `Field`, field_cache.h, for shared use); its
+// const members may be called concurrently when no thread is marching.
+#ifndef RELAYPLAN_CORE_FMM_FAST_MARCHING_H_
+#define RELAYPLAN_CORE_FMM_FAST_MARCHING_H_
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "core/common/geometry.h"
+#include "core/common/stop_condition.h"
+#include "core/grid/occupancy_grid.h"
+
+namespace relayplan {
+
+// See the file comment. Tests check these on the default map, random
+// obstacle maps and obstacle-free grids.
+inline constexpr double kFastMarchingRelativeErrorBound = 2e-5;
+inline constexpr double kFastMarchingAbsoluteErrorBound = 1e-5;  // metres (or T units)
+inline constexpr double kFirstOrderErrorCoefficient = 0.35;
+
+inline constexpr float kInfiniteDistance = std::numeric_limits<float>::infinity();
+
+// The domain of a march: the grid's free/blocked cells on a padded layout
+// (one ring of blocked cells around the map) and the cost of one cell step,
+// r / F, per cell. Immutable; share it between fields through shared_ptr.
+class SpeedGrid {
+ public:
+  // Uniform speed F = 1: T is in metres.
+  [[nodiscard]] static std::shared_ptr<const SpeedGrid> Uniform(const OccupancyGrid& grid);
+
+  // A speed per cell, row-major, width*height values (units: see the file
+  // comment). Blocked cells' speeds are ignored; a free cell with speed 0 is
+  // impassable. InvalidArgument when the size differs from width*height or a
+  // value is negative or not finite.
+  [[nodiscard]] static absl::StatusOr<std::shared_ptr<const SpeedGrid>> WithSpeed(
+      const OccupancyGrid& grid, absl::Span<const float> speed);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int padded_width() const { return width_ + 2; }
+  int padded_height() const { return height_ + 2; }
+  double resolution() const { return resolution_; }
+  bool uniform() const { return step_cost_.empty(); }
+  // Padded index of an in-map cell.
+  int64_t Padded(CellIndex cell) const {
+    return (int64_t{cell / width_} + 1) * padded_width() + cell % width_ + 1;
+  }
+  // Passable (free, speed > 0) in-map cell.
+  bool IsPassable(CellIndex cell) const { return blocked_[Padded(cell)] == 0; }
+  // Smallest and largest step cost r / F over passable cells (metres for the
+  // uniform speed); 0 when no cell is passable.
+  float min_step_cost() const { return min_step_cost_; }
+  float max_step_cost() const { return max_step_cost_; }
+  // Heap bytes held.
+  int64_t bytes() const;
+
+  // Padded arrays (row-major, padded_width() * padded_height()): 1 = blocked;
+  // the step cost (empty for the uniform speed, whose cost is resolution()).
+  const std::vector<uint8_t>& padded_blocked() const { return blocked_; }
+  const std::vector<float>& padded_step_cost() const { return step_cost_; }
+
+ private:
+  SpeedGrid() = default;
+  int width_ = 0;
+  int height_ = 0;
+  double resolution_ = 0.0;
+  float min_step_cost_ = 0.0f;
+  float max_step_cost_ = 0.0f;
+  std::vector<uint8_t> blocked_;
+  std::vector<float> step_cost_;
+};
+
+// A resumable Fast Marching solve (see the file comment). Move-only.
+class FastMarcher {
+ public:
+  // Starts a march from `sources` (row-major cell indices, T = 0 there).
+  // InvalidArgument when `domain` is null, `sources` is empty, or a source is
+  // outside the map or impassable. O(width + rows near the sources).
+  [[nodiscard]] static absl::StatusOr<FastMarcher> Create(std::shared_ptr<const SpeedGrid> domain,
+                                                          absl::Span<const CellIndex> sources);
+
+  FastMarcher(FastMarcher&&) noexcept = default;
+  FastMarcher& operator=(FastMarcher&&) noexcept = default;
+  FastMarcher(const FastMarcher&) = delete;
+  FastMarcher& operator=(const FastMarcher&) = delete;
+
+  // Marches until every target cell is frozen (or the whole field is done,
+  // which freezes unreachable targets at +infinity). InvalidArgument for a
+  // target outside the map (nothing is marched); the stop condition's status
+  // (DeadlineExceeded or Cancelled) when it fires — the march is then left in
+  // a resumable state. Checks `stop` every 4096 pops.
+  [[nodiscard]] absl::Status EnsureFrozen(absl::Span<const CellIndex> targets,
+                                          const StopCondition& stop = StopCondition());
+  // Marches to the end. Same status codes as EnsureFrozen.
+  [[nodiscard]] absl::Status Complete(const StopCondition& stop = StopCondition());
+
+  bool complete() const { return complete_; }
+  // True when the cell's value is final (always true once complete).
+  // Precondition: 0 <= cell < width*height.
+  bool IsFrozen(CellIndex cell) const;
+  // The cell's current value (T units, see the file comment): final when
+  // IsFrozen(cell), otherwise an upper bound (+infinity if not reached yet).
+  // Precondition: 0 <= cell < width*height.
+  float Value(CellIndex cell) const { return ValuePadded(domain_->Padded(cell)); }
+  // All values, row-major width*height; cells not frozen yet are +infinity.
+  [[nodiscard]] std::vector<float> FrozenValues() const;
+  // The frozen radius: every cell whose final value is below it is frozen.
+  float frozen_below() const;
+
+  const SpeedGrid& domain() const { return *domain_; }
+  const std::shared_ptr<const SpeedGrid>& shared_domain() const { return domain_; }
+  // Heap bytes held by the march (values, queue flags, buckets; not the
+  // shared domain).
+  int64_t bytes_held() const;
+  // Number of pops so far (re-pops included), for tests and metrics.
+  int64_t pops() const { return pops_; }
+  // Rows of the padded grid currently allocated.
+  int allocated_rows() const { return row_end_ - row_begin_; }
+
+ private:
+  FastMarcher() = default;
+  float ValuePadded(int64_t p) const {
+    return p >= base_ && p < end_ ? values_[static_cast<size_t>(p - base_)] : kInfiniteDistance;
+  }
+  bool IsFrozenPadded(int64_t p) const;
+  int64_t BucketOf(float value) const { return static_cast<int64_t>(value * inverse_bucket_width_); }
+  void GrowRows(int want_begin, int want_end);
+  void Finish();
+  template <bool kUniform>
+  absl::Status March(absl::Span<const int64_t> targets, const StopCondition& stop);
+
+  std::shared_ptr<const SpeedGrid> domain_;
+  int padded_width_ = 0;
+  int padded_height_ = 0;
+  int row_begin_ = 0;  // allocated padded rows [row_begin_, row_end_)
+  int row_end_ = 0;
+  int64_t base_ = 0;  // row_begin_ * padded_width_
+  int64_t end_ = 0;   // row_end_ * padded_width_
+  std::vector<float> values_;
+  std::vector<uint8_t> queued_;
+  std::vector<std::vector<int32_t>> buckets_;
+  float bucket_width_ = 1.0f;
+  float inverse_bucket_width_ = 1.0f;
+  int64_t current_bucket_ = 0;
+  size_t slot_position_ = 0;
+  int64_t entries_ = 0;
+  int64_t pops_ = 0;
+  bool complete_ = false;
+};
+
+// One full field (convenience): row-major width*height values in T units.
+// InvalidArgument as FastMarcher::Create; the stop condition's status.
+[[nodiscard]] absl::StatusOr<std::vector<float>> SolveFastMarching(const OccupancyGrid& grid,
+                                                                   absl::Span<const CellIndex> sources,
+                                                                   const StopCondition& stop = StopCondition());
+
+// The reference: a textbook heap-ordered FMM (std::priority_queue with lazy
+// deletion, double precision, bounds-checked neighbours), the same discrete
+// scheme. For tests and the benchmark ratio. O(N log N). `speed` empty means
+// uniform F = 1; otherwise width*height values as SpeedGrid::WithSpeed.
+// InvalidArgument for bad sources or speeds.
+[[nodiscard]] absl::StatusOr<std::vector<double>> ReferenceFastMarching(const OccupancyGrid& grid,
+                                                                        absl::Span<const CellIndex> sources,
+                                                                        absl::Span<const float> speed = {});
+
+}  // namespace relayplan
+
+#endif  // RELAYPLAN_CORE_FMM_FAST_MARCHING_H_

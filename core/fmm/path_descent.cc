@@ -1,0 +1,82 @@
+#include "core/fmm/path_descent.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace relayplan {
+
+double PathLength(absl::Span<const Point2> points) {
+  double length = 0.0;
+  for (size_t i = 1; i < points.size(); ++i) length += Distance(points[i - 1], points[i]);
+  return length;
+}
+
+absl::StatusOr<GridPath> DescendPath(const OccupancyGrid& grid, const FastMarcher& field, CellIndex start) {
+  const SpeedGrid& domain = field.domain();
+  if (domain.width() != grid.width() || domain.height() != grid.height()) {
+    return absl::InvalidArgumentError(absl::StrCat("the field is ", domain.width(), " x ", domain.height(),
+                                                   ", the map ", grid.width(), " x ", grid.height()));
+  }
+  if (start < 0 || start >= grid.cell_count()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("start cell index ", start, " is outside the ", grid.width(), " x ", grid.height(), " map"));
+  }
+  const Cell start_cell = grid.CellOf(start);
+  if (!field.IsFrozen(start)) {
+    return absl::FailedPreconditionError(absl::StrCat("start cell (", start_cell.x, ", ", start_cell.y,
+                                                      ") is not frozen yet in the partial field"));
+  }
+  float value = field.Value(start);
+  if (!(value < kInfiniteDistance)) {
+    return absl::NotFoundError(absl::StrCat("start cell (", start_cell.x, ", ", start_cell.y,
+                                            ") is blocked or not connected to the field's source"));
+  }
+
+  const auto passable = [&](int x, int y) { return grid.InBounds(x, y) && domain.IsPassable(grid.Index(x, y)); };
+  struct Step {
+    int dx, dy;
+    float length;
+  };
+  static constexpr float kDiagonal = 1.41421356f;
+  static constexpr Step kSteps[8] = {{-1, 0, 1.0f},       {1, 0, 1.0f},       {0, -1, 1.0f},
+                                     {0, 1, 1.0f},        {-1, -1, kDiagonal}, {1, -1, kDiagonal},
+                                     {-1, 1, kDiagonal},  {1, 1, kDiagonal}};
+
+  GridPath path;
+  Cell c = start_cell;
+  path.cells.push_back(start);
+  const int64_t max_steps = int64_t{grid.cell_count()} + 1;
+  while (value > 0.0f) {
+    if (static_cast<int64_t>(path.cells.size()) > max_steps) {
+      return absl::InternalError("the descent did not reach the source");
+    }
+    float best_slope = 0.0f;
+    Cell best = c;
+    float best_value = value;
+    for (const Step& s : kSteps) {
+      const int nx = c.x + s.dx;
+      const int ny = c.y + s.dy;
+      if (!passable(nx, ny)) continue;
+      if (s.dx != 0 && s.dy != 0 && (!passable(c.x + s.dx, c.y) || !passable(c.x, c.y + s.dy))) continue;
+      const float v = field.Value(grid.Index(nx, ny));
+      if (!(v < value)) continue;
+      const float slope = (value - v) / s.length;
+      if (slope > best_slope) {
+        best_slope = slope;
+        best = Cell{nx, ny};
+        best_value = v;
+      }
+    }
+    if (best == c) return absl::InternalError("the descent found no lower neighbour before the source");
+    c = best;
+    value = best_value;
+    path.cells.push_back(grid.Index(c));
+  }
+  path.points.reserve(path.cells.size());
+  for (const CellIndex i : path.cells) path.points.push_back(grid.CellCentre(i));
+  path.length_m = PathLength(path.points);
+  return path;
+}
+
+}  // namespace relayplan
