@@ -99,25 +99,29 @@ struct Octant {
 
 // `row_limit[p]`: the largest q with p² + q² in range (p <= radius).
 void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int radius,
-                 const absl::InlinedVector<int64_t, 128>& row_limit, GapList& gaps, GapList& next,
-                 std::vector<CellIndex>* out) {
+                 const absl::InlinedVector<int64_t, 128>& row_limit, GapList& gaps_storage,
+                 GapList& next_storage, std::vector<CellIndex>* out) {
   const int last_column = std::min(radius, o.ucap);
   if (last_column < 1) return;
   const auto row_cap = [&](int p) -> int64_t {
     return std::min<int64_t>({p, row_limit[p], o.vcap});
   };
-  gaps.clear();
+  // The visible intervals of this column and the next; swapped by pointer
+  // (swapping inlined storage would copy it).
+  GapList* gaps = &gaps_storage;
+  GapList* next = &next_storage;
+  gaps->clear();
   {
     Gap g{Slope{0, 1, true}, Slope{1, 1, true}};
     if (o.vcap >= 1 && blocked[centre + o.dv] != 0) g.hi.closed = false;  // (0, 1): slope 1
     const Slope cap{static_cast<int32_t>(row_cap(1)), 1, true};
     if (Less(cap, g.hi)) g.hi = cap;
-    if (NonEmpty(g.lo, g.hi)) gaps.push_back(g);
+    if (NonEmpty(g.lo, g.hi)) gaps->push_back(g);
   }
-  for (int u = 1; u <= last_column && !gaps.empty(); ++u) {
+  for (int u = 1; u <= last_column && !gaps->empty(); ++u) {
     const int64_t column = centre + u * o.du;
     const int64_t top = row_cap(u);
-    for (const Gap& g : gaps) {
+    for (const Gap& g : *gaps) {
       const int64_t q_first = SmallestAbove(int64_t{g.lo.num} * u, g.lo.den, !g.lo.closed);
       const int64_t q_last =
           std::min(top, LargestBelow(int64_t{g.hi.num} * u, g.hi.den, !g.hi.closed));
@@ -137,8 +141,8 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
     const int64_t v_cap = std::min<int64_t>(u + 1, o.vcap);
     const int32_t cell_lo_den = 2 * u + 1;
     const int32_t cell_hi_den = 2 * u - 1;
-    next.clear();
-    for (Gap g : gaps) {
+    next->clear();
+    for (Gap g : *gaps) {
       if (Less(cap, g.hi)) g.hi = cap;
       if (!NonEmpty(g.lo, g.hi)) break;  // this and every later gap lie above the cap
       // Rows whose interval [(2v-1)/(2u+1), (2v+1)/(2u-1)] meets the gap.
@@ -151,14 +155,14 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
       for (int64_t v = v_first; v <= v_last; ++v) {
         if (blocked[column + v * o.dv] == 0) continue;
         const Slope cell_lo{static_cast<int32_t>(2 * v - 1), cell_lo_den, false};
-        if (NonEmpty(lo, cell_lo)) next.push_back(Gap{lo, cell_lo});
+        if (NonEmpty(lo, cell_lo)) next->push_back(Gap{lo, cell_lo});
         lo = Slope{static_cast<int32_t>(2 * v + 1), cell_hi_den, false};
         if (!Less(lo, g.hi)) {
           rest_visible = false;
           break;
         }
       }
-      if (rest_visible && NonEmpty(lo, g.hi)) next.push_back(Gap{lo, g.hi});
+      if (rest_visible && NonEmpty(lo, g.hi)) next->push_back(Gap{lo, g.hi});
     }
     std::swap(gaps, next);
   }
@@ -192,9 +196,12 @@ bool LineOfSightModel::Linked(const OccupancyGrid& grid, CellIndex a, CellIndex 
   if (dx * dx + dy * dy > MaxSquaredCellDistance(grid.resolution())) return false;
 
   // Walk the major axis cell column by cell column (p columns), in doubled
-  // coordinates relative to a's centre: column u spans x in [2u-1, 2u+1] and
-  // the segment y = q·x / p; row v spans [2v-1, 2v+1]. Row v of column u is
-  // touched iff the closed ranges overlap.
+  // coordinates relative to a's centre: column u spans x in [2u-1, 2u+1]
+  // clipped to [0, 2p], the segment is y = q·x / p and row v spans
+  // [2v-1, 2v+1]. Row v of column u is touched iff the closed ranges overlap:
+  //   ceil((q·x_lo - p) / 2p) <= v <= floor((q·x_hi + p) / 2p).
+  // Both numerators grow by 2q <= 2p per column, so the quotients are kept
+  // incrementally (one carry at most per column).
   const int64_t width = grid.width();
   int64_t p, q, major_step, minor_step;
   if (std::abs(dx) >= std::abs(dy)) {
@@ -210,15 +217,38 @@ bool LineOfSightModel::Linked(const OccupancyGrid& grid, CellIndex a, CellIndex 
   }
   const uint8_t* blocked = grid.blocked_mask().data();
   const int64_t two_p = 2 * p;
-  for (int64_t u = 0; u <= p; ++u) {
-    const int64_t x_lo = std::max<int64_t>(0, 2 * u - 1);
-    const int64_t x_hi = std::min<int64_t>(two_p, 2 * u + 1);
-    const int64_t v_first = -FloorDiv(p - q * x_lo, two_p);  // ceil((q·x_lo - p) / 2p)
-    const int64_t v_last = (q * x_hi + p) / two_p;
-    const int64_t column = a + u * major_step;
-    for (int64_t v = v_first; v <= v_last; ++v) {
+  const int64_t two_q = 2 * q;
+  // Column 0 (x in [0, 1]): rows 0 … floor((q + p) / 2p).
+  int64_t last = (q + p) / two_p;
+  int64_t last_rem = (q + p) % two_p;
+  for (int64_t v = 0; v <= last; ++v) {
+    if (blocked[a + v * minor_step] != 0) return false;
+  }
+  // Columns 1 … p - 1 (x_lo = 2u - 1, x_hi = 2u + 1): the lower bound's
+  // numerator q·(2u-1) - p + 2p - 1 starts at q + p - 1 >= 0.
+  int64_t first = (q + p - 1) / two_p;
+  int64_t first_rem = (q + p - 1) % two_p;
+  int64_t column = a;
+  for (int64_t u = 1; u < p; ++u) {
+    column += major_step;
+    last_rem += two_q;
+    if (last_rem >= two_p) {
+      last_rem -= two_p;
+      ++last;
+    }
+    for (int64_t v = first; v <= last; ++v) {
       if (blocked[column + v * minor_step] != 0) return false;
     }
+    first_rem += two_q;
+    if (first_rem >= two_p) {
+      first_rem -= two_p;
+      ++first;
+    }
+  }
+  // Column p (x in [2p-1, 2p]): rows `first` … q (b's own row).
+  column = a + p * major_step;
+  for (int64_t v = first; v <= q; ++v) {
+    if (blocked[column + v * minor_step] != 0) return false;
   }
   return true;
 }
