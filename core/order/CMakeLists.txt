@@ -1,1 +1,15 @@
-# relayplan::order (not yet written)
+# relayplan::order — tour solvers (Sect. 5.2.1) and cluster orders (Sect. 5.2).
+relayplan_cc_library(NAME order
+  HDRS
+    tour_solver.h
+    held_karp_tour_solver.h
+    branch_and_bound_tour_solver.h
+    local_search_tour_solver.h
+    auto_tour_solver.h
+  SRCS
+    tour_solver.cc
+    held_karp_tour_solver.cc
+    branch_and_bound_tour_solver.cc
+    local_search_tour_solver.cc
+    auto_tour_solver.cc
+  DEPS relayplan::common Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)
