@@ -35,7 +35,8 @@ void LinkedCellsByPairs(const CommunicationModel& model, const OccupancyGrid& gr
   const Cell c = grid.CellOf(centre);
   const double cells = model.range_m() / grid.resolution();
   // One cell of margin on top of the range: Linked() decides the boundary.
-  const int reach = static_cast<int>(std::min<double>(std::ceil(cells) + 1.0, std::max(grid.width(), grid.height())));
+  const int reach =
+      static_cast<int>(std::min<double>(std::ceil(cells) + 1.0, std::max(grid.width(), grid.height())));
   const int x0 = std::max(0, c.x - reach);
   const int x1 = std::min(grid.width() - 1, c.x + reach);
   const int y0 = std::max(0, c.y - reach);

@@ -46,7 +46,8 @@ class CommunicationModel {
   // unspecified but deterministic order. Empty when `centre` is outside the
   // grid or blocked. `out` keeps its capacity, so callers that reuse one
   // vector do not allocate.
-  virtual void LinkedCells(const OccupancyGrid& grid, CellIndex centre, std::vector<CellIndex>* out) const = 0;
+  virtual void LinkedCells(const OccupancyGrid& grid, CellIndex centre,
+                           std::vector<CellIndex>* out) const = 0;
 
   // Linked() for two positions in metres (map frame), each snapped to the cell
   // that contains it; false when either is outside the map.

@@ -62,9 +62,7 @@ struct Slope {
   bool closed;
 };
 
-inline bool Less(const Slope& a, const Slope& b) {
-  return int64_t{a.num} * b.den < int64_t{b.num} * a.den;
-}
+inline bool Less(const Slope& a, const Slope& b) { return int64_t{a.num} * b.den < int64_t{b.num} * a.den; }
 
 // True when the interval between `lo` and `hi` holds at least one slope.
 inline bool NonEmpty(const Slope& lo, const Slope& hi) {
@@ -82,17 +80,15 @@ inline int64_t SmallestAbove(int64_t n, int64_t d, bool strict) {
   return strict ? n / d + 1 : (n + d - 1) / d;
 }
 // Largest k with k·d < n (strict) or k·d <= n; n >= 0, d > 0.
-inline int64_t LargestBelow(int64_t n, int64_t d, bool strict) {
-  return strict ? FloorDiv(n - 1, d) : n / d;
-}
+inline int64_t LargestBelow(int64_t n, int64_t d, bool strict) { return strict ? FloorDiv(n - 1, d) : n / d; }
 
 using GapList = absl::InlinedVector<Gap, 32>;
 
 struct Octant {
-  int64_t du;  // index step along u
-  int64_t dv;  // index step along v
-  int ucap;    // largest u inside the grid
-  int vcap;    // largest v inside the grid
+  int64_t du;         // index step along u
+  int64_t dv;         // index step along v
+  int ucap;           // largest u inside the grid
+  int vcap;           // largest v inside the grid
   bool own_axis;      // this octant reports the targets with v == 0
   bool own_diagonal;  // this octant reports the targets with v == u
 };
@@ -103,9 +99,7 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
                  GapList& next_storage, std::vector<CellIndex>* out) {
   const int last_column = std::min(radius, o.ucap);
   if (last_column < 1) return;
-  const auto row_cap = [&](int p) -> int64_t {
-    return std::min<int64_t>({p, row_limit[p], o.vcap});
-  };
+  const auto row_cap = [&](int p) -> int64_t { return std::min<int64_t>({p, row_limit[p], o.vcap}); };
   // The visible intervals of this column and the next; swapped by pointer
   // (swapping inlined storage would copy it).
   GapList* gaps = &gaps_storage;
@@ -123,8 +117,7 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
     const int64_t top = row_cap(u);
     for (const Gap& g : *gaps) {
       const int64_t q_first = SmallestAbove(int64_t{g.lo.num} * u, g.lo.den, !g.lo.closed);
-      const int64_t q_last =
-          std::min(top, LargestBelow(int64_t{g.hi.num} * u, g.hi.den, !g.hi.closed));
+      const int64_t q_last = std::min(top, LargestBelow(int64_t{g.hi.num} * u, g.hi.den, !g.hi.closed));
       for (int64_t q = q_first; q <= q_last; ++q) {
         const int64_t index = column + q * o.dv;
         if (blocked[index] != 0) continue;
@@ -146,10 +139,9 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
       if (Less(cap, g.hi)) g.hi = cap;
       if (!NonEmpty(g.lo, g.hi)) break;  // this and every later gap lie above the cap
       // Rows whose interval [(2v-1)/(2u+1), (2v+1)/(2u-1)] meets the gap.
-      const int64_t v_first =
-          SmallestAbove(int64_t{g.lo.num} * cell_hi_den, g.lo.den, !g.lo.closed) / 2;
-      const int64_t v_last = std::min(
-          v_cap, (LargestBelow(int64_t{g.hi.num} * cell_lo_den, g.hi.den, !g.hi.closed) + 1) / 2);
+      const int64_t v_first = SmallestAbove(int64_t{g.lo.num} * cell_hi_den, g.lo.den, !g.lo.closed) / 2;
+      const int64_t v_last =
+          std::min(v_cap, (LargestBelow(int64_t{g.hi.num} * cell_lo_den, g.hi.den, !g.hi.closed) + 1) / 2);
       Slope lo = g.lo;
       bool rest_visible = true;
       for (int64_t v = v_first; v <= v_last; ++v) {
@@ -279,9 +271,10 @@ void LineOfSightModel::LinkedCells(const OccupancyGrid& grid, CellIndex centre,
                   Octant{sx, int64_t{sy} * width, x_room, y_room, /*own_axis=*/sy > 0, /*own_diagonal=*/true},
                   radius, row_limit, gaps, next, out);
       // u along y, v along x: owns the y axis (for sx > 0).
-      SweepOctant(blocked, centre,
-                  Octant{int64_t{sy} * width, sx, y_room, x_room, /*own_axis=*/sx > 0, /*own_diagonal=*/false},
-                  radius, row_limit, gaps, next, out);
+      SweepOctant(
+          blocked, centre,
+          Octant{int64_t{sy} * width, sx, y_room, x_room, /*own_axis=*/sx > 0, /*own_diagonal=*/false},
+          radius, row_limit, gaps, next, out);
     }
   }
 }

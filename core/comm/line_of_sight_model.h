@@ -32,7 +32,8 @@
 //     still-visible directions as intervals of rational slopes; it reads only
 //     the visible cells and the blocked cells bounding them, O(visible cells +
 //     r · visible intervals) time, no allocation beyond two small interval
-//     vectors (and `out`'s growth). About 20 µs at r = 50 on the default map.
+//     vectors (and `out`'s growth). About 10 µs (CPU) at r = 50 on the default
+//     map, against about 0.3-0.6 ms for one Linked() call per candidate cell.
 //
 // Thread safety: immutable; all const members are safe from several threads.
 #ifndef RELAYPLAN_CORE_COMM_LINE_OF_SIGHT_MODEL_H_

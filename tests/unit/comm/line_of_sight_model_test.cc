@@ -6,10 +6,12 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/comm/communication_model.h"
 #include "core/grid/occupancy_grid.h"
+#include "core/grid/scenarios.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/status_matchers.h"
@@ -90,7 +92,8 @@ bool BruteForceLinked(const OccupancyGrid& grid, int64_t max_d2, Cell a, Cell b)
   if (grid.IsBlocked(a.x, a.y) || grid.IsBlocked(b.x, b.y)) return false;
   const int64_t dx = b.x - a.x, dy = b.y - a.y;
   if (dx * dx + dy * dy > max_d2) return false;
-  for (int j = std::max(0, std::min(a.y, b.y) - 1); j <= std::min(grid.height() - 1, std::max(a.y, b.y) + 1); ++j) {
+  for (int j = std::max(0, std::min(a.y, b.y) - 1); j <= std::min(grid.height() - 1, std::max(a.y, b.y) + 1);
+       ++j) {
     for (int i = std::max(0, std::min(a.x, b.x) - 1); i <= std::min(grid.width() - 1, std::max(a.x, b.x) + 1);
          ++i) {
       if (grid.IsBlocked(i, j) &&
@@ -139,9 +142,10 @@ bool HasDuplicates(std::vector<CellIndex> cells) {
 // --- Construction ---------------------------------------------------------
 
 TEST(LineOfSightTest, CreateRejectsBadRanges) {
-  for (const double range : {-0.1, std::numeric_limits<double>::quiet_NaN(),
-                             std::numeric_limits<double>::infinity()}) {
-    EXPECT_THAT(LineOfSightModel::Create(range), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("range_m")))
+  for (const double range :
+       {-0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    EXPECT_THAT(LineOfSightModel::Create(range),
+                StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("range_m")))
         << range;
   }
   ASSERT_OK_AND_ASSIGN(const LineOfSightModel model, LineOfSightModel::Create(10.0));
@@ -330,7 +334,8 @@ TEST(CoverageAreaTest, KeepsOnlyReachableLinkedCells) {
   reachable[grid.Index(4, 0)] = 0;
   std::vector<CellIndex> area;
   ASSERT_OK(CoverageArea(model, grid, grid.Index(0, 0), reachable, &area));
-  EXPECT_THAT(area, UnorderedElementsAre(grid.Index(0, 0), grid.Index(1, 0), grid.Index(2, 0), grid.Index(3, 0)));
+  EXPECT_THAT(area,
+              UnorderedElementsAre(grid.Index(0, 0), grid.Index(1, 0), grid.Index(2, 0), grid.Index(3, 0)));
   // The other room is linked to nothing here.
   ASSERT_OK(CoverageArea(model, grid, grid.Index(0, 2), reachable, &area));
   EXPECT_TRUE(area.empty());
@@ -453,6 +458,43 @@ TEST(LineOfSightPropertyTest, GenericPairwiseSweepAgrees) {
       ASSERT_EQ(SortedLinkedCells(model, grid, a), pairs) << trial << " " << a;
     }
   }
+}
+
+// The embedded office map at the planner's range, random reachable goals.
+TEST(LineOfSightPropertyTest, MatchesBruteForceOnDefaultMap) {
+  const OccupancyGrid& grid = DefaultMap();
+  const LineOfSightModel model = Model(10.0);
+  const int64_t max_d2 = model.MaxSquaredCellDistance(grid.resolution());
+  ASSERT_EQ(max_d2, 2500);
+  ASSERT_OK_AND_ASSIGN(const Point2 base_station, DefaultBaseStation("centre"));
+  for (const Point2& goal : RandomReachableGoals(grid, base_station, 25, 5)) {
+    const CellIndex a = grid.Index(*grid.WorldToCell(goal));
+    ASSERT_EQ(SortedLinkedCells(model, grid, a), BruteForceLinkedCellsNear(grid, max_d2, a, 51))
+        << "goal " << a;
+  }
+}
+
+TEST(LineOfSightTest, ConcurrentCallsAgree) {
+  std::mt19937_64 rng(5);
+  const OccupancyGrid grid = RandomGrid(rng, 90, 80, 0.05);
+  const LineOfSightModel model = Model(6.0);
+  std::vector<std::vector<CellIndex>> expected(grid.cell_count());
+  for (CellIndex a = 0; a < grid.cell_count(); a += 13) model.LinkedCells(grid, a, &expected[a]);
+  std::vector<int> mismatches(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      std::vector<CellIndex> cells;
+      for (CellIndex a = 0; a < grid.cell_count(); a += 13) {
+        model.LinkedCells(grid, a, &cells);
+        if (cells != expected[a]) ++mismatches[t];
+        const CellIndex b = (a * 7919) % grid.cell_count();
+        if (model.Linked(grid, a, b) != model.Linked(grid, b, a)) ++mismatches[t];
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_THAT(mismatches, ::testing::Each(0));
 }
 
 }  // namespace
