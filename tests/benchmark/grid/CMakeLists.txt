@@ -1,0 +1,3 @@
+relayplan_cc_benchmark(NAME grid_benchmark
+  SRCS grid_benchmark.cc
+  DEPS relayplan::grid)
