@@ -9,6 +9,10 @@
 #include <utility>
 #include <vector>
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(RELAYPLAN_ALLOCATE_NO_SIMD)
+#include <immintrin.h>
+#endif
+
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 
@@ -46,6 +50,93 @@ struct LexCost {
   static Value Unreached() { return {std::numeric_limits<int64_t>::max() / 4, 0.0}; }
   static bool IsUnreached(const Value& v) { return v == Unreached(); }
 };
+
+// One scan of row `i` for PlainCost: relaxes every column (masked columns
+// have reduced cost +inf) and returns the lowest tentative distance, its first
+// column, and the lowest distance over free columns.
+struct ScanResult {
+  double lowest;
+  int lowest_col;
+  double lowest_free;
+};
+
+ScanResult ScanRowScalar(int begin, int nc, int i, double offset, const double* row, const double* masked_v,
+                         const double* free_penalty, double* dist, int* path, ScanResult acc) {
+  for (int j = begin; j < nc; ++j) {
+    const double r = offset + row[j] - masked_v[j];
+    double dj = dist[j];
+    const bool relax = r < dj;
+    dj = relax ? r : dj;
+    dist[j] = dj;
+    path[j] = relax ? i : path[j];
+    const bool better = dj < acc.lowest;
+    acc.lowest = better ? dj : acc.lowest;
+    acc.lowest_col = better ? j : acc.lowest_col;
+    const double df = dj + free_penalty[j];
+    acc.lowest_free = df < acc.lowest_free ? df : acc.lowest_free;
+  }
+  return acc;
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(RELAYPLAN_ALLOCATE_NO_SIMD)
+__attribute__((target("avx2"))) ScanResult ScanRowAvx2(int nc, int i, double offset, const double* row,
+                                                       const double* masked_v, const double* free_penalty,
+                                                       double* dist, int* path) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const __m256d offset4 = _mm256_set1_pd(offset);
+  const __m128i row4 = _mm_set1_epi32(i);
+  const __m256i step = _mm256_set1_epi64x(4);
+  const __m256i pick_odd = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+  __m256d low = _mm256_set1_pd(inf);
+  __m256d low_free = _mm256_set1_pd(inf);
+  __m256i low_index = _mm256_set1_epi64x(-1);
+  __m256i index = _mm256_setr_epi64x(0, 1, 2, 3);
+  const int vector_end = nc & ~3;
+  for (int j = 0; j < vector_end; j += 4) {
+    const __m256d r = _mm256_sub_pd(_mm256_add_pd(offset4, _mm256_loadu_pd(row + j)), _mm256_loadu_pd(masked_v + j));
+    __m256d dj = _mm256_loadu_pd(dist + j);
+    const __m256d relax = _mm256_cmp_pd(r, dj, _CMP_LT_OQ);
+    dj = _mm256_blendv_pd(dj, r, relax);
+    _mm256_storeu_pd(dist + j, dj);
+    const __m128i relax32 =
+        _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(relax), pick_odd));
+    _mm_maskstore_epi32(path + j, relax32, row4);
+    const __m256d better = _mm256_cmp_pd(dj, low, _CMP_LT_OQ);
+    low = _mm256_blendv_pd(low, dj, better);
+    low_index = _mm256_castpd_si256(
+        _mm256_blendv_pd(_mm256_castsi256_pd(low_index), _mm256_castsi256_pd(index), better));
+    low_free = _mm256_min_pd(low_free, _mm256_add_pd(dj, _mm256_loadu_pd(free_penalty + j)));
+    index = _mm256_add_epi64(index, step);
+  }
+  alignas(32) double lows[4];
+  alignas(32) int64_t indices[4];
+  alignas(32) double frees[4];
+  _mm256_store_pd(lows, low);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(indices), low_index);
+  _mm256_store_pd(frees, low_free);
+  ScanResult acc{inf, kUnassigned, inf};
+  for (int k = 0; k < 4; ++k) {
+    if (indices[k] < 0) continue;
+    if (lows[k] < acc.lowest || (lows[k] == acc.lowest && indices[k] < acc.lowest_col)) {
+      acc.lowest = lows[k];
+      acc.lowest_col = static_cast<int>(indices[k]);
+    }
+    acc.lowest_free = frees[k] < acc.lowest_free ? frees[k] : acc.lowest_free;
+  }
+  return ScanRowScalar(vector_end, nc, i, offset, row, masked_v, free_penalty, dist, path, acc);
+}
+
+const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+#endif
+
+ScanResult ScanRow(int nc, int i, double offset, const double* row, const double* masked_v,
+                   const double* free_penalty, double* dist, int* path) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(RELAYPLAN_ALLOCATE_NO_SIMD)
+  if (kHasAvx2) return ScanRowAvx2(nc, i, offset, row, masked_v, free_penalty, dist, path);
+#endif
+  const double inf = std::numeric_limits<double>::infinity();
+  return ScanRowScalar(0, nc, i, offset, row, masked_v, free_penalty, dist, path, {inf, kUnassigned, inf});
+}
 
 // Shortest augmenting path on an nr × nc row-major matrix, nr <= nc.
 // Returns true when every row is assigned, false when (PlainCost only) some
@@ -89,9 +180,21 @@ absl::StatusOr<bool> ShortestAugmentingPath(int nr, int nc, const double* cost,
   }
   if (pending.empty()) return true;
 
+  constexpr bool kPlain = std::is_same_v<Traits, PlainCost>;
+  // dist: tentative distances of unscanned columns. For PlainCost a scanned
+  // column is masked instead of skipped (dist = +inf, masked_v = -inf, so its
+  // reduced cost is +inf), which keeps the scan loop branch-free.
   std::vector<Value> dist(nc, Traits::Unreached());
+  std::vector<Value> final_dist(nc, Traits::Zero());
   std::vector<int> path(nc, kUnassigned);
-  std::vector<uint8_t> scanned(nc, 0);
+  std::vector<uint8_t> scanned(kPlain ? 0 : nc, 0);
+  std::vector<double> masked_v(kPlain ? nc : 0, 0.0);
+  std::vector<double> free_penalty(kPlain ? nc : 0, 0.0);  // 0 if free, +inf if matched
+  if constexpr (kPlain) {
+    for (int j = 0; j < nc; ++j) {
+      if (row4col[j] != kUnassigned) free_penalty[j] = std::numeric_limits<double>::infinity();
+    }
+  }
   std::vector<int> scanned_rows;
   std::vector<int> scanned_cols;
   scanned_rows.reserve(nr);
@@ -109,29 +212,52 @@ absl::StatusOr<bool> ShortestAugmentingPath(int nr, int nc, const double* cost,
       Value lowest = Traits::Unreached();
       int lowest_col = kUnassigned;
       bool lowest_free = false;
-      for (int j = 0; j < nc; ++j) {
-        if (scanned[j]) continue;
-        const Value r = offset + Traits::Load(row[j]) - v[j];
-        if (r < dist[j]) {
-          dist[j] = r;
-          path[j] = i;
+      if constexpr (kPlain) {
+        const ScanResult scan = ScanRow(nc, i, offset, row, masked_v.data(), free_penalty.data(), dist.data(),
+                                        path.data());
+        lowest = scan.lowest;
+        lowest_col = scan.lowest_col;
+        lowest_free = lowest_col != kUnassigned && row4col[lowest_col] == kUnassigned;
+        if (!lowest_free && scan.lowest_free == scan.lowest && lowest != Traits::Unreached()) {
+          for (int j = lowest_col + 1; j < nc; ++j) {
+            if (dist[j] == lowest && row4col[j] == kUnassigned) {
+              lowest_col = j;
+              lowest_free = true;
+              break;
+            }
+          }
         }
-        const Value dj = dist[j];
-        if (dj < lowest) {
-          lowest = dj;
-          lowest_col = j;
-          lowest_free = row4col[j] == kUnassigned;
-        } else if (dj == lowest && !lowest_free && row4col[j] == kUnassigned) {
-          lowest_col = j;
-          lowest_free = true;
+      } else {
+        for (int j = 0; j < nc; ++j) {
+          if (scanned[j]) continue;
+          const Value r = offset + Traits::Load(row[j]) - v[j];
+          if (r < dist[j]) {
+            dist[j] = r;
+            path[j] = i;
+          }
+          const Value dj = dist[j];
+          if (dj < lowest) {
+            lowest = dj;
+            lowest_col = j;
+            lowest_free = row4col[j] == kUnassigned;
+          } else if (dj == lowest && !lowest_free && row4col[j] == kUnassigned) {
+            lowest_col = j;
+            lowest_free = true;
+          }
         }
       }
       if (lowest_col == kUnassigned || Traits::IsUnreached(lowest)) {
-        if constexpr (std::is_same_v<Traits, PlainCost>) return false;
+        if constexpr (kPlain) return false;
         return absl::InternalError("assignment: lexicographic search found no free column");
       }
       min_value = lowest;
-      scanned[lowest_col] = 1;
+      final_dist[lowest_col] = lowest;
+      if constexpr (kPlain) {
+        dist[lowest_col] = Traits::Unreached();
+        masked_v[lowest_col] = -std::numeric_limits<double>::infinity();
+      } else {
+        scanned[lowest_col] = 1;
+      }
       scanned_cols.push_back(lowest_col);
       if (lowest_free) {
         sink = lowest_col;
@@ -145,12 +271,17 @@ absl::StatusOr<bool> ShortestAugmentingPath(int nr, int nc, const double* cost,
     u[start] += min_value;
     for (size_t k = 1; k < scanned_rows.size(); ++k) {
       const int r = scanned_rows[k];
-      u[r] += min_value - dist[col4row[r]];
+      u[r] += min_value - final_dist[col4row[r]];
     }
     for (const int j : scanned_cols) {
-      v[j] -= min_value - dist[j];
-      scanned[j] = 0;
+      v[j] -= min_value - final_dist[j];
+      if constexpr (kPlain) {
+        masked_v[j] = v[j];
+      } else {
+        scanned[j] = 0;
+      }
     }
+    if constexpr (kPlain) free_penalty[sink] = std::numeric_limits<double>::infinity();
     scanned_rows.clear();
     scanned_cols.clear();
     std::fill(dist.begin(), dist.end(), Traits::Unreached());

@@ -20,6 +20,11 @@
 // without M's rounding. The fast double-precision search runs first and the
 // lexicographic one only when some row finds no finite augmenting path.
 //
+// Each row scan (relax every column, find the nearest) is branch-free; on
+// x86-64 CPUs with AVX2 it runs four columns at a time (chosen at run time),
+// with the same arithmetic in the same order as the portable loop, so both
+// give identical results.
+//
 // Complexity: O(n² m) time for n = min(rows, cols), m = max(rows, cols), far
 // less on random instances; O(n m) extra memory (the copy).
 //
