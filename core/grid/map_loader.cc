@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -539,6 +540,28 @@ std::string FormatDouble(double value) {
   return std::string(buffer, result.ptr);
 }
 
+// A YAML scalar for a file name: plain when it is safe, else double-quoted.
+std::string YamlString(const std::string& text) {
+  const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' || c == '/';
+  });
+  if (plain) return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      quoted.push_back('\\');
+      quoted.push_back(c);
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char escape[5];
+      std::snprintf(escape, sizeof(escape), "\\x%02x", static_cast<unsigned char>(c));
+      quoted += escape;
+    } else {
+      quoted.push_back(c);
+    }
+  }
+  return quoted + "\"";
+}
+
 absl::Status WriteFile(const std::string& path, const std::string& contents) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) return FileError(path, std::string("cannot open for writing: ") + std::strerror(errno));
@@ -748,6 +771,9 @@ absl::Status WriteRosMap(const OccupancyMessage& message, const std::string& yam
     if (value != -1 && value != 0 && value != 100) trinary_only = false;
   }
   const std::filesystem::path yaml(yaml_path);
+  if (!yaml.has_stem() || yaml.filename() == "." || yaml.filename() == "..") {
+    return absl::InvalidArgumentError(yaml_path + ": not a file name for the map's YAML");
+  }
   const std::string image_name = yaml.stem().string() + ".pgm";
   const std::string image_path = (yaml.parent_path() / image_name).string();
 
@@ -770,7 +796,7 @@ absl::Status WriteRosMap(const OccupancyMessage& message, const std::string& yam
       out[i] = static_cast<char>(pixel);
     }
   }
-  std::string text = "image: " + image_name + "\n";
+  std::string text = "image: " + YamlString(image_name) + "\n";
   text += std::string("mode: ") + (trinary_only ? "trinary" : "raw") + "\n";
   text += "resolution: " + FormatDouble(message.resolution) + "\n";
   text += "origin: [" + FormatDouble(message.origin.x) + ", " + FormatDouble(message.origin.y) + ", " +

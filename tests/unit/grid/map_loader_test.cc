@@ -687,6 +687,20 @@ TEST(WriteRosMapTest, IntermediateValuesRoundTripInRawMode) {
   EXPECT_EQ(GridDigest(loaded), GridDigest(message));
 }
 
+TEST(WriteRosMapTest, QuotesAnAwkwardImageName) {
+  const TempDir dir;
+  OccupancyMessage message;
+  message.width = 2;
+  message.height = 1;
+  message.resolution = 0.2;
+  message.data = {0, 100};
+  const std::string yaml = dir.File("my map: \"#1\".yaml");
+  ASSERT_OK(WriteRosMap(message, yaml));
+  EXPECT_TRUE(std::filesystem::exists(dir.File("my map: \"#1\".pgm")));
+  ASSERT_OK_AND_ASSIGN(OccupancyMessage loaded, LoadRosMap(yaml));
+  EXPECT_EQ(GridDigest(loaded), GridDigest(message));
+}
+
 TEST(WriteRosMapTest, RefusesBadMessagesAndUnwritablePaths) {
   const TempDir dir;
   OccupancyMessage message;
@@ -701,6 +715,7 @@ TEST(WriteRosMapTest, RefusesBadMessagesAndUnwritablePaths) {
   message.resolution = 0.0;
   EXPECT_THAT(WriteRosMap(message, dir.File("a.yaml")), StatusIs(kInvalid, HasSubstr("resolution")));
   message.resolution = 0.1;
+  EXPECT_THAT(WriteRosMap(message, dir.File("out/")), StatusIs(kInvalid, HasSubstr("not a file name")));
   EXPECT_THAT(WriteRosMap(message, dir.File("no/such/folder/a.yaml")),
               StatusIs(kInvalid, AllOf(HasSubstr("a.pgm"), HasSubstr("cannot open for writing"))));
 }
