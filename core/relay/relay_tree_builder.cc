@@ -1,8 +1,8 @@
 #include "core/relay/relay_tree_builder.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <queue>
 #include <string>
 #include <tuple>
 #include <unordered_map>
@@ -33,19 +33,60 @@ struct GoalCell {
   bool connected = false;
 };
 
-struct Candidate {
-  int32_t count;
-  float distance;
-  CellIndex cell;
-};
+// The greedy's priority structure: cells bucketed by their coverage count,
+// each bucket ordered by (distance from the BS, cell index) once the greedy
+// reaches it. Counts only decrease, so a bucket receives entries only while
+// the greedy is above it (stale entries are moved down when met), and the
+// first current entry of the top bucket is the greedy's pick.
+class CoverageBuckets {
+ public:
+  CoverageBuckets(const std::vector<int32_t>& count, absl::Span<const float> distance)
+      : count_(count), distance_(distance) {}
 
-// Max-heap order: more goals first, then nearer the BS, then smaller index.
-struct CandidateLess {
-  bool operator()(const Candidate& a, const Candidate& b) const {
-    if (a.count != b.count) return a.count < b.count;
-    if (a.distance != b.distance) return a.distance > b.distance;
-    return a.cell > b.cell;
+  void Add(CellIndex cell) {
+    const int32_t c = count_[cell];
+    if (c >= static_cast<int32_t>(buckets_.size())) buckets_.resize(c + 1);
+    buckets_[c].push_back(Key(cell));
   }
+
+  // The cell with the largest current count (ties: smaller distance, then
+  // smaller index), or -1 when every count is 0.
+  CellIndex Top() {
+    while (top_ > 0 || !buckets_.empty()) {
+      if (top_ == 0) {
+        top_ = static_cast<int32_t>(buckets_.size()) - 1;
+        if (top_ <= 0) return -1;
+        Sort();
+      }
+      std::vector<uint64_t>& bucket = buckets_[top_];
+      while (cursor_ < bucket.size()) {
+        const CellIndex cell = static_cast<CellIndex>(bucket[cursor_] & 0xffffffffu);
+        const int32_t c = count_[cell];
+        if (c == top_) return cell;
+        ++cursor_;
+        if (c > 0) buckets_[c].push_back(Key(cell));
+      }
+      buckets_.pop_back();
+      top_ = 0;
+    }
+    return -1;
+  }
+
+ private:
+  uint64_t Key(CellIndex cell) const {
+    // Non-negative finite floats order like their bit patterns.
+    return (uint64_t{std::bit_cast<uint32_t>(distance_[cell])} << 32) | static_cast<uint32_t>(cell);
+  }
+  void Sort() {
+    std::sort(buckets_[top_].begin(), buckets_[top_].end());
+    cursor_ = 0;
+  }
+
+  const std::vector<int32_t>& count_;
+  absl::Span<const float> distance_;
+  std::vector<std::vector<uint64_t>> buckets_;  // by count; the last one is the top
+  int32_t top_ = 0;                             // 0: not positioned on a bucket
+  size_t cursor_ = 0;
 };
 
 absl::StatusOr<std::vector<GridPosition>> BuildChain(const OccupancyGrid& grid, const CommunicationModel& model,
@@ -192,7 +233,8 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
   std::vector<int32_t> count(grid.cell_count(), 0);
   std::vector<CellIndex> area;
   int64_t stored = 0;
-  std::vector<Candidate> candidates;
+  size_t unconnected = 0;
+  std::vector<CellIndex> candidates;
   for (size_t g = 0; g < goal_cells.size(); ++g) {
     if (g % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
     GoalCell& goal_cell = goal_cells[g];
@@ -202,9 +244,10 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
       goal_cell.connected = true;
       continue;
     }
+    ++unconnected;
     const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
     for (CellIndex c : area) {
-      if (count[c] == 0) candidates.push_back({0, distance[c], c});
+      if (count[c] == 0) candidates.push_back(c);
       count[c] += weight;
     }
     if (stored + static_cast<int64_t>(area.size()) <= kStoredCoverageBudget) {
@@ -212,29 +255,24 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
       goal_cell.area = area;
     }
   }
-  for (Candidate& candidate : candidates) candidate.count = count[candidate.cell];
-  std::priority_queue<Candidate, std::vector<Candidate>, CandidateLess> heap(CandidateLess{},
-                                                                             std::move(candidates));
+  CoverageBuckets buckets(count, distance);
+  for (CellIndex c : candidates) buckets.Add(c);
+  std::vector<CellIndex>().swap(candidates);
 
   if (!base_cluster.goals.empty()) tree.clusters.push_back(std::move(base_cluster));
   std::vector<CellIndex> linked;
   int picks = 0;
-  while (!heap.empty()) {
-    const Candidate top = heap.top();
-    heap.pop();
-    const int32_t current = count[top.cell];
-    if (current == 0) continue;
-    if (current != top.count) {
-      heap.push({current, top.distance, top.cell});
-      continue;
-    }
+  while (unconnected > 0) {
+    const CellIndex pick = buckets.Top();
+    if (pick < 0) break;
+    const int32_t current = count[pick];
     if (++picks % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
 
     // The goals x_mc covers are those linked to it (links are symmetric).
     Cluster cluster;
     cluster.id = static_cast<int>(tree.clusters.size());
-    cluster.x_mc = PositionOf(grid, top.cell);
-    model.LinkedCells(grid, top.cell, &linked);
+    cluster.x_mc = PositionOf(grid, pick);
+    model.LinkedCells(grid, pick, &linked);
     int32_t taken = 0;
     for (CellIndex c : linked) {
       auto it = goal_cell_of.find(c);
@@ -242,6 +280,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
       GoalCell& goal_cell = goal_cells[it->second];
       if (goal_cell.connected) continue;
       goal_cell.connected = true;
+      --unconnected;
       cluster.goals.insert(cluster.goals.end(), goal_cell.goals.begin(), goal_cell.goals.end());
       const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
       taken += weight;
@@ -253,14 +292,14 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
       for (CellIndex a : area) count[a] -= weight;
       std::vector<CellIndex>().swap(goal_cell.area);
     }
-    if (taken != current || count[top.cell] != 0) {
-      return absl::InternalError(absl::StrCat("coverage count of cell ", top.cell, " was ", current, " but ",
+    if (taken != current || count[pick] != 0) {
+      return absl::InternalError(absl::StrCat("coverage count of cell ", pick, " was ", current, " but ",
                                               taken, " goals are linked to it"));
     }
     std::sort(cluster.goals.begin(), cluster.goals.end());
 
-    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<CellIndex> path, fields.voronoi_path(top.cell));
-    RELAYPLAN_ASSIGN_OR_RETURN(cluster.chain, BuildChain(grid, model, top.cell, bs, path));
+    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<CellIndex> path, fields.voronoi_path(pick));
+    RELAYPLAN_ASSIGN_OR_RETURN(cluster.chain, BuildChain(grid, model, pick, bs, path));
     tree.clusters.push_back(std::move(cluster));
   }
   for (const GoalCell& goal_cell : goal_cells) {
