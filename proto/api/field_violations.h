@@ -1,0 +1,57 @@
+// Collecting every problem of a request as (field path, description), the
+// google.rpc.BadRequest way (AIP-193): validation never stops at the first
+// problem, and the caller gets one INVALID_ARGUMENT listing them all.
+//
+// Field paths use proto field names joined by '.', with "[i]" for repeated
+// elements: "map.grid.data", "goals[3].position.x".
+//
+// Thread safety: a collector is a plain value; use one per request.
+#ifndef RELAYPLAN_PROTO_API_FIELD_VIOLATIONS_H_
+#define RELAYPLAN_PROTO_API_FIELD_VIOLATIONS_H_
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "absl/status/status.h"
+
+namespace relayplan::api {
+
+struct FieldViolation {
+  std::string field;
+  std::string description;
+  friend bool operator==(const FieldViolation&, const FieldViolation&) = default;
+};
+
+// "parent.child", or "child" when parent is empty.
+[[nodiscard]] std::string FieldPath(std::string_view parent, std::string_view child);
+// "parent[index]".
+[[nodiscard]] std::string FieldPath(std::string_view parent, size_t index);
+
+class ViolationCollector {
+ public:
+  // At most this many violations are kept; the rest are counted.
+  static constexpr size_t kMaxViolations = 100;
+
+  void Add(std::string field, std::string description);
+
+  [[nodiscard]] bool empty() const { return total_ == 0; }
+  // Every violation added, kept or not.
+  [[nodiscard]] size_t total() const { return total_; }
+  [[nodiscard]] const std::vector<FieldViolation>& violations() const { return violations_; }
+
+  // OK when empty. Otherwise InvalidArgument whose message names the first
+  // problem ("goals[3].position.x: must be finite (and 2 more problems)"),
+  // carrying a google.rpc.BadRequest with every kept violation and an
+  // ErrorInfo with reason INVALID_ARGUMENT.
+  [[nodiscard]] absl::Status ToStatus() const;
+
+ private:
+  std::vector<FieldViolation> violations_;
+  size_t total_ = 0;
+};
+
+}  // namespace relayplan::api
+
+#endif  // RELAYPLAN_PROTO_API_FIELD_VIOLATIONS_H_

@@ -1,0 +1,99 @@
+#include "proto/status_details.h"
+
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "google/protobuf/any.pb.h"
+
+namespace relayplan {
+namespace {
+
+std::string_view DefaultReason(absl::StatusCode code) {
+  switch (code) {
+    case absl::StatusCode::kCancelled: return "CANCELLED";
+    case absl::StatusCode::kUnknown: return "UNKNOWN";
+    case absl::StatusCode::kInvalidArgument: return error_reason::kInvalidArgument;
+    case absl::StatusCode::kDeadlineExceeded: return "DEADLINE_EXCEEDED";
+    case absl::StatusCode::kNotFound: return "NOT_FOUND";
+    case absl::StatusCode::kAlreadyExists: return "ALREADY_EXISTS";
+    case absl::StatusCode::kPermissionDenied: return "PERMISSION_DENIED";
+    case absl::StatusCode::kResourceExhausted: return "RESOURCE_EXHAUSTED";
+    case absl::StatusCode::kFailedPrecondition: return "FAILED_PRECONDITION";
+    case absl::StatusCode::kAborted: return "ABORTED";
+    case absl::StatusCode::kOutOfRange: return "OUT_OF_RANGE";
+    case absl::StatusCode::kUnimplemented: return error_reason::kNotImplemented;
+    case absl::StatusCode::kInternal: return "INTERNAL";
+    case absl::StatusCode::kUnavailable: return "UNAVAILABLE";
+    case absl::StatusCode::kDataLoss: return "DATA_LOSS";
+    case absl::StatusCode::kUnauthenticated: return "UNAUTHENTICATED";
+    default: return "UNKNOWN";
+  }
+}
+
+}  // namespace
+
+std::string DetailTypeUrl(const google::protobuf::Descriptor& descriptor) {
+  return absl::StrCat("type.googleapis.com/", descriptor.full_name());
+}
+
+void AttachDetail(absl::Status& status, const google::protobuf::Message& detail) {
+  if (status.ok()) return;
+  status.SetPayload(DetailTypeUrl(*detail.GetDescriptor()), absl::Cord(detail.SerializeAsString()));
+}
+
+absl::Status ErrorWithInfo(absl::StatusCode code, std::string_view message, std::string_view reason,
+                           const std::vector<std::pair<std::string, std::string>>& metadata) {
+  absl::Status status(code, absl::string_view(message.data(), message.size()));
+  google::rpc::ErrorInfo info;
+  info.set_reason(std::string(reason));
+  info.set_domain(std::string(kErrorDomain));
+  for (const auto& [key, value] : metadata) (*info.mutable_metadata())[key] = value;
+  AttachDetail(status, info);
+  return status;
+}
+
+void AttachRetryInfo(absl::Status& status, std::chrono::milliseconds delay) {
+  google::rpc::RetryInfo retry;
+  retry.mutable_retry_delay()->set_seconds(delay.count() / 1000);
+  retry.mutable_retry_delay()->set_nanos(static_cast<int32_t>((delay.count() % 1000) * 1000000));
+  AttachDetail(status, retry);
+}
+
+google::rpc::Status ToRpcStatus(const absl::Status& status) {
+  google::rpc::Status wire;
+  wire.set_code(static_cast<int32_t>(status.code()));
+  wire.set_message(std::string(status.message()));
+  if (status.ok()) return wire;
+  bool has_error_info = false;
+  const std::string error_info_url = DetailTypeUrl(*google::rpc::ErrorInfo::descriptor());
+  status.ForEachPayload([&](absl::string_view type_url, const absl::Cord& payload) {
+    google::protobuf::Any* any = wire.add_details();
+    any->set_type_url(std::string(type_url));
+    std::string bytes;
+    absl::CopyCordToString(payload, &bytes);
+    any->set_value(std::move(bytes));
+    if (type_url == error_info_url) has_error_info = true;
+  });
+  if (!has_error_info) {
+    google::rpc::ErrorInfo info;
+    info.set_reason(std::string(DefaultReason(status.code())));
+    info.set_domain(std::string(kErrorDomain));
+    wire.add_details()->PackFrom(info);
+  }
+  return wire;
+}
+
+absl::Status FromRpcStatus(const google::rpc::Status& wire) {
+  absl::Status status(static_cast<absl::StatusCode>(wire.code()), wire.message());
+  if (status.ok()) return status;
+  for (const auto& any : wire.details()) status.SetPayload(any.type_url(), absl::Cord(any.value()));
+  return status;
+}
+
+std::optional<google::rpc::Status> ParseRpcStatus(std::string_view bytes) {
+  google::rpc::Status wire;
+  if (!wire.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) return std::nullopt;
+  return wire;
+}
+
+}  // namespace relayplan

@@ -1,0 +1,42 @@
+// The budget of one call (DESIGN.md "Service"): the effective deadline is the
+// earlier of the gRPC deadline and now + the request's `timeout`, and the
+// call's cancellation stops the core's loops too.
+//
+// Thread safety: free functions; the StopCondition reads the ServerContext,
+// which must outlive it (it lives for the handler).
+#ifndef RELAYPLAN_SERVER_CALL_BUDGET_H_
+#define RELAYPLAN_SERVER_CALL_BUDGET_H_
+
+#include <chrono>
+#include <optional>
+#include <string_view>
+
+#include "core/common/stop_condition.h"
+#include "google/protobuf/duration.pb.h"
+#include "proto/api/field_violations.h"
+
+namespace grpc {
+class ServerContext;
+}  // namespace grpc
+
+namespace relayplan::server {
+
+// The request's `timeout`: nullopt when unset or zero; a violation at `path`
+// when negative or malformed (nanos outside ±999999999 or of the other sign).
+[[nodiscard]] std::optional<std::chrono::nanoseconds> TimeoutFromProto(const google::protobuf::Duration& timeout,
+                                                                       bool present, std::string_view path,
+                                                                       api::ViolationCollector& violations);
+
+// The earlier of `grpc_deadline` (system clock; time_point::max() for none)
+// and steady_now + timeout, on the steady clock.
+[[nodiscard]] StopCondition::Clock::time_point EffectiveDeadline(
+    std::chrono::system_clock::time_point grpc_deadline, std::optional<std::chrono::nanoseconds> timeout,
+    StopCondition::Clock::time_point steady_now, std::chrono::system_clock::time_point system_now);
+
+// Stops at the effective deadline or when the call is cancelled.
+[[nodiscard]] StopCondition MakeStopCondition(grpc::ServerContext& context,
+                                              std::optional<std::chrono::nanoseconds> timeout);
+
+}  // namespace relayplan::server
+
+#endif  // RELAYPLAN_SERVER_CALL_BUDGET_H_

@@ -1,0 +1,198 @@
+#include "server/deployment_planner_service.h"
+
+#include <atomic>
+#include <chrono>
+#include <random>
+#include <string>
+#include <utility>
+
+#include "absl/strings/str_format.h"
+#include "core/common/status_macros.h"
+#include "grpcpp/grpcpp.h"
+#include "proto/api/relay_tree_conversion.h"
+#include "relayplan/v1/planner_service.grpc.pb.h"
+#include "server/call_budget.h"
+#include "server/json_log.h"
+#include "server/request_validation.h"
+#include "server/status_conversion.h"
+
+namespace relayplan::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+std::string NewRequestId() {
+  static std::atomic<uint64_t> counter{0};
+  static const uint64_t prefix = std::random_device{}();
+  return absl::StrFormat("%08x-%08x", static_cast<uint32_t>(prefix), counter.fetch_add(1) + 1);
+}
+
+std::string RequestId(const grpc::ServerContext& context) {
+  const auto& metadata = context.client_metadata();
+  auto it = metadata.find("x-request-id");
+  if (it != metadata.end()) {
+    const std::string value(it->second.data(), it->second.size());
+    bool printable = !value.empty() && value.size() <= 128;
+    for (const char c : value) printable = printable && c >= 0x21 && c <= 0x7e;
+    if (printable) return value;
+  }
+  return NewRequestId();
+}
+
+void AddStage(relayplan::v1::Metrics& metrics, std::string_view stage, double duration_ms, int hits = 0,
+              int misses = 0) {
+  relayplan::v1::StageTiming* timing = metrics.add_stages();
+  timing->set_stage(std::string(stage));
+  timing->set_duration_ms(duration_ms);
+  timing->set_cache_hits(hits);
+  timing->set_cache_misses(misses);
+}
+
+// Bookkeeping common to every call: request id, metrics, log line.
+class CallScope {
+ public:
+  CallScope(std::string_view method, grpc::ServerContext& context, ServerMetrics& metrics)
+      : method_(method), context_(context), metrics_(metrics), start_(Clock::now()), request_id_(RequestId(context)) {
+    context_.AddInitialMetadata("x-request-id", request_id_);
+  }
+
+  // Records the outcome and converts it.
+  grpc::Status Finish(const absl::Status& status) {
+    const double ms = MillisecondsSince(start_);
+    const std::string_view code = StatusCodeName(status.code());
+    metrics_.RecordRpc(method_, code, ms / 1000.0);
+    LogEvent event("rpc");
+    event.Add("method", method_).Add("request_id", request_id_).Add("peer", context_.peer()).Add("code", code).Add(
+        "ms", ms);
+    if (!digest_.empty()) event.Add("map_digest", digest_);
+    if (!status.ok()) event.Add("message", std::string(status.message().substr(0, 300)));
+    if (status.code() == absl::StatusCode::kInternal || status.code() == absl::StatusCode::kUnknown) {
+      event.Error();
+    } else {
+      event.Info();
+    }
+    return ToGrpcStatus(status);
+  }
+
+  void set_digest(std::string digest) { digest_ = std::move(digest); }
+  Clock::time_point start() const { return start_; }
+
+ private:
+  std::string_view method_;
+  grpc::ServerContext& context_;
+  ServerMetrics& metrics_;
+  Clock::time_point start_;
+  std::string request_id_;
+  std::string digest_;
+};
+
+class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::Service {
+ public:
+  explicit DeploymentPlannerService(ServiceDependencies deps) : deps_(std::move(deps)) {}
+
+  grpc::Status ComputeRelayTree(grpc::ServerContext* context, const relayplan::v1::ComputeRelayTreeRequest* request,
+                                relayplan::v1::ComputeRelayTreeResponse* response) override {
+    CallScope scope("ComputeRelayTree", *context, *deps_.metrics);
+    return scope.Finish(DoComputeRelayTree(*context, *request, *response, scope));
+  }
+
+  grpc::Status OrderClusters(grpc::ServerContext* context, const relayplan::v1::OrderClustersRequest* request,
+                             relayplan::v1::OrderClustersResponse* response) override {
+    CallScope scope("OrderClusters", *context, *deps_.metrics);
+    return scope.Finish(DoOrderClusters(*context, *request, *response, scope));
+  }
+
+  grpc::Status Allocate(grpc::ServerContext* context, const relayplan::v1::AllocateRequest* request,
+                        relayplan::v1::AllocateResponse* response) override {
+    CallScope scope("Allocate", *context, *deps_.metrics);
+    return scope.Finish(DoAllocate(*context, *request, *response, scope));
+  }
+
+  grpc::Status PlanDeployment(grpc::ServerContext* context, const relayplan::v1::PlanDeploymentRequest* request,
+                              relayplan::v1::PlanDeploymentResponse* response) override {
+    CallScope scope("PlanDeployment", *context, *deps_.metrics);
+    return scope.Finish(DoPlanDeployment(*context, *request, *response, scope));
+  }
+
+ private:
+  absl::Status DoComputeRelayTree(grpc::ServerContext& context, const relayplan::v1::ComputeRelayTreeRequest& request,
+                                  relayplan::v1::ComputeRelayTreeResponse& response, CallScope& scope) {
+    RELAYPLAN_ASSIGN_OR_RETURN(ComputeRelayTreeCall call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
+    scope.set_digest(call.map.grid->digest());
+    relayplan::v1::Metrics& metrics = *response.mutable_metrics();
+    AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
+             call.map.cache_hit ? 0 : 1);
+    if (!call.validate_only) {
+      RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
+      const StopCondition stop = MakeStopCondition(context, call.timeout);
+      const Clock::time_point solve_start = Clock::now();
+      RELAYPLAN_ASSIGN_OR_RETURN(RelayTree tree, deps_.planner->ComputeRelayTree(*call.map.grid, call.inputs, stop));
+      AddStage(metrics, "relay_tree", MillisecondsSince(solve_start));
+      *response.mutable_tree() = api::ToProto(tree);
+    }
+    metrics.set_total_ms(MillisecondsSince(scope.start()));
+    return absl::OkStatus();
+  }
+
+  absl::Status DoOrderClusters(grpc::ServerContext& context, const relayplan::v1::OrderClustersRequest& request,
+                               relayplan::v1::OrderClustersResponse& response, CallScope& scope) {
+    RELAYPLAN_ASSIGN_OR_RETURN(OrderClustersCall call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
+    scope.set_digest(call.map.grid->digest());
+    relayplan::v1::Metrics& metrics = *response.mutable_metrics();
+    AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
+             call.map.cache_hit ? 0 : 1);
+    if (!call.validate_only) {
+      RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
+      const StopCondition stop = MakeStopCondition(context, call.timeout);
+      RELAYPLAN_RETURN_IF_ERROR(deps_.planner->OrderClusters(*call.map.grid, call.tree, call.robots, stop));
+    }
+    metrics.set_total_ms(MillisecondsSince(scope.start()));
+    return absl::OkStatus();
+  }
+
+  absl::Status DoAllocate(grpc::ServerContext& context, const relayplan::v1::AllocateRequest& request,
+                          relayplan::v1::AllocateResponse& response, CallScope& scope) {
+    RELAYPLAN_ASSIGN_OR_RETURN(AllocateCall call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
+    scope.set_digest(call.map.grid->digest());
+    relayplan::v1::Metrics& metrics = *response.mutable_metrics();
+    AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
+             call.map.cache_hit ? 0 : 1);
+    if (!call.validate_only) {
+      RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
+      const StopCondition stop = MakeStopCondition(context, call.timeout);
+      RELAYPLAN_RETURN_IF_ERROR(deps_.planner->Allocate(*call.map.grid, call.tree, call.robots, stop));
+    }
+    metrics.set_total_ms(MillisecondsSince(scope.start()));
+    return absl::OkStatus();
+  }
+
+  absl::Status DoPlanDeployment(grpc::ServerContext& context, const relayplan::v1::PlanDeploymentRequest& request,
+                                relayplan::v1::PlanDeploymentResponse& response, CallScope& scope) {
+    RELAYPLAN_ASSIGN_OR_RETURN(PlanDeploymentCall call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
+    scope.set_digest(call.map.grid->digest());
+    relayplan::v1::Metrics& metrics = *response.mutable_metrics();
+    AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
+             call.map.cache_hit ? 0 : 1);
+    if (!call.validate_only) {
+      RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
+      const StopCondition stop = MakeStopCondition(context, call.timeout);
+      RELAYPLAN_RETURN_IF_ERROR(deps_.planner->PlanDeployment(*call.map.grid, call.inputs, call.robots, stop));
+    }
+    metrics.set_total_ms(MillisecondsSince(scope.start()));
+    return absl::OkStatus();
+  }
+
+  ServiceDependencies deps_;
+};
+
+}  // namespace
+
+std::unique_ptr<grpc::Service> MakeDeploymentPlannerService(ServiceDependencies dependencies) {
+  return std::make_unique<DeploymentPlannerService>(std::move(dependencies));
+}
+
+}  // namespace relayplan::server

@@ -1,0 +1,300 @@
+#include "server/request_validation.h"
+
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "absl/container/flat_hash_set.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "core/common/status_macros.h"
+#include "proto/api/grid_conversion.h"
+#include "proto/api/relay_tree_conversion.h"
+#include "proto/grid_digest.h"
+#include "proto/status_details.h"
+#include "server/call_budget.h"
+
+namespace relayplan::server {
+namespace {
+
+using api::FieldPath;
+using api::ViolationCollector;
+
+// The map as far as it can be resolved before the other fields are known.
+struct PendingMap {
+  std::shared_ptr<const OccupancyGrid> grid;  // default blocking rule; null when unresolved
+  bool cache_hit = false;
+  std::string missing_digest;  // a well-formed digest not in the cache
+};
+
+absl::Status CheckMapLimits(const relayplan::v1::MapRef& map, const RequestLimits& limits) {
+  if (!map.has_grid()) return absl::OkStatus();
+  const int64_t cells = int64_t{map.grid().width()} * map.grid().height();
+  return CheckLimit("map.grid", "max_cells", cells, limits.max_cells);
+}
+
+PendingMap ResolveMap(const relayplan::v1::MapRef& map, bool present, MapCache& cache, ViolationCollector& violations) {
+  PendingMap pending;
+  if (!present || map.map_case() == relayplan::v1::MapRef::MAP_NOT_SET) {
+    violations.Add("map", "is required: a grid, or the digest of a grid sent before");
+    return pending;
+  }
+  if (map.has_grid()) {
+    const std::string digest = ComputeGridDigest(map.grid());
+    if (auto cached = cache.Find(digest)) {
+      pending.grid = std::move(cached);
+      pending.cache_hit = true;
+      return pending;
+    }
+    std::optional<OccupancyMessage> message = api::FromProto(map.grid(), "map.grid", violations);
+    if (!message.has_value()) return pending;
+    absl::StatusOr<OccupancyGrid> grid = OccupancyGrid::Create(std::move(*message));
+    if (!grid.ok()) {
+      violations.Add("map.grid", std::string(grid.status().message()));
+      return pending;
+    }
+    pending.grid = cache.Insert(std::move(*grid));
+    return pending;
+  }
+  if (!IsWellFormedDigest(map.digest())) {
+    violations.Add("map.digest", "must be 64 lowercase hex digits (the SHA-256 grid digest)");
+    return pending;
+  }
+  if (auto cached = cache.Find(map.digest())) {
+    pending.grid = std::move(cached);
+    pending.cache_hit = true;
+  } else {
+    pending.missing_digest = map.digest();
+  }
+  return pending;
+}
+
+// Step 3: MAP_NOT_CACHED, or the grid with the request's blocking rule.
+absl::StatusOr<ResolvedMap> FinishMap(const PendingMap& pending, const relayplan::v1::MapRef& map) {
+  if (!pending.missing_digest.empty()) {
+    return ErrorWithInfo(absl::StatusCode::kFailedPrecondition,
+                         absl::StrCat("map ", pending.missing_digest,
+                                      " is not cached on this replica; send the grid itself (map.grid) once"),
+                         error_reason::kMapNotCached, {{"digest", pending.missing_digest}});
+  }
+  if (pending.grid == nullptr) return absl::InternalError("map left unresolved without a violation");
+  ResolvedMap resolved;
+  resolved.cache_hit = pending.cache_hit;
+  if (map.unknown_is_free()) {
+    resolved.grid = std::make_shared<const OccupancyGrid>(pending.grid->WithBlockingRule(BlockingRule::kUnknownIsFree));
+  } else {
+    resolved.grid = pending.grid;
+  }
+  return resolved;
+}
+
+// A finite number >= 0; 0 becomes `fallback`.
+double NonNegativeOrDefault(double value, double fallback, std::string_view path, std::string_view unit,
+                            ViolationCollector& violations) {
+  if (!std::isfinite(value) || value < 0.0) {
+    violations.Add(std::string(path), absl::StrCat("must be a finite number of ", absl::string_view(unit.data(), unit.size()),
+                                                   " >= 0, got ", value));
+    return fallback;
+  }
+  return value == 0.0 ? fallback : value;
+}
+
+void CheckBaseStation(const Point2& base_station, const OccupancyGrid& grid, ViolationCollector& violations) {
+  const std::optional<Cell> cell = grid.WorldToCell(base_station);
+  if (!cell.has_value()) {
+    violations.Add("base_station", absl::StrFormat("(%g, %g) m is outside the %d x %d map", base_station.x,
+                                                   base_station.y, grid.width(), grid.height()));
+    return;
+  }
+  if (grid.IsBlocked(cell->x, cell->y)) {
+    violations.Add("base_station", absl::StrFormat("(%g, %g) m lies on the blocked cell (%d, %d)", base_station.x,
+                                                   base_station.y, cell->x, cell->y));
+  }
+}
+
+relayplan::v1::Strategy CheckStrategy(relayplan::v1::Strategy strategy, bool auto_allowed, ViolationCollector& violations) {
+  if (!relayplan::v1::Strategy_IsValid(strategy)) {
+    violations.Add("strategy", absl::StrCat("unknown value ", static_cast<int>(strategy)));
+    return relayplan::v1::STRATEGY_UNSPECIFIED;
+  }
+  if (strategy == relayplan::v1::STRATEGY_UNSPECIFIED) {
+    if (auto_allowed) return relayplan::v1::STRATEGY_AUTO;
+    violations.Add("strategy", "is required: one of S1..S8 or C1..C9");
+    return strategy;
+  }
+  if (strategy == relayplan::v1::STRATEGY_AUTO && !auto_allowed) {
+    violations.Add("strategy",
+                   "STRATEGY_AUTO needs the mission executor, so only PlanDeployment takes it; choose S1..S8 or C1..C9");
+  }
+  return strategy;
+}
+
+std::optional<RelayTree> CheckTree(const relayplan::v1::RelayTree& tree, bool present, ViolationCollector& violations) {
+  if (!present) {
+    violations.Add("tree", "is required: the tree ComputeRelayTree returned");
+    return std::nullopt;
+  }
+  return api::FromProto(tree, "tree", violations);
+}
+
+void CheckOrderAgainstTree(const relayplan::v1::ClusterOrder& order, const RelayTree& tree,
+                           ViolationCollector& violations) {
+  if (order.map_digest() != tree.map_digest) {
+    violations.Add("order.map_digest", "differs from tree.map_digest: the order was made for another map");
+  }
+  if ((order.unknown_is_free()) != (tree.blocking_rule == BlockingRule::kUnknownIsFree)) {
+    violations.Add("order.unknown_is_free", "differs from tree.unknown_is_free");
+  }
+  if (api::FromProto(order.base_station()) != tree.base_station) {
+    violations.Add("order.base_station", "differs from tree.base_station");
+  }
+  if (order.comm_range_m() != tree.range_m) violations.Add("order.comm_range_m", "differs from tree.comm_range_m");
+  if (!relayplan::v1::Strategy_IsValid(order.strategy()) || order.strategy() == relayplan::v1::STRATEGY_UNSPECIFIED ||
+      order.strategy() == relayplan::v1::STRATEGY_AUTO) {
+    violations.Add("order.strategy", "must be the S1..S8 or C1..C9 strategy that made the order");
+  }
+  const int clusters = static_cast<int>(tree.clusters.size());
+  absl::flat_hash_set<int> seen;
+  for (int i = 0; i < order.sequence_size(); ++i) {
+    const int cluster = order.sequence(i);
+    const std::string path = FieldPath("order.sequence", static_cast<size_t>(i));
+    if (cluster < 0 || cluster >= clusters) {
+      violations.Add(path, absl::StrCat("is ", cluster, "; the tree has ", clusters, " clusters"));
+    } else if (!seen.insert(cluster).second) {
+      violations.Add(path, absl::StrCat("cluster ", cluster, " appears twice"));
+    }
+  }
+  for (int i = 0; i < order.graph_size(); ++i) {
+    const relayplan::v1::ClusterGraphNode& node = order.graph(i);
+    const std::string path = FieldPath("order.graph", static_cast<size_t>(i));
+    if (node.cluster() < 0 || node.cluster() >= clusters) {
+      violations.Add(FieldPath(path, "cluster"), absl::StrCat("is ", node.cluster(), "; the tree has ", clusters,
+                                                              " clusters"));
+    }
+    if (node.parent() < -1 || node.parent() >= clusters || node.parent() == node.cluster()) {
+      violations.Add(FieldPath(path, "parent"), "must be -1 (the base station) or another cluster of the tree");
+    }
+    if (node.level() < 1) violations.Add(FieldPath(path, "level"), "must be at least 1");
+  }
+  for (int i = 0; i < order.removed_clusters_size(); ++i) {
+    const int cluster = order.removed_clusters(i);
+    if (cluster < 0 || cluster >= clusters) {
+      violations.Add(FieldPath("order.removed_clusters", static_cast<size_t>(i)),
+                     absl::StrCat("is ", cluster, "; the tree has ", clusters, " clusters"));
+    }
+  }
+}
+
+}  // namespace
+
+absl::StatusOr<ComputeRelayTreeCall> ValidateRequest(const relayplan::v1::ComputeRelayTreeRequest& request,
+                                                     const RequestLimits& limits, MapCache& cache) {
+  RELAYPLAN_RETURN_IF_ERROR(CheckLimit("goals", "max_goals", request.goals_size(), limits.max_goals));
+  RELAYPLAN_RETURN_IF_ERROR(CheckMapLimits(request.map(), limits));
+
+  ViolationCollector violations;
+  ComputeRelayTreeCall call;
+  const PendingMap pending = ResolveMap(request.map(), request.has_map(), cache, violations);
+  if (auto bs = api::FromProto(request.base_station(), request.has_base_station(), "base_station", violations)) {
+    call.inputs.base_station = *bs;
+  }
+  if (request.goals_size() == 0) violations.Add("goals", "at least one goal is required");
+  if (auto goals = api::FromProto(request.goals(), "goals", violations)) call.inputs.goals = std::move(*goals);
+  call.inputs.comm_range_m =
+      NonNegativeOrDefault(request.comm_range_m(), kDefaultCommRangeM, "comm_range_m", "metres", violations);
+  call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
+  call.validate_only = request.validate_only();
+  RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
+
+  RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));
+  CheckBaseStation(call.inputs.base_station, *call.map.grid, violations);
+  RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
+  return call;
+}
+
+absl::StatusOr<OrderClustersCall> ValidateRequest(const relayplan::v1::OrderClustersRequest& request,
+                                                  const RequestLimits& limits, MapCache& cache) {
+  RELAYPLAN_RETURN_IF_ERROR(CheckLimit("robots", "max_robots", request.robots_size(), limits.max_robots));
+  RELAYPLAN_RETURN_IF_ERROR(CheckLimit("tree.goals", "max_goals", request.tree().goals_size(), limits.max_goals));
+  RELAYPLAN_RETURN_IF_ERROR(CheckMapLimits(request.map(), limits));
+
+  ViolationCollector violations;
+  OrderClustersCall call;
+  const PendingMap pending = ResolveMap(request.map(), request.has_map(), cache, violations);
+  std::optional<RelayTree> tree = CheckTree(request.tree(), request.has_tree(), violations);
+  if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
+  if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.robots = std::move(*robots);
+  call.strategy = CheckStrategy(request.strategy(), /*auto_allowed=*/false, violations);
+  call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
+  call.validate_only = request.validate_only();
+  RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
+
+  RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));
+  call.tree = std::move(*tree);
+  api::CheckTreeFitsGrid(call.tree, *call.map.grid, "tree", violations);
+  RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
+  return call;
+}
+
+absl::StatusOr<AllocateCall> ValidateRequest(const relayplan::v1::AllocateRequest& request,
+                                             const RequestLimits& limits, MapCache& cache) {
+  RELAYPLAN_RETURN_IF_ERROR(CheckLimit("robots", "max_robots", request.robots_size(), limits.max_robots));
+  RELAYPLAN_RETURN_IF_ERROR(CheckLimit("tree.goals", "max_goals", request.tree().goals_size(), limits.max_goals));
+  RELAYPLAN_RETURN_IF_ERROR(CheckMapLimits(request.map(), limits));
+
+  ViolationCollector violations;
+  AllocateCall call;
+  const PendingMap pending = ResolveMap(request.map(), request.has_map(), cache, violations);
+  std::optional<RelayTree> tree = CheckTree(request.tree(), request.has_tree(), violations);
+  if (!request.has_order()) violations.Add("order", "is required: the order OrderClusters returned for this tree");
+  if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
+  if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.robots = std::move(*robots);
+  call.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps", "metres per second",
+                                        violations);
+  call.service_time_s = NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
+  call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
+  call.validate_only = request.validate_only();
+  if (tree.has_value() && request.has_order()) CheckOrderAgainstTree(request.order(), *tree, violations);
+  RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
+
+  RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));
+  call.tree = std::move(*tree);
+  call.order = request.order();
+  api::CheckTreeFitsGrid(call.tree, *call.map.grid, "tree", violations);
+  RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
+  return call;
+}
+
+absl::StatusOr<PlanDeploymentCall> ValidateRequest(const relayplan::v1::PlanDeploymentRequest& request,
+                                                   const RequestLimits& limits, MapCache& cache) {
+  RELAYPLAN_RETURN_IF_ERROR(CheckLimit("goals", "max_goals", request.goals_size(), limits.max_goals));
+  RELAYPLAN_RETURN_IF_ERROR(CheckLimit("robots", "max_robots", request.robots_size(), limits.max_robots));
+  RELAYPLAN_RETURN_IF_ERROR(CheckMapLimits(request.map(), limits));
+
+  ViolationCollector violations;
+  PlanDeploymentCall call;
+  const PendingMap pending = ResolveMap(request.map(), request.has_map(), cache, violations);
+  if (auto bs = api::FromProto(request.base_station(), request.has_base_station(), "base_station", violations)) {
+    call.inputs.base_station = *bs;
+  }
+  if (request.goals_size() == 0) violations.Add("goals", "at least one goal is required");
+  if (auto goals = api::FromProto(request.goals(), "goals", violations)) call.inputs.goals = std::move(*goals);
+  if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
+  if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.robots = std::move(*robots);
+  call.strategy = CheckStrategy(request.strategy(), /*auto_allowed=*/true, violations);
+  call.inputs.comm_range_m =
+      NonNegativeOrDefault(request.comm_range_m(), kDefaultCommRangeM, "comm_range_m", "metres", violations);
+  call.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps", "metres per second",
+                                        violations);
+  call.service_time_s = NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
+  call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
+  call.validate_only = request.validate_only();
+  RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
+
+  RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));
+  CheckBaseStation(call.inputs.base_station, *call.map.grid, violations);
+  RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
+  return call;
+}
+
+}  // namespace relayplan::server

@@ -1,0 +1,96 @@
+// Request validation and map resolution for every RPC: turns a request into
+// validated core values, or the one error DESIGN.md's "Service" assigns.
+//
+// Order of checks, each stage stopping the request:
+//   1. limits (goals, robots, grid cells): INVALID_ARGUMENT + LIMIT_EXCEEDED;
+//   2. every field problem at once: INVALID_ARGUMENT + BadRequest (field
+//      paths such as "map.grid.data", "goals[3].position.x", "timeout");
+//   3. a digest this replica does not hold: FAILED_PRECONDITION +
+//      MAP_NOT_CACHED (metadata "digest");
+//   4. checks against the grid (the base station inside the map and free;
+//      a tree or order taken back made for this map): INVALID_ARGUMENT +
+//      BadRequest.
+// A grid sent in full is cached under its digest as soon as it is valid.
+//
+// Thread safety: free functions; the MapCache is thread-safe.
+#ifndef RELAYPLAN_SERVER_REQUEST_VALIDATION_H_
+#define RELAYPLAN_SERVER_REQUEST_VALIDATION_H_
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/grid/occupancy_grid.h"
+#include "core/relay/relay_tree.h"
+#include "proto/api/fleet_conversion.h"
+#include "relayplan/v1/planner_service.pb.h"
+#include "server/map_cache.h"
+#include "server/planner_adapter.h"
+#include "server/request_limits.h"
+
+namespace relayplan::server {
+
+inline constexpr double kDefaultCommRangeM = 10.0;
+inline constexpr double kDefaultSpeedMps = 0.2;
+
+struct ResolvedMap {
+  // The grid with the request's blocking rule.
+  std::shared_ptr<const OccupancyGrid> grid;
+  // True when the digest (sent or computed) was found in the map cache.
+  bool cache_hit = false;
+};
+
+struct ComputeRelayTreeCall {
+  ResolvedMap map;
+  RelayTreeInputs inputs;  // comm_range_m defaulted
+  std::optional<std::chrono::nanoseconds> timeout;
+  bool validate_only = false;
+};
+
+struct OrderClustersCall {
+  ResolvedMap map;
+  RelayTree tree;
+  std::vector<api::RobotStart> robots;
+  relayplan::v1::Strategy strategy = relayplan::v1::STRATEGY_UNSPECIFIED;  // S1..S8 or C1..C9
+  std::optional<std::chrono::nanoseconds> timeout;
+  bool validate_only = false;
+};
+
+struct AllocateCall {
+  ResolvedMap map;
+  RelayTree tree;
+  // Kept as the message until core/order's type exists; structurally checked
+  // against the tree.
+  relayplan::v1::ClusterOrder order;
+  std::vector<api::RobotStart> robots;
+  double speed_mps = kDefaultSpeedMps;
+  double service_time_s = 0.0;
+  std::optional<std::chrono::nanoseconds> timeout;
+  bool validate_only = false;
+};
+
+struct PlanDeploymentCall {
+  ResolvedMap map;
+  RelayTreeInputs inputs;
+  std::vector<api::RobotStart> robots;
+  relayplan::v1::Strategy strategy = relayplan::v1::STRATEGY_AUTO;  // UNSPECIFIED -> AUTO
+  double speed_mps = kDefaultSpeedMps;
+  double service_time_s = 0.0;
+  std::optional<std::chrono::nanoseconds> timeout;
+  bool validate_only = false;
+};
+
+[[nodiscard]] absl::StatusOr<ComputeRelayTreeCall> ValidateRequest(const relayplan::v1::ComputeRelayTreeRequest& request,
+                                                                   const RequestLimits& limits, MapCache& cache);
+[[nodiscard]] absl::StatusOr<OrderClustersCall> ValidateRequest(const relayplan::v1::OrderClustersRequest& request,
+                                                                const RequestLimits& limits, MapCache& cache);
+[[nodiscard]] absl::StatusOr<AllocateCall> ValidateRequest(const relayplan::v1::AllocateRequest& request,
+                                                           const RequestLimits& limits, MapCache& cache);
+[[nodiscard]] absl::StatusOr<PlanDeploymentCall> ValidateRequest(const relayplan::v1::PlanDeploymentRequest& request,
+                                                                 const RequestLimits& limits, MapCache& cache);
+
+}  // namespace relayplan::server
+
+#endif  // RELAYPLAN_SERVER_REQUEST_VALIDATION_H_
