@@ -20,6 +20,21 @@ absl::Status CheckSameRobots(const Eigen::Ref<const Eigen::MatrixXd>& relay_cost
   return absl::OkStatus();
 }
 
+// NaN and -inf are never costs; +inf (unreachable) is.
+absl::Status CheckEntries(const Eigen::Ref<const Eigen::MatrixXd>& costs, const char* name) {
+  for (Eigen::Index c = 0; c < costs.cols(); ++c) {
+    for (Eigen::Index r = 0; r < costs.rows(); ++r) {
+      const double x = costs(r, c);
+      if (std::isnan(x) || x == -INFINITY) {
+        return absl::InvalidArgumentError(absl::StrCat("relay priority: ", name, "(", r, ", ", c, ") is ",
+                                                       std::isnan(x) ? "NaN" : "-inf",
+                                                       "; costs must be numbers or +inf (unreachable)"));
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
 RelayPriorityAssignment Empty(int robots, int relays, int primaries) {
   RelayPriorityAssignment result;
   result.relay_to_robot.assign(relays, kUnassigned);
@@ -35,6 +50,8 @@ absl::StatusOr<RelayPriorityAssignment> AssignWithRelayPriority(
     const Eigen::Ref<const Eigen::MatrixXd>& relay_costs,
     const Eigen::Ref<const Eigen::MatrixXd>& primary_costs, const StopCondition& stop) {
   RELAYPLAN_RETURN_IF_ERROR(CheckSameRobots(relay_costs, primary_costs));
+  RELAYPLAN_RETURN_IF_ERROR(CheckEntries(relay_costs, "relay_costs"));
+  RELAYPLAN_RETURN_IF_ERROR(CheckEntries(primary_costs, "primary_costs"));
   const int robots = static_cast<int>(relay_costs.rows());
   RelayPriorityAssignment result =
       Empty(robots, static_cast<int>(relay_costs.cols()), static_cast<int>(primary_costs.cols()));

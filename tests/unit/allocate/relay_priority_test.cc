@@ -218,7 +218,14 @@ TEST(RelayPriorityTest, BadInput) {
   Eigen::MatrixXd primary = Eigen::MatrixXd::Ones(2, 2);
   primary(1, 0) = std::nan("");
   EXPECT_THAT(AssignWithRelayPriority(Eigen::MatrixXd::Ones(2, 1), primary),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("NaN")));
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("primary_costs(1, 0) is NaN")));
+  // Caught even when every robot goes to a relay and no primary phase runs.
+  EXPECT_THAT(AssignWithRelayPriority(Eigen::MatrixXd::Ones(2, 2), primary),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("primary_costs(1, 0) is NaN")));
+  Eigen::MatrixXd relay = Eigen::MatrixXd::Ones(2, 1);
+  relay(0, 0) = -INFINITY;
+  EXPECT_THAT(AssignWithRelayPriority(relay, Eigen::MatrixXd::Ones(2, 1)),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("relay_costs(0, 0) is -inf")));
   EXPECT_THAT(AssignWithRelayPriorityEq1(Eigen::MatrixXd::Ones(2, 1), primary),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("primary_costs(1, 0) is nan")));
 }
