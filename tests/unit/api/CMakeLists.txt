@@ -1,1 +1,4 @@
-# tests for api
+relayplan_cc_test(NAME api_test
+  SRCS grid_digest_test.cc grid_conversion_test.cc relay_tree_conversion_test.cc strategy_test.cc
+       status_details_test.cc json_test.cc
+  DEPS relayplan::api relayplan::proto relayplan::grid)
