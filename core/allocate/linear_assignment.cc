@@ -152,14 +152,33 @@ absl::StatusOr<bool> ShortestAugmentingPath(int nr, int nc, const double* cost,
   std::vector<Value> v(nc, Traits::Zero());
   std::vector<int> pending;
 
-  // Row reduction: u_i = min_j c_ij; take the cheapest column if it is free.
+  // A square matrix starts with a column reduction, v_j = min_i c_ij: every
+  // column ends up matched, so free columns need not keep v_j = 0 (the
+  // rectangular case does, and keeps v = 0 until a column is matched).
+  if (nr == nc) {
+    std::vector<Value> column_min(nc, Traits::Unreached());
+    for (int i = 0; i < nr; ++i) {
+      const double* row = cost + static_cast<size_t>(i) * nc;
+      for (int j = 0; j < nc; ++j) {
+        const Value c = Traits::Load(row[j]);
+        if (c < column_min[j]) column_min[j] = c;
+      }
+    }
+    for (int j = 0; j < nc; ++j) {
+      if (Traits::IsUnreached(column_min[j])) return false;  // a column of +inf only (PlainCost)
+      v[j] = column_min[j];
+    }
+  }
+
+  // Row reduction: u_i = min_j (c_ij - v_j); take the cheapest column if it
+  // is free.
   for (int i = 0; i < nr; ++i) {
     const double* row = cost + static_cast<size_t>(i) * nc;
     Value best = Traits::Unreached();
     int best_col = kUnassigned;
     bool best_free = false;
     for (int j = 0; j < nc; ++j) {
-      const Value c = Traits::Load(row[j]);
+      const Value c = Traits::Load(row[j]) - v[j];
       if (c < best) {
         best = c;
         best_col = j;
@@ -188,7 +207,8 @@ absl::StatusOr<bool> ShortestAugmentingPath(int nr, int nc, const double* cost,
   std::vector<Value> final_dist(nc, Traits::Zero());
   std::vector<int> path(nc, kUnassigned);
   std::vector<uint8_t> scanned(kPlain ? 0 : nc, 0);
-  std::vector<double> masked_v(kPlain ? nc : 0, 0.0);
+  std::vector<double> masked_v;
+  if constexpr (kPlain) masked_v = v;
   std::vector<double> free_penalty(kPlain ? nc : 0, 0.0);  // 0 if free, +inf if matched
   if constexpr (kPlain) {
     for (int j = 0; j < nc; ++j) {
