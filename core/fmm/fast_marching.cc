@@ -15,10 +15,14 @@ namespace {
 // Bucket width as a fraction of the smallest step cost. Any width gives the
 // same field (see the header); this one minimises time on the default and
 // large maps.
-constexpr float kBucketWidthFactor = 1.0f;
+constexpr float kBucketWidthFactor = 2.0f;
 constexpr int64_t kMaxBuckets = int64_t{1} << 16;
 // Extra rows allocated beyond what the front needs when the band grows.
 constexpr int kMinGrowthRows = 16;
+// Stored values: +infinity for a free cell not reached yet, kImpassableValue
+// for an impassable cell (it acts as infinite in every min and is never
+// updated), and the sign bit set (-T) while a cell is queued.
+constexpr float kImpassableValue = std::numeric_limits<float>::max();
 
 // The Godunov update from the smaller horizontal (a) and vertical (b)
 // neighbour values with step cost h.
@@ -170,9 +174,8 @@ absl::StatusOr<FastMarcher> FastMarcher::Create(std::shared_ptr<const SpeedGrid>
   for (const CellIndex s : sources) {
     const int64_t p = m.domain_->Padded(s);
     const size_t local = static_cast<size_t>(p - m.base_);
-    if (m.queued_[local]) continue;
-    m.values_[local] = 0.0f;
-    m.queued_[local] = 1;
+    if (std::signbit(m.values_[local])) continue;
+    m.values_[local] = -0.0f;
     m.buckets_[0].push_back(static_cast<int32_t>(p));
     ++m.entries_;
   }
@@ -194,26 +197,29 @@ void FastMarcher::GrowRows(int want_begin, int want_end) {
     if (new_begin == row_begin_ && new_end == row_end_) return;
   }
   const int64_t w = padded_width_;
-  std::vector<float> values(static_cast<size_t>((new_end - new_begin) * w), kInfiniteDistance);
-  std::vector<uint8_t> queued(values.size(), 0);
+  std::vector<float> values(static_cast<size_t>((new_end - new_begin) * w));
+  const uint8_t* blocked = domain_->padded_blocked().data() + new_begin * w;
+  for (size_t i = 0; i < values.size(); ++i) values[i] = blocked[i] ? kImpassableValue : kInfiniteDistance;
   if (!values_.empty()) {
     const size_t offset = static_cast<size_t>((row_begin_ - new_begin) * w);
     std::copy(values_.begin(), values_.end(), values.begin() + static_cast<std::ptrdiff_t>(offset));
-    if (!queued_.empty()) {
-      std::copy(queued_.begin(), queued_.end(), queued.begin() + static_cast<std::ptrdiff_t>(offset));
-    }
   }
   values_ = std::move(values);
-  queued_ = std::move(queued);
   row_begin_ = new_begin;
   row_end_ = new_end;
   base_ = int64_t{row_begin_} * w;
   end_ = int64_t{row_end_} * w;
 }
 
+float FastMarcher::ValuePadded(int64_t p) const {
+  if (p < base_ || p >= end_) return kInfiniteDistance;
+  const float v = std::fabs(values_[static_cast<size_t>(p - base_)]);
+  return v == kImpassableValue ? kInfiniteDistance : v;
+}
+
 bool FastMarcher::IsFrozenPadded(int64_t p) const {
   if (complete_ || domain_->padded_blocked()[static_cast<size_t>(p)] != 0) return true;
-  const float v = ValuePadded(p);
+  const float v = ValuePadded(p);  // not the impassable marker here
   return v < kInfiniteDistance && BucketOf(v) < current_bucket_;
 }
 
@@ -233,14 +239,14 @@ std::vector<float> FastMarcher::FrozenValues() const {
     if (row < base_ || row + w > end_) continue;
     for (int x = 0; x < w; ++x) {
       const int64_t p = row + x;
-      if (IsFrozenPadded(p)) out[static_cast<size_t>(y) * w + x] = values_[static_cast<size_t>(p - base_)];
+      if (IsFrozenPadded(p)) out[static_cast<size_t>(y) * w + x] = ValuePadded(p);
     }
   }
   return out;
 }
 
 int64_t FastMarcher::bytes_held() const {
-  int64_t bytes = static_cast<int64_t>(sizeof(*this) + values_.capacity() * sizeof(float) + queued_.capacity() +
+  int64_t bytes = static_cast<int64_t>(sizeof(*this) + values_.capacity() * sizeof(float) +
                                        buckets_.capacity() * sizeof(std::vector<int32_t>));
   for (const auto& b : buckets_) bytes += static_cast<int64_t>(b.capacity() * sizeof(int32_t));
   return bytes;
@@ -248,7 +254,6 @@ int64_t FastMarcher::bytes_held() const {
 
 void FastMarcher::Finish() {
   complete_ = true;
-  std::vector<uint8_t>().swap(queued_);
   std::vector<std::vector<int32_t>>().swap(buckets_);
   entries_ = 0;
   slot_position_ = 0;
@@ -279,13 +284,11 @@ template <bool kUniform>
 absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCondition& stop) {
   const int64_t w = padded_width_;
   const int64_t total = int64_t{padded_height_} * w;
-  const uint8_t* blocked = domain_->padded_blocked().data();
   const float* cost = kUniform ? nullptr : domain_->padded_step_cost().data();
   const float uniform_cost = static_cast<float>(domain_->resolution());
   const int64_t bucket_mask = static_cast<int64_t>(buckets_.size()) - 1;
   const float inverse_width = inverse_bucket_width_;
   float* t = values_.data();
-  uint8_t* q = queued_.data();
   int64_t base = base_;
 
   size_t cursor = 0;
@@ -295,45 +298,56 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
   };
   if (!targets.empty() && targets_frozen()) return absl::OkStatus();
 
+  // Lowers local cell `n` (stored `raw`, magnitude `old`) to `candidate` if
+  // smaller, queueing it in the candidate's bucket.
+  const auto relax = [&](int64_t n, float raw, float old, float candidate) {
+    if (!(candidate < old)) return;
+    t[n] = -candidate;
+    const int64_t kb = static_cast<int64_t>(candidate * inverse_width);
+    if (!std::signbit(raw) || kb != static_cast<int64_t>(old * inverse_width)) {
+      buckets_[static_cast<size_t>(kb & bucket_mask)].push_back(static_cast<int32_t>(n + base));
+      ++entries_;
+    }
+  };
+
   while (entries_ > 0) {
     std::vector<int32_t>& slot = buckets_[static_cast<size_t>(current_bucket_ & bucket_mask)];
     while (slot_position_ < slot.size()) {
       const int64_t c = slot[slot_position_++];
-      if ((c - 2 * w < base_ && base_ > 0) || (c + 2 * w + 1 > end_ && end_ < total)) {
+      // The pop reads and writes rows r-1 .. r+1 only.
+      if ((c - w - 1 < base_ && base_ > 0) || (c + w + 2 > end_ && end_ < total)) {
         const int row = static_cast<int>(c / w);
-        GrowRows(row - 2, row + 3);
+        GrowRows(row - 1, row + 2);
         t = values_.data();
-        q = queued_.data();
         base = base_;
       }
       const int64_t lc = c - base;
-      if (!q[lc]) continue;
-      const float v = t[lc];
-      if (static_cast<int64_t>(v * inverse_width) != current_bucket_) continue;
-      q[lc] = 0;
+      const float raw_c = t[lc];
+      if (!std::signbit(raw_c)) continue;  // not queued: a stale entry
+      const float v = -raw_c;
+      if (static_cast<int64_t>(v * inverse_width) != current_bucket_) continue;  // stale
+      t[lc] = v;
       ++pops_;
-      const int64_t offsets[4] = {-1, 1, -w, w};
-      for (const int64_t off : offsets) {
-        const int64_t n = c + off;
-        if (blocked[n]) continue;
-        const int64_t ln = lc + off;
-        const float tn = t[ln];
-        if (tn <= v) continue;
-        const float a = std::min(t[ln - 1], t[ln + 1]);
-        const float b = std::min(t[ln - w], t[ln + w]);
-        const float h = kUniform ? uniform_cost : cost[n];
-        // Mathematically candidate >= v whenever it improves tn; the max keeps
-        // float rounding from ever pushing into a bucket already closed.
-        const float candidate = std::max(SolveQuadratic(a, b, h), v);
-        if (candidate < tn) {
-          t[ln] = candidate;
-          const int64_t kb = static_cast<int64_t>(candidate * inverse_width);
-          if (!q[ln] || kb != static_cast<int64_t>(tn * inverse_width)) {
-            buckets_[static_cast<size_t>(kb & bucket_mask)].push_back(static_cast<int32_t>(n));
-            q[ln] = 1;
-            ++entries_;
-          }
-        }
+      // A neighbour's update uses v on the popped cell's axis and the current
+      // smaller value on the other axis (exact: see the header). A neighbour
+      // at or below v cannot improve, and candidates never fall below v.
+      for (const int64_t off : {int64_t{-1}, int64_t{1}}) {
+        const int64_t n = lc + off;
+        const float raw = t[n];
+        const float tn = std::fabs(raw);
+        if (tn <= v || tn == kImpassableValue) continue;
+        const float h = kUniform ? uniform_cost : cost[c + off];
+        const float other = std::min(std::fabs(t[n - w]), std::fabs(t[n + w]));
+        relax(n, raw, tn, std::max(SolveQuadratic(v, other, h), v));
+      }
+      for (const int64_t off : {-w, w}) {
+        const int64_t n = lc + off;
+        const float raw = t[n];
+        const float tn = std::fabs(raw);
+        if (tn <= v || tn == kImpassableValue) continue;
+        const float h = kUniform ? uniform_cost : cost[c + off];
+        const float other = std::min(std::fabs(t[n - 1]), std::fabs(t[n + 1]));
+        relax(n, raw, tn, std::max(SolveQuadratic(other, v, h), v));
       }
       if ((pops_ & 4095) == 0 && stop.ShouldStop()) return stop.Status();
     }

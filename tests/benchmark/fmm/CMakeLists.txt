@@ -1,0 +1,3 @@
+relayplan_cc_benchmark(NAME fmm_benchmark
+  SRCS fmm_benchmark.cc
+  DEPS relayplan::fmm relayplan::grid)

@@ -1,0 +1,110 @@
+#include "core/fmm/path_descent.h"
+
+#include <cmath>
+#include <vector>
+
+#include "core/fmm/fast_marching.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/status_matchers.h"
+#include "tests/unit/fmm/fmm_test_maps.h"
+
+namespace relayplan {
+namespace {
+
+using ::relayplan::testing::ObeysPathRule;
+using ::relayplan::testing::StatusIs;
+using ::testing::HasSubstr;
+
+FastMarcher Solved(const OccupancyGrid& grid, CellIndex source) {
+  absl::StatusOr<FastMarcher> m = FastMarcher::Create(SpeedGrid::Uniform(grid), {source});
+  EXPECT_OK(m);
+  EXPECT_OK(m->Complete());
+  return *std::move(m);
+}
+
+TEST(PathDescentTest, StraightLineOnEmptyGrid) {
+  const OccupancyGrid grid = testing::EmptyGrid(40, 20, 0.2);
+  const CellIndex source = grid.Index(5, 10);
+  const FastMarcher m = Solved(grid, source);
+  ASSERT_OK_AND_ASSIGN(const GridPath path, DescendPath(grid, m, grid.Index(30, 10)));
+  EXPECT_TRUE(ObeysPathRule(grid, path, grid.Index(30, 10), source));
+  EXPECT_EQ(path.cells.size(), 26u);
+  EXPECT_NEAR(path.length_m, 5.0, 1e-9);
+  // The source itself: a one-point path of length 0.
+  ASSERT_OK_AND_ASSIGN(const GridPath here, DescendPath(grid, m, source));
+  EXPECT_EQ(here.cells, std::vector<CellIndex>{source});
+  EXPECT_EQ(here.length_m, 0.0);
+}
+
+TEST(PathDescentTest, DiagonalOnEmptyGridIsNearlyStraight) {
+  const OccupancyGrid grid = testing::EmptyGrid(40, 40, 0.1);
+  const CellIndex source = grid.Index(2, 2);
+  const FastMarcher m = Solved(grid, source);
+  ASSERT_OK_AND_ASSIGN(const GridPath path, DescendPath(grid, m, grid.Index(37, 37)));
+  EXPECT_TRUE(ObeysPathRule(grid, path, grid.Index(37, 37), source));
+  EXPECT_NEAR(path.length_m, 35 * std::sqrt(2.0) * 0.1, 1e-6);
+}
+
+TEST(PathDescentTest, PathsObeyTheRuleOnRandomMaps) {
+  for (uint32_t seed = 1; seed <= 8; ++seed) {
+    const OccupancyGrid grid = testing::RandomObstacleGrid(120, 90, 0.2, seed, 0.3, 5);
+    CellIndex source = 5000;
+    while (grid.IsBlocked(source)) ++source;
+    const FastMarcher m = Solved(grid, source);
+    int checked = 0;
+    for (CellIndex start = 0; start < grid.cell_count(); start += 37) {
+      absl::StatusOr<GridPath> path = DescendPath(grid, m, start);
+      if (std::isinf(m.Value(start))) {
+        EXPECT_THAT(path, StatusIs(absl::StatusCode::kNotFound, HasSubstr("not connected")));
+        continue;
+      }
+      ASSERT_OK(path);
+      ASSERT_TRUE(ObeysPathRule(grid, *path, start, source)) << "seed " << seed << " start " << start;
+      for (size_t i = 1; i < path->cells.size(); ++i) ASSERT_LT(m.Value(path->cells[i]), m.Value(path->cells[i - 1]));
+      // Never shorter than the straight line, not much longer than the field value.
+      EXPECT_GE(path->length_m, Distance(grid.CellCentre(start), grid.CellCentre(source)) - 1e-9);
+      EXPECT_LE(path->length_m, m.Value(start) * 1.1 + 2 * grid.resolution());
+      ++checked;
+    }
+    EXPECT_GT(checked, 100);
+  }
+}
+
+TEST(PathDescentTest, NoCornerCuttingPastADiagonalGap) {
+  // Two blocked cells touching at a corner: the descent may not squeeze between them.
+  const OccupancyGrid grid = testing::MakeGrid(20, 20, 0.2, [](int x, int y) {
+    return (x == 10 && y <= 9) || (x == 11 && y >= 10 && y <= 18);
+  });
+  const CellIndex source = grid.Index(5, 5);
+  const FastMarcher m = Solved(grid, source);
+  for (int y = 0; y < 20; ++y) {
+    const CellIndex start = grid.Index(15, y);
+    ASSERT_OK_AND_ASSIGN(const GridPath path, DescendPath(grid, m, start));
+    EXPECT_TRUE(ObeysPathRule(grid, path, start, source));
+  }
+}
+
+TEST(PathDescentTest, ErrorCodes) {
+  const OccupancyGrid grid = testing::MakeGrid(30, 10, 0.2, [](int x, int) { return x == 15; });
+  const CellIndex source = grid.Index(2, 2);
+  const FastMarcher m = Solved(grid, source);
+  EXPECT_THAT(DescendPath(grid, m, grid.Index(20, 5)), StatusIs(absl::StatusCode::kNotFound, HasSubstr("(20, 5)")));
+  EXPECT_THAT(DescendPath(grid, m, grid.Index(15, 5)), StatusIs(absl::StatusCode::kNotFound, HasSubstr("blocked")));
+  EXPECT_THAT(DescendPath(grid, m, -1), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("outside")));
+  EXPECT_THAT(DescendPath(grid, m, 300), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("outside")));
+  const OccupancyGrid other = testing::EmptyGrid(10, 10, 0.2);
+  EXPECT_THAT(DescendPath(other, m, 0), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("the field is 30 x 10")));
+  // A partial field: the start must be frozen first.
+  ASSERT_OK_AND_ASSIGN(FastMarcher partial, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
+  ASSERT_OK(partial.EnsureFrozen({grid.Index(3, 2)}));
+  EXPECT_THAT(DescendPath(grid, partial, grid.Index(13, 8)),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("not frozen")));
+  ASSERT_OK(partial.EnsureFrozen({grid.Index(13, 8)}));
+  ASSERT_OK_AND_ASSIGN(const GridPath p1, DescendPath(grid, partial, grid.Index(13, 8)));
+  ASSERT_OK_AND_ASSIGN(const GridPath p2, DescendPath(grid, m, grid.Index(13, 8)));
+  EXPECT_EQ(p1.cells, p2.cells);
+}
+
+}  // namespace
+}  // namespace relayplan
