@@ -93,7 +93,8 @@ __attribute__((target("avx2"))) ScanResult ScanRowAvx2(int nc, int i, double off
   __m256i index = _mm256_setr_epi64x(0, 1, 2, 3);
   const int vector_end = nc & ~3;
   for (int j = 0; j < vector_end; j += 4) {
-    const __m256d r = _mm256_sub_pd(_mm256_add_pd(offset4, _mm256_loadu_pd(row + j)), _mm256_loadu_pd(masked_v + j));
+    const __m256d r =
+        _mm256_sub_pd(_mm256_add_pd(offset4, _mm256_loadu_pd(row + j)), _mm256_loadu_pd(masked_v + j));
     __m256d dj = _mm256_loadu_pd(dist + j);
     const __m256d relax = _mm256_cmp_pd(r, dj, _CMP_LT_OQ);
     dj = _mm256_blendv_pd(dj, r, relax);
@@ -142,8 +143,7 @@ ScanResult ScanRow(int nc, int i, double offset, const double* row, const double
 // Returns true when every row is assigned, false when (PlainCost only) some
 // row has no finite augmenting path; fills col4row.
 template <typename Traits>
-absl::StatusOr<bool> ShortestAugmentingPath(int nr, int nc, const double* cost,
-                                            const StopCondition& stop,
+absl::StatusOr<bool> ShortestAugmentingPath(int nr, int nc, const double* cost, const StopCondition& stop,
                                             std::vector<int>& col4row) {
   using Value = typename Traits::Value;
   col4row.assign(nr, kUnassigned);
@@ -233,8 +233,8 @@ absl::StatusOr<bool> ShortestAugmentingPath(int nr, int nc, const double* cost,
       int lowest_col = kUnassigned;
       bool lowest_free = false;
       if constexpr (kPlain) {
-        const ScanResult scan = ScanRow(nc, i, offset, row, masked_v.data(), free_penalty.data(), dist.data(),
-                                        path.data());
+        const ScanResult scan =
+            ScanRow(nc, i, offset, row, masked_v.data(), free_penalty.data(), dist.data(), path.data());
         lowest = scan.lowest;
         lowest_col = scan.lowest_col;
         lowest_free = lowest_col != kUnassigned && row4col[lowest_col] == kUnassigned;
@@ -340,8 +340,8 @@ absl::StatusOr<Assignment> SolveLinearAssignment(const Eigen::Ref<const Eigen::M
   if (transposed) {
     Eigen::Map<Eigen::MatrixXd>(work.data(), rows, cols) = costs;
   } else {
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        work.data(), rows, cols) = costs;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(work.data(), rows,
+                                                                                       cols) = costs;
   }
 
   for (size_t k = 0; k < work.size(); ++k) {
@@ -351,9 +351,9 @@ absl::StatusOr<Assignment> SolveLinearAssignment(const Eigen::Ref<const Eigen::M
       const size_t b = k % nc;
       const size_t r = transposed ? b : a;
       const size_t c_index = transposed ? a : b;
-      return absl::InvalidArgumentError(
-          absl::StrCat("assignment: cost (", r, ", ", c_index, ") is ", std::isnan(c) ? "NaN" : "-inf",
-                       "; costs must be numbers or +inf (forbidden)"));
+      return absl::InvalidArgumentError(absl::StrCat("assignment: cost (", r, ", ", c_index, ") is ",
+                                                     std::isnan(c) ? "NaN" : "-inf",
+                                                     "; costs must be numbers or +inf (forbidden)"));
     }
   }
 

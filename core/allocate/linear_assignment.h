@@ -70,8 +70,8 @@ struct Assignment {
 // Returns:
 //   InvalidArgument    an entry is NaN or -infinity (the message names it);
 //   DeadlineExceeded / Cancelled   `stop` fired (checked once per augmentation).
-[[nodiscard]] absl::StatusOr<Assignment> SolveLinearAssignment(
-    const Eigen::Ref<const Eigen::MatrixXd>& costs, const StopCondition& stop = StopCondition());
+[[nodiscard]] absl::StatusOr<Assignment> SolveLinearAssignment(const Eigen::Ref<const Eigen::MatrixXd>& costs,
+                                                               const StopCondition& stop = StopCondition());
 
 }  // namespace relayplan
 

@@ -14,8 +14,8 @@ absl::StatusOr<int> CheapestRemainingTask(
   double best_cost = INFINITY;
   for (const int task : remaining_tasks) {
     if (task < 0 || task >= task_costs.size()) {
-      return absl::InvalidArgumentError(absl::StrCat("reassign: remaining task ", task, " is outside [0, ",
-                                                     task_costs.size(), ")"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("reassign: remaining task ", task, " is outside [0, ", task_costs.size(), ")"));
     }
     const double c = task_costs[task];
     if (std::isnan(c) || c == -INFINITY) {

@@ -13,9 +13,9 @@ namespace {
 absl::Status CheckSameRobots(const Eigen::Ref<const Eigen::MatrixXd>& relay_costs,
                              const Eigen::Ref<const Eigen::MatrixXd>& primary_costs) {
   if (relay_costs.rows() != primary_costs.rows()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("relay priority: relay_costs has ", relay_costs.rows(), " rows (robots) but primary_costs has ",
-                     primary_costs.rows()));
+    return absl::InvalidArgumentError(absl::StrCat("relay priority: relay_costs has ", relay_costs.rows(),
+                                                   " rows (robots) but primary_costs has ",
+                                                   primary_costs.rows()));
   }
   return absl::OkStatus();
 }
@@ -67,7 +67,8 @@ absl::StatusOr<RelayPriorityAssignment> AssignWithRelayPriority(
     if (relays.row_to_col[r] == kUnassigned) left.push_back(r);
   }
   Eigen::MatrixXd rest(static_cast<Eigen::Index>(left.size()), primary_costs.cols());
-  for (size_t k = 0; k < left.size(); ++k) rest.row(static_cast<Eigen::Index>(k)) = primary_costs.row(left[k]);
+  for (size_t k = 0; k < left.size(); ++k)
+    rest.row(static_cast<Eigen::Index>(k)) = primary_costs.row(left[k]);
   RELAYPLAN_ASSIGN_OR_RETURN(const Assignment primaries, SolveLinearAssignment(rest, stop));
   for (size_t k = 0; k < left.size(); ++k) {
     const int task = primaries.row_to_col[k];
@@ -95,9 +96,9 @@ absl::StatusOr<RelayPriorityAssignment> AssignWithRelayPriorityEq1(
     for (Eigen::Index r = 0; r < d.rows(); ++r) {
       if (!std::isfinite(d(r, c))) {
         const bool relay = c < relays;
-        return absl::InvalidArgumentError(absl::StrCat(
-            "relay priority eq. (1): ", relay ? "relay_costs(" : "primary_costs(", r, ", ",
-            relay ? c : c - relays, ") is ", d(r, c), "; eq. (1) needs finite costs"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("relay priority eq. (1): ", relay ? "relay_costs(" : "primary_costs(", r, ", ",
+                         relay ? c : c - relays, ") is ", d(r, c), "; eq. (1) needs finite costs"));
       }
     }
   }

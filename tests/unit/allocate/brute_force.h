@@ -71,9 +71,15 @@ inline Eigen::MatrixXd RandomCosts(std::mt19937& rng, int rows, int cols, CostKi
   for (int c = 0; c < cols; ++c) {
     for (int r = 0; r < rows; ++r) {
       switch (kind) {
-        case CostKind::kUniform: m(r, c) = uniform(rng); break;
-        case CostKind::kSmallIntegers: m(r, c) = small(rng); break;
-        case CostKind::kNegativeIntegers: m(r, c) = signed_small(rng); break;
+        case CostKind::kUniform:
+          m(r, c) = uniform(rng);
+          break;
+        case CostKind::kSmallIntegers:
+          m(r, c) = small(rng);
+          break;
+        case CostKind::kNegativeIntegers:
+          m(r, c) = signed_small(rng);
+          break;
       }
       if (infinite(rng)) m(r, c) = INFINITY;
     }

@@ -95,7 +95,8 @@ TEST(LinearAssignmentTest, HandExample) {
 
 TEST(LinearAssignmentTest, ConstantMatrixGivesTheIdentity) {
   for (const auto& [rows, cols] : std::vector<std::pair<int, int>>{{4, 4}, {3, 6}, {6, 3}}) {
-    ASSERT_OK_AND_ASSIGN(const Assignment a, SolveLinearAssignment(Eigen::MatrixXd::Constant(rows, cols, 7.0)));
+    ASSERT_OK_AND_ASSIGN(const Assignment a,
+                         SolveLinearAssignment(Eigen::MatrixXd::Constant(rows, cols, 7.0)));
     for (int k = 0; k < std::min(rows, cols); ++k) EXPECT_EQ(a.row_to_col[k], k) << rows << "x" << cols;
   }
 }
@@ -116,10 +117,11 @@ TEST(LinearAssignmentTest, EqualsBruteForceOnRandomMatrices) {
   std::mt19937 rng(20240611);
   for (int rows = 1; rows <= 8; ++rows) {
     for (int cols = 1; cols <= 8; ++cols) {
-      for (const CostKind kind : {CostKind::kUniform, CostKind::kSmallIntegers, CostKind::kNegativeIntegers}) {
+      for (const CostKind kind :
+           {CostKind::kUniform, CostKind::kSmallIntegers, CostKind::kNegativeIntegers}) {
         for (const double infinite : {0.0, 0.25, 0.6}) {
-          SCOPED_TRACE(::testing::Message() << rows << "x" << cols << " kind " << static_cast<int>(kind)
-                                            << " inf " << infinite);
+          SCOPED_TRACE(::testing::Message()
+                       << rows << "x" << cols << " kind " << static_cast<int>(kind) << " inf " << infinite);
           ExpectOptimal(RandomCosts(rng, rows, cols, kind, infinite));
         }
       }
@@ -130,7 +132,8 @@ TEST(LinearAssignmentTest, EqualsBruteForceOnRandomMatrices) {
 TEST(LinearAssignmentTest, EqualsBruteForceOnShapesFromTheBrief) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 40; ++trial) {
-    for (const auto& [rows, cols] : std::vector<std::pair<int, int>>{{3, 7}, {7, 3}, {8, 8}, {1, 8}, {8, 1}}) {
+    for (const auto& [rows, cols] :
+         std::vector<std::pair<int, int>>{{3, 7}, {7, 3}, {8, 8}, {1, 8}, {8, 1}}) {
       ExpectOptimal(RandomCosts(rng, rows, cols, CostKind::kSmallIntegers, trial % 3 == 0 ? 0.3 : 0.0));
       ExpectOptimal(RandomCosts(rng, rows, cols, CostKind::kUniform, trial % 2 == 0 ? 0.1 : 0.0));
     }
@@ -185,7 +188,7 @@ TEST(LinearAssignmentTest, InfeasibleLargeMatrixEqualsTheProblemWithoutItsDeadRo
     Eigen::MatrixXd costs = RandomCosts(rng, 40, 40, CostKind::kUniform, 0.0);
     costs.row(5).setConstant(INFINITY);
     costs.row(17).setConstant(INFINITY);
-    costs(17, 3) = 0.5;  // row 17 only reaches column 3
+    costs(17, 3) = 0.5;                  // row 17 only reaches column 3
     costs.col(3).setConstant(INFINITY);  // ... and then not even that
     Eigen::MatrixXd live(38, 39);
     for (int r = 0, k = 0; r < 40; ++r) {
@@ -280,9 +283,11 @@ TEST(LinearAssignmentTest, HonoursCancellation) {
   std::mt19937 rng(1);
   const Eigen::MatrixXd costs = RandomCosts(rng, 50, 50, CostKind::kUniform, 0.0);
   const StopCondition cancelled(StopCondition::Clock::time_point::max(), [] { return true; });
-  EXPECT_THAT(SolveLinearAssignment(costs, cancelled), StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancel")));
+  EXPECT_THAT(SolveLinearAssignment(costs, cancelled),
+              StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancel")));
   const StopCondition expired(StopCondition::Clock::now() - std::chrono::seconds(1));
-  EXPECT_THAT(SolveLinearAssignment(costs, expired), StatusIs(absl::StatusCode::kDeadlineExceeded, HasSubstr("budget")));
+  EXPECT_THAT(SolveLinearAssignment(costs, expired),
+              StatusIs(absl::StatusCode::kDeadlineExceeded, HasSubstr("budget")));
 }
 
 }  // namespace

@@ -94,7 +94,8 @@ TEST(RelayPriorityTest, PhasesAreOptimalOnRandomInstances) {
   for (int trial = 0; trial < 200; ++trial) {
     std::uniform_int_distribution<int> size(0, 6);
     const int robots = 1 + size(rng);
-    Eigen::MatrixXd relay = testing::RandomCosts(rng, robots, size(rng), testing::CostKind::kSmallIntegers, 0.2);
+    Eigen::MatrixXd relay =
+        testing::RandomCosts(rng, robots, size(rng), testing::CostKind::kSmallIntegers, 0.2);
     Eigen::MatrixXd primary = testing::RandomCosts(rng, robots, size(rng), testing::CostKind::kUniform, 0.2);
     ASSERT_OK_AND_ASSIGN(const RelayPriorityAssignment a, AssignWithRelayPriority(relay, primary));
     ExpectConsistent(relay, primary, a);
@@ -175,7 +176,8 @@ TEST(RelayPriorityTest, Eq1AndTwoPhaseAgreeOnThePriorityWhereEq1IsDefined) {
     ASSERT_OK_AND_ASSIGN(const RelayPriorityAssignment two_phase, AssignWithRelayPriority(relay, primary));
     ASSERT_OK_AND_ASSIGN(const RelayPriorityAssignment eq1, AssignWithRelayPriorityEq1(relay, primary));
     ExpectConsistent(relay, primary, eq1);
-    SCOPED_TRACE(::testing::Message() << robots << " robots, " << relays << " relays, " << primaries << " primaries");
+    SCOPED_TRACE(::testing::Message()
+                 << robots << " robots, " << relays << " relays, " << primaries << " primaries");
     // The priority: every relay covered, or every robot a relay.
     EXPECT_EQ(two_phase.relay_pairs, std::min(robots, relays));
     EXPECT_EQ(eq1.relay_pairs, std::min(robots, relays));
@@ -189,7 +191,8 @@ TEST(RelayPriorityTest, Eq1AndTwoPhaseAgreeOnThePriorityWhereEq1IsDefined) {
       Eigen::MatrixXd d(robots, relays + primaries);
       d << relay, primary;
       const double scale = d.minCoeff() / relay.maxCoeff();
-      EXPECT_LE(scale * eq1.relay_cost + eq1.primary_cost, scale * two_phase.relay_cost + two_phase.primary_cost + 1e-9);
+      EXPECT_LE(scale * eq1.relay_cost + eq1.primary_cost,
+                scale * two_phase.relay_cost + two_phase.primary_cost + 1e-9);
     }
     // No robot left for primaries, or no primaries: the very same pairs.
     if (robots <= relays || primaries == 0 || relays == 0) {
