@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "absl/strings/str_cat.h"
+#include "spdlog/sinks/stdout_sinks.h"
 #include "spdlog/spdlog.h"
 
 namespace relayplan::server {
@@ -82,6 +83,8 @@ std::string JsonEscape(std::string_view text) {
 
 void ConfigureLogging(bool json) {
   g_json.store(json);
+  // Logs go to stderr, uncoloured (colour codes would break JSON lines).
+  if (spdlog::get("relayplan") == nullptr) spdlog::set_default_logger(spdlog::stderr_logger_mt("relayplan"));
   if (json) {
     spdlog::set_pattern(R"({"ts":"%Y-%m-%dT%H:%M:%S.%fZ","level":"%l","pid":%P,"msg":%v})",
                         spdlog::pattern_time_type::utc);

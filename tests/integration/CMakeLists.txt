@@ -1,1 +1,15 @@
-# integration tests against a real relayplan-server
+# Server-infrastructure tests: the server's components on their own, and the
+# real relayplan-server binary on 127.0.0.1 (label "integration").
+relayplan_cc_test(NAME server_components_test
+  SRCS server_components_test.cc
+  DEPS relayplan::server_components relayplan::api
+  LABELS integration)
+
+relayplan_cc_test(NAME server_integration_test
+  SRCS server_integration_test.cc
+  DEPS relayplan::proto relayplan::grpc_health_proto relayplan::grpc_reflection_proto gRPC::grpc++
+  LABELS integration
+  TIMEOUT 120)
+target_compile_definitions(server_integration_test PRIVATE
+  RELAYPLAN_SERVER_BINARY="$<TARGET_FILE:relayplan-server>")
+add_dependencies(server_integration_test relayplan-server)
