@@ -1,1 +1,3 @@
-# tests for mission
+relayplan_cc_test(NAME mission_test
+  SRCS mission_test.cc
+  DEPS relayplan::planner relayplan::mission)

@@ -1,0 +1,743 @@
+#include "core/mission/executor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <queue>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "core/allocate/linear_assignment.h"
+#include "core/allocate/reassign.h"
+#include "core/common/status_macros.h"
+#include "core/fmm/path_descent.h"
+#include "core/grid/scenarios.h"
+#include "core/mission/lower_bound.h"
+
+namespace relayplan {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr int kStopCheckInterval = 64;
+
+// Travel costs and paths between cells, from the uniform-speed fields of the
+// cache. A cost matrix is read from the fields of whichever side has fewer
+// distinct cells (the robots' cells or the targets'), and the legs of that
+// decision descend the same fields, so no other field is marched for them.
+class Travel {
+ public:
+  Travel(const OccupancyGrid& grid, FieldCache& cache, const StopCondition& stop)
+      : grid_(grid), cache_(cache), stop_(stop) {}
+
+  // Metres from each `from` cell (rows) to each `to` cell (columns).
+  // `*from_side` says which fields were used, for Path.
+  absl::StatusOr<Eigen::MatrixXd> Costs(absl::Span<const CellIndex> from, absl::Span<const CellIndex> to,
+                                        bool* from_side) {
+    const std::vector<CellIndex> distinct_from = Distinct(from);
+    const std::vector<CellIndex> distinct_to = Distinct(to);
+    *from_side = distinct_from.size() <= distinct_to.size();
+    Eigen::MatrixXd costs(from.size(), to.size());
+    const std::vector<CellIndex>& sources = *from_side ? distinct_from : distinct_to;
+    const std::vector<CellIndex>& targets = *from_side ? distinct_to : distinct_from;
+    std::unordered_map<CellIndex, std::shared_ptr<Field>> fields;
+    for (CellIndex source : sources) {
+      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(source));
+      RELAYPLAN_RETURN_IF_ERROR(field->EnsureFrozen(targets, stop_));
+      fields.emplace(source, std::move(field));
+    }
+    for (size_t i = 0; i < from.size(); ++i) {
+      for (size_t j = 0; j < to.size(); ++j) {
+        const CellIndex source = *from_side ? from[i] : to[j];
+        const CellIndex target = *from_side ? to[j] : from[i];
+        RELAYPLAN_ASSIGN_OR_RETURN(const float value, fields[source]->Distance(target, stop_));
+        costs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
+      }
+    }
+    return costs;
+  }
+
+  // The path from `from` to `to` (cells, centres), descending the field of
+  // `from` (reversed) or of `to`.
+  absl::StatusOr<GridPath> Path(CellIndex from, CellIndex to, bool from_side) {
+    if (from_side) {
+      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(from));
+      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, field->DescendFrom(grid_, to, stop_));
+      std::reverse(path.cells.begin(), path.cells.end());
+      std::reverse(path.points.begin(), path.points.end());
+      return path;
+    }
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(to));
+    return field->DescendFrom(grid_, from, stop_);
+  }
+
+ private:
+  static std::vector<CellIndex> Distinct(absl::Span<const CellIndex> cells) {
+    std::vector<CellIndex> distinct(cells.begin(), cells.end());
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    return distinct;
+  }
+
+  absl::StatusOr<std::shared_ptr<Field>> FieldAt(CellIndex source) {
+    auto it = held_.find(source);
+    if (it != held_.end()) return it->second;
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, cache_.GetField(grid_, source, SpeedKind::kUniform));
+    held_.emplace(source, field);
+    return field;
+  }
+
+  const OccupancyGrid& grid_;
+  FieldCache& cache_;
+  const StopCondition& stop_;
+  // Fields this mission used, kept alive even if the cache evicts them.
+  std::unordered_map<CellIndex, std::shared_ptr<Field>> held_;
+};
+
+enum class RobotState : uint8_t { kStranded, kFree, kToRelay, kAtRelay, kToGoal, kWaiting, kServing };
+
+struct RobotRuntime {
+  RobotState state = RobotState::kFree;
+  CellIndex cell = 0;
+  Point2 position;
+  double since = 0.0;  // start of the current stay
+  RobotRole stay_role = RobotRole::kIdle;
+  int stay_cluster = -1;
+  int cluster = -1;
+  int goal = -1;
+  int slot = -1;
+  double service_start = 0.0;
+};
+
+struct ClusterRuntime {
+  bool open = false;
+  bool done = false;
+  bool ready = false;
+  std::vector<CellIndex> slots;  // relay positions: the chain BS -> x_mc, then x_mc
+  std::vector<int> slot_robot;
+  int in_place = 0;
+  std::vector<int> unassigned;  // goals not yet given to a visitor, ascending
+  int remaining = 0;            // goals not yet served
+  std::vector<int> waiting;     // visitors at their goals waiting for the chain
+};
+
+enum class EventKind : uint8_t { kArriveRelay, kArriveGoal, kServiceEnd };
+
+struct Event {
+  double time;
+  int64_t sequence;
+  int robot;
+  EventKind kind;
+  bool operator>(const Event& other) const {
+    if (time != other.time) return time > other.time;
+    return sequence > other.sequence;
+  }
+};
+
+class Mission {
+ public:
+  Mission(const OccupancyGrid& grid, const RelayTree& tree, absl::Span<const Robot> robots,
+          const ClusterOrder& order, const Eigen::MatrixXd& cluster_distance, const MissionOptions& options,
+          FieldCache& cache, const StopCondition& stop)
+      : grid_(grid),
+        tree_(tree),
+        robots_(robots),
+        order_(order),
+        options_(options),
+        stop_(stop),
+        travel_(grid, cache, stop) {
+    if (order.graph) graph_order_ = GraphOrder(*order.graph, cluster_distance);
+  }
+
+  absl::StatusOr<Plan> Run() {
+    Initialise();
+    RELAYPLAN_RETURN_IF_ERROR(Dispatch(0.0));
+    int64_t handled = 0;
+    while (!events_.empty()) {
+      const double now = events_.top().time;
+      freed_ = false;
+      while (!events_.empty() && events_.top().time == now) {
+        const Event event = events_.top();
+        events_.pop();
+        if (++handled % kStopCheckInterval == 0 && stop_.ShouldStop()) return stop_.Status();
+        RELAYPLAN_RETURN_IF_ERROR(Handle(event, now));
+      }
+      if (freed_) RELAYPLAN_RETURN_IF_ERROR(Dispatch(now));
+    }
+    for (size_t c = 0; c < clusters_.size(); ++c) {
+      if (!clusters_[c].done) {
+        return absl::InternalError(absl::StrCat("the mission stalled with cluster ", c, " unfinished"));
+      }
+    }
+    return Finish();
+  }
+
+ private:
+  void Initialise() {
+    const std::vector<bool> reaching = RobotsReachingBaseStation(grid_, tree_, robots_);
+    runtime_.resize(robots_.size());
+    plan_.robots.resize(robots_.size());
+    for (size_t r = 0; r < robots_.size(); ++r) {
+      RobotRuntime& robot = runtime_[r];
+      robot.position = robots_[r].start;
+      robot.cell = grid_.Index(*grid_.WorldToCell(robots_[r].start));
+      robot.state = reaching[r] ? RobotState::kFree : RobotState::kStranded;
+      plan_.robots[r].id = robots_[r].id;
+      plan_.robots[r].start = robots_[r].start;
+      plan_.robots[r].reaches_base_station = reaching[r];
+    }
+    clusters_.resize(tree_.clusters.size());
+    for (size_t c = 0; c < tree_.clusters.size(); ++c) {
+      const Cluster& cluster = tree_.clusters[c];
+      ClusterRuntime& runtime = clusters_[c];
+      if (!cluster.at_base_station) {
+        for (const GridPosition& relay : cluster.chain) runtime.slots.push_back(relay.index);
+        runtime.slots.push_back(cluster.x_mc.index);
+      }
+      runtime.slot_robot.assign(runtime.slots.size(), -1);
+      runtime.unassigned = cluster.goals;
+      runtime.remaining = static_cast<int>(cluster.goals.size());
+    }
+    plan_.map_digest = tree_.map_digest;
+    plan_.unserved = tree_.unserved;
+  }
+
+  int Relays(int c) const { return static_cast<int>(clusters_[c].slots.size()); }
+  bool Eligible(int c) const {
+    const int parent = order_.graph->parent[c];
+    return parent == kBaseStationParent || clusters_[parent].open || clusters_[parent].done;
+  }
+  bool AnyOpenUnfinished() const {
+    for (const ClusterRuntime& c : clusters_)
+      if (c.open && !c.done) return true;
+    return false;
+  }
+
+  std::vector<int> FreeRobots() const {
+    std::vector<int> free;
+    for (size_t r = 0; r < runtime_.size(); ++r)
+      if (runtime_[r].state == RobotState::kFree) free.push_back(static_cast<int>(r));
+    return free;
+  }
+
+  // The clusters to open now, given `free` robots (DESIGN.md's policies).
+  std::vector<int> SelectClustersToOpen(int free) {
+    std::vector<int> chosen;
+    int remaining = free;
+    auto take = [&](int c) {
+      chosen.push_back(c);
+      clusters_[c].open = true;
+      remaining -= Relays(c) + 1;
+    };
+    auto fits = [&](int c) { return Relays(c) + 1 <= remaining; };
+    if (!order_.graph) {
+      if (!AnyOpenUnfinished() && next_in_sequence_ < order_.sequence.size()) {
+        const int c = order_.sequence[next_in_sequence_];
+        if (fits(c)) {
+          ++next_in_sequence_;
+          take(c);
+        }
+      }
+      return chosen;
+    }
+    switch (*order_.policy) {
+      case ChainPolicy::kMostPrimaries: {
+        if (AnyOpenUnfinished()) break;
+        int best = -1;
+        for (int c : graph_order_) {
+          if (clusters_[c].open || !Eligible(c) || !fits(c)) continue;
+          if (best < 0 || clusters_[c].remaining > clusters_[best].remaining) best = c;
+        }
+        if (best >= 0) take(best);
+        break;
+      }
+      case ChainPolicy::kLowestLevelChains: {
+        int lowest = std::numeric_limits<int>::max();
+        for (size_t c = 0; c < clusters_.size(); ++c)
+          if (!clusters_[c].done) lowest = std::min(lowest, order_.graph->level[c]);
+        for (int c : graph_order_) {
+          if (order_.graph->level[c] != lowest || clusters_[c].open || !Eligible(c) || !fits(c)) continue;
+          take(c);
+        }
+        break;
+      }
+      case ChainPolicy::kMostChains:
+        for (int c : graph_order_) {
+          if (clusters_[c].open || !Eligible(c) || !fits(c)) continue;
+          take(c);
+        }
+        break;
+    }
+    return chosen;
+  }
+
+  absl::Status Dispatch(double now) {
+    std::vector<int> free = FreeRobots();
+    if (free.empty()) return absl::OkStatus();
+    const std::vector<int> opening = SelectClustersToOpen(static_cast<int>(free.size()));
+
+    // Relay positions of the clusters being opened, in one assignment.
+    std::vector<std::pair<int, int>> slot_refs;  // (cluster, slot)
+    std::vector<CellIndex> slot_cells;
+    for (int c : opening) {
+      plan_.relays_used += Relays(c);
+      for (int s = 0; s < Relays(c); ++s) {
+        slot_refs.push_back({c, s});
+        slot_cells.push_back(clusters_[c].slots[s]);
+      }
+      if (Relays(c) == 0) clusters_[c].ready = true;
+    }
+    if (!slot_cells.empty()) {
+      RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<int> robot_of_slot, AssignCells(free, slot_cells, now,
+                                                                                    RobotRole::kRelay, &slot_refs));
+      std::vector<int> still_free;
+      std::unordered_set<int> used(robot_of_slot.begin(), robot_of_slot.end());
+      for (int r : free)
+        if (!used.count(r)) still_free.push_back(r);
+      free.swap(still_free);
+    }
+    return ShareVisitors(free, now);
+  }
+
+  // Assigns robots to target cells by Hungarian on travel distance and sends
+  // them. For relay slots `slot_refs` names each cell's (cluster, slot); for
+  // visitors the caller sends them itself (the returned robot per cell).
+  absl::StatusOr<std::vector<int>> AssignCells(absl::Span<const int> robots, absl::Span<const CellIndex> cells,
+                                               double now, RobotRole role,
+                                               const std::vector<std::pair<int, int>>* slot_refs) {
+    std::vector<CellIndex> robot_cells;
+    for (int r : robots) robot_cells.push_back(runtime_[r].cell);
+    bool from_side = true;
+    RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs, travel_.Costs(robot_cells, cells, &from_side));
+    RELAYPLAN_ASSIGN_OR_RETURN(const Assignment assignment, SolveLinearAssignment(costs, stop_));
+    std::vector<int> robot_of_cell(cells.size(), -1);
+    for (size_t j = 0; j < cells.size(); ++j) {
+      const int row = assignment.col_to_row[j];
+      if (row == kUnassigned) {
+        if (role == RobotRole::kRelay) return absl::InternalError("a relay position was left without a robot");
+        continue;
+      }
+      robot_of_cell[j] = robots[row];
+      if (role == RobotRole::kRelay) {
+        const auto [c, s] = (*slot_refs)[j];
+        clusters_[c].slot_robot[s] = robots[row];
+        RobotRuntime& robot = runtime_[robots[row]];
+        robot.state = RobotState::kToRelay;
+        robot.cluster = c;
+        robot.slot = s;
+        RELAYPLAN_RETURN_IF_ERROR(Depart(robots[row], cells[j], now, RobotRole::kRelay, c, from_side,
+                                         EventKind::kArriveRelay));
+      }
+    }
+    last_from_side_ = from_side;
+    return robot_of_cell;
+  }
+
+  // Largest-remainder shares of `robots` over clusters with `unassigned`
+  // goals each: at least one each while robots last, at most a cluster's
+  // goals.
+  static std::vector<int> ProportionalShares(int robots, const std::vector<int>& unassigned) {
+    const int n = static_cast<int>(unassigned.size());
+    std::vector<int> share(n, 0);
+    if (robots <= n) {
+      for (int i = 0; i < robots; ++i) share[i] = 1;
+      return share;
+    }
+    int64_t total = 0;
+    for (int u : unassigned) total += u;
+    if (robots >= total) return unassigned;
+    std::vector<double> quota(n);
+    int sum = 0;
+    for (int i = 0; i < n; ++i) {
+      quota[i] = static_cast<double>(robots) * unassigned[i] / static_cast<double>(total);
+      share[i] = std::clamp(static_cast<int>(std::floor(quota[i])), 1, unassigned[i]);
+      sum += share[i];
+    }
+    while (sum < robots) {
+      int best = -1;
+      for (int i = 0; i < n; ++i) {
+        if (share[i] >= unassigned[i]) continue;
+        if (best < 0 || quota[i] - share[i] > quota[best] - share[best]) best = i;
+      }
+      ++share[best];
+      ++sum;
+    }
+    while (sum > robots) {
+      int best = -1;
+      for (int i = 0; i < n; ++i) {
+        if (share[i] <= 1) continue;
+        if (best < 0 || quota[i] - share[i] < quota[best] - share[best]) best = i;
+      }
+      --share[best];
+      --sum;
+    }
+    return share;
+  }
+
+  std::vector<int> OpenClustersInOrder() const {
+    std::vector<int> result;
+    if (order_.graph) {
+      for (int c : graph_order_)
+        if (clusters_[c].open && !clusters_[c].done) result.push_back(c);
+    } else {
+      for (int c : order_.sequence)
+        if (clusters_[c].open && !clusters_[c].done) result.push_back(c);
+    }
+    return result;
+  }
+
+  absl::Status ShareVisitors(const std::vector<int>& free, double now) {
+    if (free.empty()) return absl::OkStatus();
+    std::vector<int> wanting;
+    std::vector<int> unassigned;
+    for (int c : OpenClustersInOrder()) {
+      if (clusters_[c].unassigned.empty()) continue;
+      wanting.push_back(c);
+      unassigned.push_back(static_cast<int>(clusters_[c].unassigned.size()));
+    }
+    if (wanting.empty()) return absl::OkStatus();
+    const std::vector<int> share = ProportionalShares(static_cast<int>(free.size()), unassigned);
+    std::vector<CellIndex> share_cells;
+    std::vector<int> share_cluster;
+    for (size_t i = 0; i < wanting.size(); ++i) {
+      for (int k = 0; k < share[i]; ++k) {
+        share_cells.push_back(tree_.clusters[wanting[i]].x_mc.index);
+        share_cluster.push_back(wanting[i]);
+      }
+    }
+    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<int> robot_of_share,
+                               AssignCells(free, share_cells, now, RobotRole::kPrimary, nullptr));
+    for (int c : wanting) {
+      std::vector<int> members;
+      for (size_t k = 0; k < share_cluster.size(); ++k)
+        if (share_cluster[k] == c && robot_of_share[k] >= 0) members.push_back(robot_of_share[k]);
+      if (members.empty()) continue;
+      std::sort(members.begin(), members.end());
+      ClusterRuntime& cluster = clusters_[c];
+      std::vector<CellIndex> goal_cells;
+      for (int g : cluster.unassigned) goal_cells.push_back(tree_.goal_cells[g]);
+      RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<int> robot_of_goal,
+                                 AssignCells(members, goal_cells, now, RobotRole::kPrimary, nullptr));
+      const bool from_side = last_from_side_;
+      std::vector<int> still_unassigned;
+      for (size_t j = 0; j < cluster.unassigned.size(); ++j) {
+        const int r = robot_of_goal[j];
+        if (r < 0) {
+          still_unassigned.push_back(cluster.unassigned[j]);
+          continue;
+        }
+        RELAYPLAN_RETURN_IF_ERROR(SendToGoal(r, c, cluster.unassigned[j], now, from_side));
+      }
+      cluster.unassigned.swap(still_unassigned);
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status SendToGoal(int r, int c, int goal, double now, bool from_side) {
+    RobotRuntime& robot = runtime_[r];
+    robot.state = RobotState::kToGoal;
+    robot.cluster = c;
+    robot.goal = goal;
+    return Depart(r, tree_.goal_cells[goal], now, RobotRole::kPrimary, c, from_side, EventKind::kArriveGoal);
+  }
+
+  void CloseStay(int r, double now) {
+    RobotRuntime& robot = runtime_[r];
+    if (now > robot.since) {
+      Segment stay;
+      stay.is_leg = false;
+      stay.path = {robot.position};
+      stay.start_s = robot.since;
+      stay.end_s = now;
+      stay.role = robot.stay_role;
+      stay.cluster = robot.stay_cluster;
+      plan_.robots[r].segments.push_back(std::move(stay));
+    }
+    robot.since = now;
+  }
+
+  // Starts a new stay of `role` at the robot's position from `now`.
+  void BeginStay(int r, double now, RobotRole role, int cluster) {
+    CloseStay(r, now);
+    runtime_[r].stay_role = role;
+    runtime_[r].stay_cluster = cluster;
+  }
+
+  absl::Status Depart(int r, CellIndex target, double now, RobotRole role, int cluster, bool from_side,
+                      EventKind arrival) {
+    RobotRuntime& robot = runtime_[r];
+    CloseStay(r, now);
+    double arrival_time = now;
+    if (target != robot.cell || !(robot.position == grid_.CellCentre(target))) {
+      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, travel_.Path(robot.cell, target, from_side));
+      if (!(path.points.front() == robot.position)) path.points.insert(path.points.begin(), robot.position);
+      const double length = PathLength(path.points);
+      arrival_time = now + length / options_.speed_mps;
+      Segment leg;
+      leg.is_leg = true;
+      leg.path = std::move(path.points);
+      leg.start_s = now;
+      leg.end_s = arrival_time;
+      leg.role = role;
+      leg.cluster = cluster;
+      plan_.robots[r].segments.push_back(std::move(leg));
+      plan_.robots[r].distance_m += length;
+      plan_.total_distance_m += length;
+    }
+    robot.cell = target;
+    robot.position = grid_.CellCentre(target);
+    robot.since = arrival_time;
+    robot.stay_role = role;
+    robot.stay_cluster = cluster;
+    events_.push(Event{arrival_time, next_event_++, r, arrival});
+    return absl::OkStatus();
+  }
+
+  void StartService(int r, double now) {
+    RobotRuntime& robot = runtime_[r];
+    robot.state = RobotState::kServing;
+    robot.service_start = now;
+    events_.push(Event{now + options_.service_time_s, next_event_++, r, EventKind::kServiceEnd});
+  }
+
+  void Free(int r, double now) {
+    RobotRuntime& robot = runtime_[r];
+    BeginStay(r, now, RobotRole::kIdle, -1);
+    robot.state = RobotState::kFree;
+    robot.cluster = -1;
+    robot.goal = -1;
+    robot.slot = -1;
+    freed_ = true;
+  }
+
+  absl::Status Handle(const Event& event, double now) {
+    const int r = event.robot;
+    RobotRuntime& robot = runtime_[r];
+    ClusterRuntime& cluster = clusters_[robot.cluster];
+    switch (event.kind) {
+      case EventKind::kArriveRelay:
+        robot.state = RobotState::kAtRelay;
+        if (++cluster.in_place == static_cast<int>(cluster.slots.size())) {
+          cluster.ready = true;
+          for (int w : cluster.waiting) StartService(w, now);
+          cluster.waiting.clear();
+        }
+        return absl::OkStatus();
+      case EventKind::kArriveGoal:
+        robot.state = RobotState::kWaiting;
+        if (cluster.ready) {
+          StartService(r, now);
+        } else {
+          cluster.waiting.push_back(r);
+        }
+        return absl::OkStatus();
+      case EventKind::kServiceEnd:
+        return EndService(r, now);
+    }
+    return absl::OkStatus();
+  }
+
+  absl::Status EndService(int r, double now) {
+    RobotRuntime& robot = runtime_[r];
+    const int c = robot.cluster;
+    ClusterRuntime& cluster = clusters_[c];
+    Service service;
+    service.goal = robot.goal;
+    service.cluster = c;
+    service.robot = r;
+    service.start_s = robot.service_start;
+    service.end_s = now;
+    for (size_t s = 0; s < cluster.slots.size(); ++s) {
+      service.chain.push_back(ChainLink{cluster.slot_robot[s], grid_.CellCentre(cluster.slots[s])});
+    }
+    plan_.services.push_back(std::move(service));
+    --cluster.remaining;
+
+    if (!cluster.unassigned.empty()) {
+      std::vector<CellIndex> goal_cells;
+      for (int g : cluster.unassigned) goal_cells.push_back(tree_.goal_cells[g]);
+      bool from_side = true;
+      const CellIndex here[1] = {robot.cell};
+      RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs, travel_.Costs(here, goal_cells, &from_side));
+      std::vector<int> all(cluster.unassigned.size());
+      for (size_t j = 0; j < all.size(); ++j) all[j] = static_cast<int>(j);
+      RELAYPLAN_ASSIGN_OR_RETURN(const int pick, CheapestRemainingTask(costs.row(0), all));
+      const int goal = cluster.unassigned[pick];
+      cluster.unassigned.erase(cluster.unassigned.begin() + pick);
+      return SendToGoal(r, c, goal, now, from_side);
+    }
+    Free(r, now);
+    if (cluster.remaining == 0) {
+      cluster.done = true;
+      for (int relay : cluster.slot_robot) Free(relay, now);
+    }
+    return absl::OkStatus();
+  }
+
+  absl::StatusOr<Plan> Finish() {
+    std::sort(plan_.services.begin(), plan_.services.end(), [](const Service& a, const Service& b) {
+      return a.start_s != b.start_s ? a.start_s < b.start_s : a.goal < b.goal;
+    });
+    for (const Service& s : plan_.services) plan_.mission_time_s = std::max(plan_.mission_time_s, s.end_s);
+    for (size_t r = 0; r < runtime_.size(); ++r) {
+      if (runtime_[r].state == RobotState::kStranded) continue;
+      CloseStay(static_cast<int>(r), plan_.mission_time_s);
+    }
+    plan_.lower_bound_s = MissionLowerBound(grid_, tree_, plan_, options_);
+    return std::move(plan_);
+  }
+
+  const OccupancyGrid& grid_;
+  const RelayTree& tree_;
+  absl::Span<const Robot> robots_;
+  const ClusterOrder& order_;
+  const MissionOptions& options_;
+  const StopCondition& stop_;
+  Travel travel_;
+  std::vector<int> graph_order_;
+  std::vector<RobotRuntime> runtime_;
+  std::vector<ClusterRuntime> clusters_;
+  std::priority_queue<Event, std::vector<Event>, std::greater<Event>> events_;
+  int64_t next_event_ = 0;
+  size_t next_in_sequence_ = 0;
+  bool freed_ = false;
+  bool last_from_side_ = true;
+  Plan plan_;
+};
+
+absl::Status ValidateOrderForTree(const RelayTree& tree, const ClusterOrder& order,
+                                  const Eigen::MatrixXd& cluster_distance) {
+  const int k = static_cast<int>(tree.clusters.size());
+  if (order.map_digest != tree.map_digest) {
+    return absl::InvalidArgumentError("order: it was made for another map than the tree");
+  }
+  if (cluster_distance.rows() != k + 1 || cluster_distance.cols() != k + 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("cluster_distance: must be ", k + 1, " x ", k + 1, " for a tree of ", k, " clusters"));
+  }
+  if (order.graph) {
+    if (!order.policy) return absl::InvalidArgumentError("order.policy: a concurrent order needs a policy");
+    if (static_cast<int>(order.graph->parent.size()) != k || static_cast<int>(order.graph->level.size()) != k) {
+      return absl::InvalidArgumentError(absl::StrCat("order.graph: must have a parent and a level for each of the ",
+                                                     k, " clusters"));
+    }
+    for (int c = 0; c < k; ++c) {
+      const int parent = order.graph->parent[c];
+      if (parent != kBaseStationParent && (parent < 0 || parent >= k || parent == c)) {
+        return absl::InvalidArgumentError(absl::StrCat("order.graph.parent[", c, "]: ", parent, " is not a cluster"));
+      }
+    }
+    return absl::OkStatus();
+  }
+  std::vector<int> seen(k, 0);
+  if (static_cast<int>(order.sequence.size()) != k) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("order.sequence: has ", order.sequence.size(), " clusters, the tree ", k));
+  }
+  for (int c : order.sequence) {
+    if (c < 0 || c >= k || seen[c]++) {
+      return absl::InvalidArgumentError(absl::StrCat("order.sequence: cluster ", c, " is unknown or repeated"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+const char* RobotRoleName(RobotRole role) {
+  switch (role) {
+    case RobotRole::kIdle:
+      return "idle";
+    case RobotRole::kRelay:
+      return "relay";
+    case RobotRole::kPrimary:
+      return "primary";
+  }
+  return "unknown";
+}
+
+absl::Status ValidateMissionInput(const OccupancyGrid& grid, absl::Span<const Robot> robots,
+                                  const MissionOptions& options) {
+  if (!std::isfinite(options.speed_mps) || options.speed_mps <= 0.0) {
+    return absl::InvalidArgumentError(absl::StrCat("speed_mps: must be a positive number of m/s, got ",
+                                                   options.speed_mps));
+  }
+  if (!std::isfinite(options.service_time_s) || options.service_time_s < 0.0) {
+    return absl::InvalidArgumentError(absl::StrCat("service_time_s: must be zero or more seconds, got ",
+                                                   options.service_time_s));
+  }
+  if (robots.empty()) return absl::InvalidArgumentError("robots: at least one robot is required");
+  std::unordered_map<std::string, size_t> seen;
+  for (size_t i = 0; i < robots.size(); ++i) {
+    const Robot& robot = robots[i];
+    if (robot.id.empty()) return absl::InvalidArgumentError(absl::StrCat("robots[", i, "].id: must not be empty"));
+    auto [it, inserted] = seen.emplace(robot.id, i);
+    if (!inserted) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("robots[", i, "].id: \"", robot.id, "\" repeats robots[", it->second, "].id"));
+    }
+    if (!IsFinite(robot.start)) {
+      return absl::InvalidArgumentError(absl::StrCat("robots[", i, "].start: coordinates must be finite numbers"));
+    }
+    const std::optional<Cell> cell = grid.WorldToCell(robot.start);
+    if (!cell) return absl::InvalidArgumentError(absl::StrCat("robots[", i, "].start: is outside the map"));
+    if (grid.IsBlocked(cell->x, cell->y)) {
+      return absl::InvalidArgumentError(absl::StrCat("robots[", i, "].start: is on a blocked cell"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+std::vector<bool> RobotsReachingBaseStation(const OccupancyGrid& grid, const RelayTree& tree,
+                                            absl::Span<const Robot> robots) {
+  std::vector<uint8_t> reachable(grid.cell_count(), 0);
+  for (CellIndex c : ReachableFreeCells(grid, tree.base_station_cell.position)) reachable[c] = 1;
+  std::vector<bool> result(robots.size(), false);
+  for (size_t r = 0; r < robots.size(); ++r) {
+    const std::optional<Cell> cell = grid.WorldToCell(robots[r].start);
+    result[r] = cell && reachable[grid.Index(*cell)] != 0;
+  }
+  return result;
+}
+
+RelayTree PruneClustersForTeam(const RelayTree& tree, int usable_robots) {
+  RelayTree pruned = tree;
+  pruned.clusters.clear();
+  for (const Cluster& cluster : tree.clusters) {
+    if (cluster.relays_required() + 1 > usable_robots) {
+      for (int goal : cluster.goals) pruned.unserved.push_back({goal, UnservedReason::kTeamTooSmall});
+      continue;
+    }
+    Cluster kept = cluster;
+    kept.id = static_cast<int>(pruned.clusters.size());
+    pruned.clusters.push_back(std::move(kept));
+  }
+  std::sort(pruned.unserved.begin(), pruned.unserved.end(),
+            [](const UnservedGoal& a, const UnservedGoal& b) { return a.goal < b.goal; });
+  return pruned;
+}
+
+absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
+                                    absl::Span<const Robot> robots, const ClusterOrder& order,
+                                    const Eigen::MatrixXd& cluster_distance, const MissionOptions& options,
+                                    FieldCache& cache, const StopCondition& stop) {
+  RELAYPLAN_RETURN_IF_ERROR(ValidateMissionInput(grid, robots, options));
+  if (tree.map_digest != grid.digest()) return absl::InvalidArgumentError("tree: it was made for another map");
+  RELAYPLAN_RETURN_IF_ERROR(ValidateOrderForTree(tree, order, cluster_distance));
+  const std::vector<bool> reaching = RobotsReachingBaseStation(grid, tree, robots);
+  const int usable = static_cast<int>(std::count(reaching.begin(), reaching.end(), true));
+  for (size_t c = 0; c < tree.clusters.size(); ++c) {
+    if (tree.clusters[c].relays_required() + 1 > usable) {
+      return absl::InvalidArgumentError(absl::StrCat("tree.clusters[", c, "]: needs ",
+                                                     tree.clusters[c].relays_required() + 1, " robots, only ",
+                                                     usable, " reach the BS (prune it first)"));
+    }
+  }
+  Mission mission(grid, tree, robots, order, cluster_distance, options, cache, stop);
+  return mission.Run();
+}
+
+}  // namespace relayplan

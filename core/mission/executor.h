@@ -1,0 +1,91 @@
+// ExecuteMission: the event-driven execution of a cluster order (paper
+// Sect. 5.1 and 6; DESIGN.md "Concurrent strategies", "Mission semantics",
+// "Motion", "Allocation"). No fixed time step: time jumps from event to event
+// (a robot arrives at a relay position or a goal, a service ends).
+//
+// Rules, as DESIGN.md fixes them:
+// - Robots whose start cell is not connected to the BS take no part.
+//   Every cluster must fit the rest of the team (relays + 1 visitor); use
+//   PruneClustersForTeam first.
+// - A cluster is open from the moment robots are sent to all its relay
+//   positions (the chain BS -> x_mc, then x_mc); it is ready once they all
+//   stand there, and done when all its primary goals are served; then all its
+//   robots are free. It is eligible when its parent is the BS or is open or
+//   done.
+// - Whenever robots become free, the policy opens clusters in graph order
+//   (level, then CD from the BS, then id), skipping any whose relays plus one
+//   visitor the free robots cannot cover: LC the eligible clusters of the
+//   lowest level with unfinished clusters; MC eligible clusters of any level;
+//   MP and sequential strategies at most one open cluster (MP: the eligible
+//   one with most unserved goals; sequential: the next of the sequence).
+// - Relay positions of the clusters being opened are filled first (Hungarian
+//   on travel distance over the free robots); then the remaining free robots
+//   are shared among the open clusters that still have unassigned goals in
+//   proportion to those goals (largest remainder, at least one each while
+//   robots last, never more than a cluster's unassigned goals), each share
+//   chosen by Hungarian on distance to the cluster's x_mc; inside a cluster
+//   robots take goals by Hungarian and, when they finish one, the cheapest
+//   unassigned goal of the same cluster from where they stand. A robot left
+//   without a goal is free; free robots wait where they stand.
+// - A visitor serves a goal from max(its arrival, the cluster ready time) for
+//   service_time_s, with the cluster's relays (BS outward) as its chain.
+// Costs are FMM distances (first-order, 4-neighbour, metres) from the
+// uniform-speed fields of the cache; paths are descents of the same fields;
+// a leg lasts its polyline length / speed.
+//
+// Termination: whenever no cluster is open, every usable robot is free and a
+// servable cluster fits the whole team, so something opens; each event
+// either serves a goal or moves a robot to a fixed target. An event queue that
+// runs dry with unfinished clusters is a broken invariant (Internal).
+//
+// Status codes: InvalidArgument (naming the field) for speed_mps <= 0 or not
+// finite, service_time_s < 0, no robots, empty or duplicate robot ids, a robot
+// start that is not finite, outside the map or on a blocked cell, an order
+// whose sequence or graph does not cover the tree's clusters, a tree made for
+// another map, a cluster that does not fit the team; DeadlineExceeded /
+// Cancelled from `stop`; Internal for a broken invariant.
+//
+// Thread safety: re-entrant; the cache is thread-safe.
+#ifndef RELAYPLAN_CORE_MISSION_EXECUTOR_H_
+#define RELAYPLAN_CORE_MISSION_EXECUTOR_H_
+
+#include <vector>
+
+#include "Eigen/Core"
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "core/common/stop_condition.h"
+#include "core/fmm/field_cache.h"
+#include "core/grid/occupancy_grid.h"
+#include "core/mission/plan.h"
+#include "core/order/cluster_order.h"
+#include "core/relay/relay_tree.h"
+
+namespace relayplan {
+
+// Checks robots and options (InvalidArgument naming "robots[i].start",
+// "robots[i].id", "robots", "speed_mps", "service_time_s").
+[[nodiscard]] absl::Status ValidateMissionInput(const OccupancyGrid& grid, absl::Span<const Robot> robots,
+                                                const MissionOptions& options);
+
+// Per robot: whether its start cell is 4-connected by free cells to the BS
+// cell of `tree`. Preconditions: ValidateMissionInput is OK.
+[[nodiscard]] std::vector<bool> RobotsReachingBaseStation(const OccupancyGrid& grid, const RelayTree& tree,
+                                                          absl::Span<const Robot> robots);
+
+// The tree without the clusters whose relays + 1 exceed `usable_robots`;
+// their goals become unserved "team too small", the remaining clusters are
+// renumbered in order (ids stay their indices). usable_robots >= 0.
+[[nodiscard]] RelayTree PruneClustersForTeam(const RelayTree& tree, int usable_robots);
+
+// Runs the mission. `cluster_distance` is the (K+1)×(K+1) CD matrix the order
+// was made from (vertex 0 the BS), used for graph-order ties.
+[[nodiscard]] absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
+                                                  absl::Span<const Robot> robots, const ClusterOrder& order,
+                                                  const Eigen::MatrixXd& cluster_distance,
+                                                  const MissionOptions& options, FieldCache& cache,
+                                                  const StopCondition& stop = StopCondition());
+
+}  // namespace relayplan
+
+#endif  // RELAYPLAN_CORE_MISSION_EXECUTOR_H_

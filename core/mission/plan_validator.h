@@ -1,0 +1,43 @@
+// ValidatePlan: an independent check of a plan against DESIGN.md's "Mission
+// semantics" and "Motion", written apart from the executor (it reads only
+// the grid, the communication model, the tree's goals and the plan).
+//
+// Checks, with tolerances of 1 µs in time and 1e-6 (relative) + 1 mm in
+// distance:
+// - one schedule per robot, ids and starts as requested; a robot not
+//   4-connected to the BS has no segments;
+// - each schedule starts at time 0 at the robot's start and is contiguous in
+//   time and space; a stay has one point; a leg's consecutive points lie in
+//   the same or 8-adjacent free cells, a diagonal step only with both side
+//   cells free; a leg lasts at least its length / speed; distance_m is the sum
+//   of leg lengths;
+// - each service: the visitor stands still in the goal's cell throughout
+//   [start, end], which lasts at least service_time_s; every chain robot
+//   stands still on its stated position throughout; the BS, the chain (BS
+//   outward) and the goal's cell are linked hop by hop;
+// - every goal of the tree is served exactly once or listed unserved exactly
+//   once; mission_time_s is the end of the last service; lower_bound_s does
+//   not exceed it; total_distance_m is the sum over robots.
+// Positions along a leg are taken at constant speed over its duration.
+//
+// Returns OK or FailedPrecondition naming the first violation.
+// Thread safety: pure function.
+#ifndef RELAYPLAN_CORE_MISSION_PLAN_VALIDATOR_H_
+#define RELAYPLAN_CORE_MISSION_PLAN_VALIDATOR_H_
+
+#include "absl/status/status.h"
+#include "absl/types/span.h"
+#include "core/comm/communication_model.h"
+#include "core/grid/occupancy_grid.h"
+#include "core/mission/plan.h"
+#include "core/relay/relay_tree.h"
+
+namespace relayplan {
+
+[[nodiscard]] absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& model,
+                                        const RelayTree& tree, absl::Span<const Robot> robots,
+                                        const MissionOptions& options, const Plan& plan);
+
+}  // namespace relayplan
+
+#endif  // RELAYPLAN_CORE_MISSION_PLAN_VALIDATOR_H_

@@ -1,0 +1,266 @@
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "core/comm/line_of_sight_model.h"
+#include "core/fmm/field_cache.h"
+#include "core/grid/occupancy_grid.h"
+#include "core/mission/executor.h"
+#include "core/mission/lower_bound.h"
+#include "core/mission/plan_validator.h"
+#include "core/planner/planner.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/status_matchers.h"
+
+namespace relayplan {
+namespace {
+
+using ::relayplan::testing::StatusIs;
+using ::testing::_;
+using ::testing::HasSubstr;
+
+// A one-cell corridor `length` metres long between two walls, 1 m cells.
+OccupancyGrid Corridor(int length) {
+  OccupancyMessage message;
+  message.width = length;
+  message.height = 3;
+  message.resolution = 1.0;
+  message.data.assign(static_cast<size_t>(length) * 3, 100);
+  for (int x = 0; x < length; ++x) message.data[length + x] = 0;
+  return OccupancyGrid::Create(std::move(message)).value();
+}
+
+OccupancyGrid OpenField(int width, int height) {
+  OccupancyMessage message;
+  message.width = width;
+  message.height = height;
+  message.resolution = 1.0;
+  message.data.assign(static_cast<size_t>(width) * height, 0);
+  return OccupancyGrid::Create(std::move(message)).value();
+}
+
+Point2 At(const OccupancyGrid& grid, int x, int y) { return grid.CellCentre(Cell{x, y}); }
+
+std::vector<Robot> Team(int count, Point2 start) {
+  std::vector<Robot> robots;
+  for (int i = 0; i < count; ++i) robots.push_back({absl::StrCat("r", i), start});
+  return robots;
+}
+
+absl::StatusOr<PlanResult> PlanAndValidate(const OccupancyGrid& grid, PlanRequest request, FieldCache& cache) {
+  auto result = PlanDeployment(grid, request, cache);
+  if (result.ok()) {
+    const LineOfSightModel model = LineOfSightModel::Create(request.range_m).value();
+    EXPECT_OK(ValidatePlan(grid, model, result->tree, request.robots, request.mission, result->plan));
+    EXPECT_LE(result->plan.lower_bound_s, result->plan.mission_time_s + 1e-9);
+  }
+  return result;
+}
+
+TEST(MissionTest, OneRobotOneGoalInBaseStationRange) {
+  const OccupancyGrid grid = OpenField(10, 3);
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"g", At(grid, 4, 1)}};
+  request.robots = Team(1, request.base_station);
+  request.strategy = Strategy::kS1ClusterDistance;
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, cache));
+  ASSERT_EQ(result.plan.services.size(), 1u);
+  EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 4.0 / 0.2);
+  EXPECT_TRUE(result.plan.services[0].chain.empty());
+  EXPECT_DOUBLE_EQ(result.plan.total_distance_m, 4.0);
+  // The nearest point of the goal's cell is 3.5 m from the start.
+  EXPECT_DOUBLE_EQ(result.plan.lower_bound_s, 3.5 / 0.2);
+}
+
+TEST(MissionTest, CorridorNeedingTwoRelaysAndThreeRobots) {
+  const OccupancyGrid grid = Corridor(30);
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"g", At(grid, 25, 1)}};
+  request.robots = Team(3, request.base_station);
+  request.strategy = Strategy::kS1ClusterDistance;
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, cache));
+  ASSERT_EQ(result.tree.clusters.size(), 1u);
+  EXPECT_EQ(result.tree.clusters[0].relays_required(), 2);
+  ASSERT_EQ(result.plan.services.size(), 1u);
+  const Service& service = result.plan.services[0];
+  // Relays reach x = 5 and x = 15 at 25 s and 75 s; the visitor reaches the
+  // goal 25 m away at 125 s and serves at once.
+  EXPECT_DOUBLE_EQ(service.start_s, 125.0);
+  EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 125.0);
+  ASSERT_EQ(service.chain.size(), 2u);
+  EXPECT_EQ(service.chain[0].position, At(grid, 5, 1));
+  EXPECT_EQ(service.chain[1].position, At(grid, 15, 1));
+  EXPECT_EQ(result.plan.relays_used, 2);
+  EXPECT_DOUBLE_EQ(result.plan.total_distance_m, 5.0 + 15.0 + 25.0);
+}
+
+TEST(MissionTest, RelaysComeFirstAndServicesLastTheServiceTime) {
+  const OccupancyGrid grid = Corridor(30);
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"g", At(grid, 25, 1)}};
+  // The robot near the goal is also the nearest to x_mc (15), so relay
+  // priority sends it there (9 m, 45 s), one BS robot to x = 5 (25 s), and the
+  // other BS robot visits the goal (25 m, 125 s).
+  request.robots = Team(2, request.base_station);
+  request.robots.push_back({"near", At(grid, 24, 1)});
+  request.mission.service_time_s = 7.0;
+  request.strategy = Strategy::kS1ClusterDistance;
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, cache));
+  ASSERT_EQ(result.plan.services.size(), 1u);
+  const Service& service = result.plan.services[0];
+  EXPECT_DOUBLE_EQ(service.start_s, 125.0);
+  EXPECT_DOUBLE_EQ(service.end_s, 132.0);
+  EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 132.0);
+  ASSERT_EQ(service.chain.size(), 2u);
+  EXPECT_EQ(service.chain[1].robot, 2);
+  EXPECT_NE(service.robot, 2);
+  // Lower bound: the near robot is 0.5 m from the goal's cell; one service.
+  EXPECT_DOUBLE_EQ(result.plan.lower_bound_s, 0.5 / 0.2 + 7.0);
+}
+
+TEST(MissionTest, TeamTooSmallForACluster) {
+  const OccupancyGrid grid = Corridor(30);
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"far", At(grid, 25, 1)}, {"near", At(grid, 3, 1)}};
+  request.robots = Team(2, request.base_station);
+  request.strategy = Strategy::kC1RelayLevelLowestChains;
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, cache));
+  ASSERT_EQ(result.plan.unserved.size(), 1u);
+  EXPECT_EQ(result.plan.unserved[0].goal, 0);
+  EXPECT_EQ(result.plan.unserved[0].reason, UnservedReason::kTeamTooSmall);
+  ASSERT_EQ(result.plan.services.size(), 1u);
+  EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 3.0 / 0.2);
+}
+
+TEST(MissionTest, MostChainsOpensTwoClustersAtOnce) {
+  // BS in the middle of a 61 m corridor; goals 25 m to either side.
+  const OccupancyGrid grid = Corridor(61);
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 30, 1);
+  request.goals = {{"west", At(grid, 5, 1)}, {"east", At(grid, 55, 1)}};
+  request.robots = Team(6, request.base_station);
+  request.strategy = Strategy::kC2RelayLevelMostChains;
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, cache));
+  ASSERT_EQ(result.tree.clusters.size(), 2u);
+  ASSERT_EQ(result.plan.services.size(), 2u);
+  EXPECT_DOUBLE_EQ(result.plan.services[0].start_s, 125.0);
+  EXPECT_DOUBLE_EQ(result.plan.services[1].start_s, 125.0);
+  EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 125.0);
+  EXPECT_EQ(result.plan.relays_used, 4);
+
+  // Sequentially the second cluster waits for the first: its robots walk
+  // back from the far side.
+  request.strategy = Strategy::kS1ClusterDistance;
+  ASSERT_OK_AND_ASSIGN(PlanResult sequential, PlanAndValidate(grid, request, cache));
+  EXPECT_GT(sequential.plan.mission_time_s, 125.0 + 1.0);
+}
+
+TEST(MissionTest, RobotsThatCannotReachTheBaseStationStayIdle) {
+  OccupancyMessage message;
+  message.width = 10;
+  message.height = 3;
+  message.resolution = 1.0;
+  message.data.assign(30, 0);
+  for (int y = 0; y < 3; ++y) message.data[y * 10 + 6] = 100;  // a wall at x = 6
+  const OccupancyGrid grid = OccupancyGrid::Create(message).value();
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"g", At(grid, 3, 1)}};
+  request.robots = {{"cut_off", At(grid, 8, 1)}, {"ok", At(grid, 1, 1)}};
+  request.strategy = Strategy::kS2RequiredRelays;
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, cache));
+  EXPECT_FALSE(result.plan.robots[0].reaches_base_station);
+  EXPECT_TRUE(result.plan.robots[0].segments.empty());
+  ASSERT_EQ(result.plan.services.size(), 1u);
+  EXPECT_EQ(result.plan.services[0].robot, 1);
+  EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 10.0);
+}
+
+TEST(MissionTest, RefusesBadInputNamingTheField) {
+  const OccupancyGrid grid = Corridor(10);
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"g", At(grid, 4, 1)}};
+  request.robots = Team(1, request.base_station);
+  request.strategy = Strategy::kS1ClusterDistance;
+  PlanRequest bad = request;
+  bad.robots.clear();
+  EXPECT_THAT(PlanDeployment(grid, bad, cache), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("robots")));
+  bad = request;
+  bad.mission.speed_mps = 0.0;
+  EXPECT_THAT(PlanDeployment(grid, bad, cache), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speed_mps")));
+  bad = request;
+  bad.mission.speed_mps = -1.0;
+  EXPECT_THAT(PlanDeployment(grid, bad, cache), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speed_mps")));
+  bad = request;
+  bad.robots[0].start = At(grid, 4, 0);
+  EXPECT_THAT(PlanDeployment(grid, bad, cache),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("robots[0].start: is on a blocked cell")));
+  bad = request;
+  bad.robots[0].start = Point2{-5.0, 1.0};
+  EXPECT_THAT(PlanDeployment(grid, bad, cache),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("robots[0].start: is outside")));
+  bad = request;
+  bad.robots.push_back(bad.robots[0]);
+  EXPECT_THAT(PlanDeployment(grid, bad, cache), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("robots[1].id")));
+
+  // An order made for another map.
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache));
+  ClusterOrder other = result.order;
+  other.map_digest = "ff";
+  EXPECT_THAT(ExecuteMission(grid, result.tree, request.robots, other, result.costs.distance, request.mission, cache),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("another map")));
+  RelayTree other_tree = result.tree;
+  other_tree.map_digest = "ff";
+  EXPECT_THAT(ExecuteMission(grid, other_tree, request.robots, result.order, result.costs.distance, request.mission,
+                             cache),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("tree")));
+}
+
+TEST(PlanValidatorTest, RejectsBrokenPlans) {
+  const OccupancyGrid grid = Corridor(30);
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"g", At(grid, 25, 1)}};
+  request.robots = Team(3, request.base_station);
+  request.strategy = Strategy::kS1ClusterDistance;
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache));
+  const LineOfSightModel model = LineOfSightModel::Create(10.0).value();
+  ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
+
+  Plan early = result.plan;
+  early.services[0].start_s -= 10.0;
+  EXPECT_THAT(ValidatePlan(grid, model, result.tree, request.robots, request.mission, early),
+              StatusIs(absl::StatusCode::kFailedPrecondition, _));
+  Plan fast = result.plan;
+  for (RobotPlan& robot : fast.robots)
+    for (Segment& s : robot.segments)
+      if (s.is_leg) s.end_s = s.start_s + 1.0;
+  EXPECT_THAT(ValidatePlan(grid, model, result.tree, request.robots, request.mission, fast),
+              StatusIs(absl::StatusCode::kFailedPrecondition, _));
+  Plan short_chain = result.plan;
+  short_chain.services[0].chain.erase(short_chain.services[0].chain.begin());
+  EXPECT_THAT(ValidatePlan(grid, model, result.tree, request.robots, request.mission, short_chain),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("linked")));
+  Plan lost = result.plan;
+  lost.services.clear();
+  EXPECT_THAT(ValidatePlan(grid, model, result.tree, request.robots, request.mission, lost),
+              StatusIs(absl::StatusCode::kFailedPrecondition, _));
+}
+
+}  // namespace
+}  // namespace relayplan
