@@ -6,7 +6,7 @@ relayplan_cc_library(NAME server_components
        server_metrics.h status_conversion.h call_budget.h
   SRCS concurrency_limiter.cc json_log.cc map_cache.cc planner_adapter.cc request_limits.cc request_validation.cc
        server_metrics.cc status_conversion.cc call_budget.cc
-  DEPS relayplan::api relayplan::proto relayplan::grid relayplan::common absl::flat_hash_map absl::flat_hash_set
+  DEPS relayplan::api relayplan::proto relayplan::relay relayplan::comm relayplan::fmm relayplan::grid relayplan::common absl::flat_hash_map absl::flat_hash_set
        absl::str_format absl::strings absl::status absl::statusor gRPC::grpc++ prometheus-cpp::pull
        prometheus-cpp::core spdlog::spdlog)
 

@@ -1,5 +1,9 @@
 #include "server/planner_adapter.h"
 
+#include "core/comm/line_of_sight_model.h"
+#include "core/common/status_macros.h"
+#include "core/fmm/field_cache.h"
+#include "core/relay/relay_tree_builder.h"
 #include "proto/status_details.h"
 
 namespace relayplan::server {
@@ -14,18 +18,15 @@ absl::Status StageNotBuilt(std::string_view rpc, std::string_view stage) {
 
 }  // namespace
 
-Planner::Planner(PlannerOptions options) : options_(options) {}
+Planner::Planner(PlannerOptions options)
+    : options_(options), field_cache_(std::make_unique<FieldCache>(FieldCacheOptions{options.field_cache_bytes})) {}
+
+Planner::~Planner() = default;
 
 absl::StatusOr<RelayTree> Planner::ComputeRelayTree(const OccupancyGrid& grid, const RelayTreeInputs& inputs,
                                                     const StopCondition& stop) const {
-  // To fill in when core/relay lands (relay_tree_builder.h):
-  //   RELAYPLAN_ASSIGN_OR_RETURN(LineOfSightModel model, LineOfSightModel::Create(inputs.comm_range_m));
-  //   return BuildRelayTree(grid, RelayTreeRequest{inputs.base_station, inputs.goals}, model, *field_cache_, stop);
-  // with field_cache_ a FieldCache{options_.field_cache_bytes} member.
-  (void)grid;
-  (void)inputs;
-  (void)stop;
-  return StageNotBuilt("ComputeRelayTree", "relay");
+  RELAYPLAN_ASSIGN_OR_RETURN(LineOfSightModel model, LineOfSightModel::Create(inputs.comm_range_m));
+  return BuildRelayTree(grid, RelayTreeRequest{inputs.base_station, inputs.goals}, model, *field_cache_, stop);
 }
 
 absl::Status Planner::OrderClusters(const OccupancyGrid&, const RelayTree&, const std::vector<api::RobotStart>&,
@@ -43,6 +44,9 @@ absl::Status Planner::PlanDeployment(const OccupancyGrid&, const RelayTreeInputs
   return StageNotBuilt("PlanDeployment", "planner");
 }
 
-FieldCacheStats Planner::field_cache_stats() const { return FieldCacheStats{}; }
+FieldCacheStats Planner::field_cache_stats() const {
+  const relayplan::FieldCacheStats stats = field_cache_->stats();
+  return FieldCacheStats{stats.hits, stats.misses, stats.bytes};
+}
 
 }  // namespace relayplan::server

@@ -4,8 +4,8 @@
 // -> ToGrpcStatus). No algorithm code lives here, only the calls.
 //
 // Stage status (this build):
-//   ComputeRelayTree  UNIMPLEMENTED until core/relay's BuildRelayTree lands;
-//                     fill in Planner::ComputeRelayTree (planner_adapter.cc).
+//   ComputeRelayTree  core/relay's BuildRelayTree with the line-of-sight model
+//                     and the server's one FieldCache (--cache_bytes).
 //   OrderClusters, Allocate, PlanDeployment
 //                     UNIMPLEMENTED until core/order, core/allocate,
 //                     core/mission and core/planner land.
@@ -16,6 +16,7 @@
 #define RELAYPLAN_SERVER_PLANNER_ADAPTER_H_
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -26,6 +27,10 @@
 #include "core/relay/relay_tree.h"
 #include "proto/api/fleet_conversion.h"
 #include "server/server_metrics.h"
+
+namespace relayplan {
+class FieldCache;
+}  // namespace relayplan
 
 namespace relayplan::server {
 
@@ -43,12 +48,13 @@ struct RelayTreeInputs {
 class Planner {
  public:
   explicit Planner(PlannerOptions options);
+  ~Planner();
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 
   // The relay tree of paper Sect. 4 on `grid` (with the request's blocking
   // rule). Codes: those of core's BuildRelayTree (InvalidArgument,
-  // DeadlineExceeded, Cancelled, Internal); Unimplemented in this build.
+  // DeadlineExceeded, Cancelled, Internal).
   [[nodiscard]] absl::StatusOr<RelayTree> ComputeRelayTree(const OccupancyGrid& grid, const RelayTreeInputs& inputs,
                                                            const StopCondition& stop) const;
 
@@ -63,11 +69,12 @@ class Planner {
                                             const std::vector<api::RobotStart>& robots,
                                             const StopCondition& stop) const;
 
-  // For the metrics; zeros until the core's field cache is held here.
+  // The field cache's figures, for the metrics.
   [[nodiscard]] FieldCacheStats field_cache_stats() const;
 
  private:
   PlannerOptions options_;
+  std::unique_ptr<FieldCache> field_cache_;  // thread-safe
 };
 
 }  // namespace relayplan::server

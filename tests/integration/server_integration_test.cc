@@ -221,13 +221,52 @@ TEST_F(ServerTest, DigestHandshakeWithValidateOnly) {
   EXPECT_EQ(response.metrics().stages(0).cache_hits(), 1);
 }
 
-TEST_F(ServerTest, UnbuiltStageIsUnimplementedWithAClearMessage) {
+TEST_F(ServerTest, ComputeRelayTreeThenUnbuiltOrderStage) {
+  const relayplan::v1::OccupancyGrid grid = FreeGrid(10, 10);
   relayplan::v1::ComputeRelayTreeResponse response;
   auto context = Context();
-  const grpc::Status status = Planner()->ComputeRelayTree(context.get(), TreeRequest(FreeGrid(10, 10)), &response);
-  if (status.ok()) GTEST_SKIP() << "the relay stage is linked";
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNIMPLEMENTED);
-  EXPECT_THAT(status.error_message(), HasSubstr("not linked"));
+  const grpc::Status status = Planner()->ComputeRelayTree(context.get(), TreeRequest(grid), &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const relayplan::v1::RelayTree& tree = response.tree();
+  EXPECT_EQ(tree.map_digest(), ComputeGridDigest(grid));
+  EXPECT_EQ(tree.comm_range_m(), 10.0);  // the default
+  ASSERT_EQ(tree.clusters_size(), 1);    // the goal is linked to the BS directly
+  EXPECT_TRUE(tree.clusters(0).at_base_station());
+  EXPECT_EQ(tree.clusters(0).goal_indices_size(), 1);
+  EXPECT_EQ(tree.goals(0).id(), "g0");
+  ASSERT_GE(response.metrics().stages_size(), 2);
+  EXPECT_EQ(response.metrics().stages(1).stage(), "relay_tree");
+
+  // The tree taken back: valid, but the ordering stage is not in this build.
+  relayplan::v1::OrderClustersRequest order;
+  order.mutable_map()->set_digest(tree.map_digest());
+  *order.mutable_tree() = tree;
+  order.add_robots()->mutable_start_position()->set_x(0.3);
+  order.set_strategy(relayplan::v1::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS);
+  relayplan::v1::OrderClustersResponse order_response;
+  auto order_context = Context();
+  const grpc::Status ordered = Planner()->OrderClusters(order_context.get(), order, &order_response);
+  if (ordered.ok()) GTEST_SKIP() << "the order stage is linked";
+  EXPECT_EQ(ordered.error_code(), grpc::StatusCode::UNIMPLEMENTED);
+  EXPECT_THAT(ordered.error_message(), HasSubstr("not linked"));
+}
+
+TEST_F(ServerTest, RequestTimeoutIsDeadlineExceeded) {
+  relayplan::v1::ComputeRelayTreeRequest request = TreeRequest(FreeGrid(1000, 1000));
+  for (int i = 0; i < 40; ++i) {
+    auto* goal = request.add_goals();
+    goal->set_id("far" + std::to_string(i));
+    goal->mutable_position()->set_x(20.0 + 4.0 * i);
+    goal->mutable_position()->set_y(199.0 - 4.0 * i);
+  }
+  request.mutable_timeout()->set_nanos(1000000);  // 1 ms
+  relayplan::v1::ComputeRelayTreeResponse response;
+  auto context = Context();
+  const auto start = std::chrono::steady_clock::now();
+  const grpc::Status status = Planner()->ComputeRelayTree(context.get(), request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << status.error_message();
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  EXPECT_EQ(Health(**channel_, ""), grpc::health::v1::HealthCheckResponse::SERVING);
 }
 
 TEST_F(ServerTest, LimitsAreInvalidArgumentWithLimitExceeded) {
