@@ -127,13 +127,19 @@ __attribute__((target("avx2"))) ScanResult ScanRowAvx2(int nc, int i, double off
   return ScanRowScalar(vector_end, nc, i, offset, row, masked_v, free_penalty, dist, path, acc);
 }
 
-const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+bool HasAvx2() {
+  static const bool has_avx2 = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has_avx2;
+}
 #endif
 
 ScanResult ScanRow(int nc, int i, double offset, const double* row, const double* masked_v,
                    const double* free_penalty, double* dist, int* path) {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(RELAYPLAN_ALLOCATE_NO_SIMD)
-  if (kHasAvx2) return ScanRowAvx2(nc, i, offset, row, masked_v, free_penalty, dist, path);
+  if (HasAvx2()) return ScanRowAvx2(nc, i, offset, row, masked_v, free_penalty, dist, path);
 #endif
   const double inf = std::numeric_limits<double>::infinity();
   return ScanRowScalar(0, nc, i, offset, row, masked_v, free_penalty, dist, path, {inf, kUnassigned, inf});
