@@ -1,1 +1,3 @@
-# tests for planner
+relayplan_cc_test(NAME planner_test
+  SRCS planner_test.cc
+  DEPS relayplan::planner relayplan::grid)

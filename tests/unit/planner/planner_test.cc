@@ -1,0 +1,130 @@
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "core/comm/line_of_sight_model.h"
+#include "core/fmm/field_cache.h"
+#include "core/grid/map_loader.h"
+#include "core/grid/scenarios.h"
+#include "core/mission/plan_validator.h"
+#include "core/planner/planner.h"
+#include "core/relay/relay_tree_validator.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/paths.h"
+#include "tests/testing/status_matchers.h"
+
+namespace relayplan {
+namespace {
+
+using ::relayplan::testing::StatusIs;
+
+std::vector<Goal> MakeGoals(const std::vector<Point2>& positions) {
+  std::vector<Goal> goals;
+  for (size_t i = 0; i < positions.size(); ++i) goals.push_back({absl::StrCat("g", i), positions[i]});
+  return goals;
+}
+
+std::vector<Robot> TeamAt(int count, Point2 start) {
+  std::vector<Robot> robots;
+  for (int i = 0; i < count; ++i) robots.push_back({absl::StrCat("r", i), start});
+  return robots;
+}
+
+// Every strategy and AUTO on one scenario: each plan valid, mission time at
+// least the lower bound, every goal of a served cluster served, AUTO no worse
+// than any strategy.
+void CheckAllStrategies(const OccupancyGrid& grid, const PlanRequest& base, FieldCache& cache) {
+  const LineOfSightModel model = LineOfSightModel::Create(base.range_m).value();
+  double best = std::numeric_limits<double>::infinity();
+  PlanRequest first = base;
+  first.strategy = Strategy::kS1ClusterDistance;
+  ASSERT_OK_AND_ASSIGN(const PlanResult built, PlanDeployment(grid, first, cache));
+  for (Strategy strategy : AllStrategies()) {
+    SCOPED_TRACE(std::string(StrategyShortName(strategy)));
+    PlanRequest request = base;
+    request.strategy = strategy;
+    ASSERT_OK_AND_ASSIGN(PlanResult result, PlanFromTree(grid, built.tree, built.costs, request, cache));
+    ASSERT_OK(ValidateRelayTree(grid, result.tree, model));
+    ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
+    EXPECT_GE(result.plan.mission_time_s + 1e-9, result.plan.lower_bound_s);
+    int in_clusters = 0;
+    for (const Cluster& cluster : result.tree.clusters) in_clusters += static_cast<int>(cluster.goals.size());
+    EXPECT_EQ(static_cast<int>(result.plan.services.size()), in_clusters);
+    best = std::min(best, result.plan.mission_time_s);
+  }
+  PlanRequest automatic = base;
+  automatic.strategy.reset();
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanFromTree(grid, built.tree, built.costs, automatic, cache));
+  EXPECT_TRUE(result.automatic);
+  EXPECT_LE(result.plan.mission_time_s, best + 1e-9);
+  EXPECT_EQ(result.runners_up.size(), AllStrategies().size() - 1);
+  ASSERT_OK(ValidatePlan(grid, model, result.tree, automatic.robots, automatic.mission, result.plan));
+}
+
+TEST(PlannerPropertyTest, DefaultMapAllStrategiesAndTeamSizes) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  for (const char* bs_name : {"centre", "extreme"}) {
+    const Point2 bs = DefaultBaseStation(bs_name).value();
+    for (int robots : {5, 10, 20, 50}) {
+      SCOPED_TRACE(absl::StrCat(bs_name, " robots=", robots));
+      PlanRequest request;
+      request.base_station = bs;
+      request.goals = MakeGoals(RandomReachableGoals(grid, bs, 100, 3));
+      request.robots = TeamAt(robots, bs);
+      request.mission.service_time_s = robots == 10 ? 2.0 : 0.0;
+      CheckAllStrategies(grid, request, cache);
+    }
+  }
+}
+
+TEST(PlannerPropertyTest, ScatteredStartsAndReplanning) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  const Point2 bs = DefaultBaseStation("centre").value();
+  PlanRequest request;
+  request.base_station = bs;
+  request.goals = MakeGoals(RandomReachableGoals(grid, bs, 60, 11));
+  const std::vector<Point2> starts = RandomReachableGoals(grid, bs, 12, 12);
+  for (size_t i = 0; i < starts.size(); ++i) request.robots.push_back({absl::StrCat("r", i), starts[i]});
+  CheckAllStrategies(grid, request, cache);
+}
+
+TEST(PlannerPropertyTest, SharedMaps) {
+  const std::string dir = testing::SharedMapsDir();
+  for (const std::string relative : {"willow_garage/willow-2010-02-18-0.10.yaml", "uos_avz/avz.yaml",
+                                     "nav2_warehouse/warehouse.yaml", "movingai/room-64-64-16.map"}) {
+    SCOPED_TRACE(relative);
+    ASSERT_OK_AND_ASSIGN(OccupancyMessage message, LoadMapFile(dir + "/" + relative));
+    ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(std::move(message)));
+    const Point2 bs = NearestFreeToCentre(grid);
+    FieldCache cache;
+    for (int robots : {4, 15}) {
+      PlanRequest request;
+      request.base_station = bs;
+      request.goals = MakeGoals(RandomReachableGoals(grid, bs, 40, 5));
+      request.robots = TeamAt(robots, bs);
+      CheckAllStrategies(grid, request, cache);
+    }
+  }
+}
+
+TEST(PlannerTest, ExpiredDeadlineIsReported) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  const Point2 bs = DefaultBaseStation("centre").value();
+  PlanRequest request;
+  request.base_station = bs;
+  request.goals = MakeGoals(RandomReachableGoals(grid, bs, 200, 1));
+  request.robots = TeamAt(20, bs);
+  const StopCondition expired(StopCondition::Clock::now());
+  EXPECT_THAT(PlanDeployment(grid, request, cache, expired),
+              StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
+  bool cancel = true;
+  const StopCondition cancelled(StopCondition::Clock::time_point::max(), [&] { return cancel; });
+  EXPECT_THAT(PlanDeployment(grid, request, cache, cancelled), StatusIs(absl::StatusCode::kCancelled, ::testing::_));
+}
+
+}  // namespace
+}  // namespace relayplan
