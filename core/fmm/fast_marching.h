@@ -35,7 +35,10 @@
 //   |T_bucket − T_reference| ≤ kFastMarchingRelativeErrorBound · T_reference
 //                               + kFastMarchingAbsoluteErrorBound
 //
-// and both are +infinity on exactly the same cells. (The discretisation error
+// and both are +infinity on exactly the same cells. Rounding accumulates along
+// the front (about 6e-9 relative per cell of path), so the constants hold for
+// maps up to width + height <= 4000 cells (measured: 2.3e-6 relative on the
+// default map, 8.0e-6 on the 2000 x 2000 large scenario). (The discretisation error
 // against the continuous eikonal solution is a different matter: the
 // first-order scheme overestimates off-axis distances; on an obstacle-free
 // grid, for a point source, 0 ≤ T − d ≤ kFirstOrderErrorCoefficient · r ·

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/fmm/obstacle_distance.h"
+#include "core/grid/scenarios.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/status_matchers.h"
@@ -87,6 +88,23 @@ TEST(FastMarchingTest, MatchesHeapReferenceOnOfficeMapAndLargeRandomMap) {
     ASSERT_OK_AND_ASSIGN(const std::vector<float> t, SolveFastMarching(grid, {source}));
     ASSERT_OK_AND_ASSIGN(const std::vector<double> ref, ReferenceFastMarching(grid, {source}));
     ExpectMatchesReference(t, ref);
+  }
+}
+
+TEST(FastMarchingTest, MatchesHeapReferenceOnTheDefaultMap) {
+  const OccupancyGrid& grid = DefaultMap();
+  for (const char* name : {"centre", "extreme"}) {
+    ASSERT_OK_AND_ASSIGN(const Point2 bs, DefaultBaseStation(name));
+    const CellIndex source = grid.Index(*grid.WorldToCell(bs));
+    ASSERT_OK_AND_ASSIGN(const std::vector<float> t, SolveFastMarching(grid, {source}));
+    ASSERT_OK_AND_ASSIGN(const std::vector<double> ref, ReferenceFastMarching(grid, {source}));
+    ExpectMatchesReference(t, ref);
+    ASSERT_OK_AND_ASSIGN(const std::vector<float> speed, ClearanceSpeed(grid));
+    ASSERT_OK_AND_ASSIGN(auto domain, SpeedGrid::WithSpeed(grid, speed));
+    ASSERT_OK_AND_ASSIGN(FastMarcher m, FastMarcher::Create(domain, {source}));
+    ASSERT_OK(m.Complete());
+    ASSERT_OK_AND_ASSIGN(const std::vector<double> clearance_ref, ReferenceFastMarching(grid, {source}, speed));
+    ExpectMatchesReference(m.FrozenValues(), clearance_ref);
   }
 }
 
