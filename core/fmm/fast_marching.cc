@@ -15,7 +15,7 @@ namespace {
 // Bucket width as a fraction of the smallest step cost. Any width gives the
 // same field (see the header); this one minimises time on the default and
 // large maps.
-constexpr float kBucketWidthFactor = 2.0f;
+constexpr float kBucketWidthFactor = 4.0f;
 constexpr int64_t kMaxBuckets = int64_t{1} << 16;
 // Extra rows allocated beyond what the front needs when the band grows.
 constexpr int kMinGrowthRows = 16;

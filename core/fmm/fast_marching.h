@@ -46,7 +46,7 @@
 // both bounds.)
 //
 // Complexity: O(N) pushes and pops for N reached cells (re-pops are rare:
-// under 0.5 % on the default and large maps), plus O(T_max / δ) bucket scans;
+// about 1 % on the default map, 0.3 % on the large one), plus O(T_max / δ) bucket scans;
 // memory 4 bytes per cell of the band (a queued cell keeps its value with the
 // sign bit set) plus the queue.
 //
