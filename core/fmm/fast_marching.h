@@ -22,7 +22,14 @@
 // decreases after it was popped is pushed again (label correcting inside the
 // current bucket), so the solver converges to the exact solution of the
 // discrete upwind system above, the same field a heap-ordered FMM computes;
-// δ only trades re-pops for bucket scans, it does not change the result.
+// δ only trades re-pops for bucket scans, it does not change the result
+// (δ = 4 × the smallest step cost r / F). Why it is exact: an update never
+// yields less than the popped value, so once bucket k is empty every value
+// below (k + 1)·δ is final (that is what "frozen" means); and when a cell
+// pops, each neighbour is updated from the popped value on that axis and the
+// current smaller value on the other axis — the later of a cell's two upwind
+// neighbours to pop sees the earlier one at its final value, so at the end
+// every cell satisfies the discrete equation, whose solution is unique.
 // Storage is float, on a grid padded with one ring of blocked cells so that no
 // neighbour access needs a bounds check; the value array is allocated as a
 // band of rows that grows with the front (a partial field holds only the rows
