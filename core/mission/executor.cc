@@ -35,18 +35,34 @@ class Travel {
 
   // Metres from each `from` cell (rows) to each `to` cell (columns).
   // `*from_side` says which fields were used, for Path.
+  //
+  // `reach` says how far the fields are marched: kNearby marches each only
+  // until the other side's cells are frozen (a robot picking its next goal
+  // inside a cluster); kAcross completes them, since trips between clusters
+  // span most of the map and a completed field serves every later request
+  // (other strategies, other robots) without marching again.
+  enum class Reach { kNearby, kAcross };
   absl::StatusOr<Eigen::MatrixXd> Costs(absl::Span<const CellIndex> from, absl::Span<const CellIndex> to,
-                                        bool* from_side) {
+                                        Reach reach, bool* from_side) {
     const std::vector<CellIndex> distinct_from = Distinct(from);
     const std::vector<CellIndex> distinct_to = Distinct(to);
-    *from_side = distinct_from.size() <= distinct_to.size();
+    // The side whose fields need the least marching: fewer incomplete fields,
+    // then fewer fields.
+    RELAYPLAN_ASSIGN_OR_RETURN(const int incomplete_from, IncompleteFields(distinct_from));
+    RELAYPLAN_ASSIGN_OR_RETURN(const int incomplete_to, IncompleteFields(distinct_to));
+    *from_side = incomplete_from != incomplete_to ? incomplete_from < incomplete_to
+                                                  : distinct_from.size() <= distinct_to.size();
     Eigen::MatrixXd costs(from.size(), to.size());
     const std::vector<CellIndex>& sources = *from_side ? distinct_from : distinct_to;
     const std::vector<CellIndex>& targets = *from_side ? distinct_to : distinct_from;
     std::unordered_map<CellIndex, std::shared_ptr<Field>> fields;
     for (CellIndex source : sources) {
       RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(source));
-      RELAYPLAN_RETURN_IF_ERROR(field->EnsureFrozen(targets, stop_));
+      if (reach == Reach::kAcross) {
+        RELAYPLAN_RETURN_IF_ERROR(field->Complete(stop_));
+      } else {
+        RELAYPLAN_RETURN_IF_ERROR(field->EnsureFrozen(targets, stop_));
+      }
       fields.emplace(source, std::move(field));
     }
     for (size_t i = 0; i < from.size(); ++i) {
@@ -80,6 +96,15 @@ class Travel {
     std::sort(distinct.begin(), distinct.end());
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
     return distinct;
+  }
+
+  absl::StatusOr<int> IncompleteFields(const std::vector<CellIndex>& sources) {
+    int incomplete = 0;
+    for (CellIndex source : sources) {
+      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(source));
+      if (!field->complete()) ++incomplete;
+    }
+    return incomplete;
   }
 
   absl::StatusOr<std::shared_ptr<Field>> FieldAt(CellIndex source) {
@@ -311,7 +336,8 @@ class Mission {
     std::vector<CellIndex> robot_cells;
     for (int r : robots) robot_cells.push_back(runtime_[r].cell);
     bool from_side = true;
-    RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs, travel_.Costs(robot_cells, cells, &from_side));
+    RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs,
+                               travel_.Costs(robot_cells, cells, Travel::Reach::kAcross, &from_side));
     RELAYPLAN_ASSIGN_OR_RETURN(const Assignment assignment, SolveLinearAssignment(costs, stop_));
     std::vector<int> robot_of_cell(cells.size(), -1);
     for (size_t j = 0; j < cells.size(); ++j) {
@@ -561,7 +587,8 @@ class Mission {
       for (int g : cluster.unassigned) goal_cells.push_back(tree_.goal_cells[g]);
       bool from_side = true;
       const CellIndex here[1] = {robot.cell};
-      RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs, travel_.Costs(here, goal_cells, &from_side));
+      RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs,
+                                 travel_.Costs(here, goal_cells, Travel::Reach::kNearby, &from_side));
       std::vector<int> all(cluster.unassigned.size());
       for (size_t j = 0; j < all.size(); ++j) all[j] = static_cast<int>(j);
       RELAYPLAN_ASSIGN_OR_RETURN(const int pick, CheapestRemainingTask(costs.row(0), all));
