@@ -9,7 +9,11 @@
 #include "absl/strings/str_format.h"
 #include "core/common/status_macros.h"
 #include "grpcpp/grpcpp.h"
+#include "proto/api/field_violations.h"
+#include "proto/api/order_conversion.h"
+#include "proto/api/plan_conversion.h"
 #include "proto/api/relay_tree_conversion.h"
+#include "proto/api/strategy.h"
 #include "relayplan/v1/planner_service.grpc.pb.h"
 #include "server/call_budget.h"
 #include "server/json_log.h"
@@ -130,7 +134,8 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
       RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
       const StopCondition stop = MakeStopCondition(context, call.timeout);
       const Clock::time_point solve_start = Clock::now();
-      RELAYPLAN_ASSIGN_OR_RETURN(RelayTree tree, deps_.planner->ComputeRelayTree(*call.map.grid, call.inputs, stop));
+      RELAYPLAN_ASSIGN_OR_RETURN(
+          RelayTree tree, api::WithFieldViolation(deps_.planner->ComputeRelayTree(*call.map.grid, call.inputs, stop)));
       AddStage(metrics, "relay_tree", MillisecondsSince(solve_start));
       *response.mutable_tree() = api::ToProto(tree);
     }
@@ -148,7 +153,15 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
     if (!call.validate_only) {
       RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
       const StopCondition stop = MakeStopCondition(context, call.timeout);
-      RELAYPLAN_RETURN_IF_ERROR(deps_.planner->OrderClusters(*call.map.grid, call.tree, call.robots, stop));
+      RELAYPLAN_ASSIGN_OR_RETURN(
+          OrderOutcome outcome,
+          api::WithFieldViolation(deps_.planner->OrderClusters(*call.map.grid, call.tree, call.robots,
+                                                               call.strategy, stop)));
+      api::AppendTimings(outcome.pruned.timings, metrics);
+      *response.mutable_order() =
+          api::ToProto(outcome.order, outcome.pruned.tree, outcome.pruned.costs.distance,
+                       outcome.pruned.removed_clusters);
+      *response.mutable_tree() = api::ToProto(outcome.pruned.tree);
     }
     metrics.set_total_ms(MillisecondsSince(scope.start()));
     return absl::OkStatus();
@@ -164,7 +177,11 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
     if (!call.validate_only) {
       RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
       const StopCondition stop = MakeStopCondition(context, call.timeout);
-      RELAYPLAN_RETURN_IF_ERROR(deps_.planner->Allocate(*call.map.grid, call.tree, call.robots, stop));
+      RELAYPLAN_ASSIGN_OR_RETURN(AllocateOutcome outcome,
+                                 api::WithFieldViolation(deps_.planner->Allocate(
+                                     *call.map.grid, call.tree, call.order, call.robots, call.mission, stop)));
+      api::AppendTimings(outcome.pruned.timings, metrics);
+      *response.mutable_plan() = api::ToProto(outcome.plan, outcome.pruned.tree, call.order.strategy);
     }
     metrics.set_total_ms(MillisecondsSince(scope.start()));
     return absl::OkStatus();
@@ -180,7 +197,16 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
     if (!call.validate_only) {
       RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
       const StopCondition stop = MakeStopCondition(context, call.timeout);
-      RELAYPLAN_RETURN_IF_ERROR(deps_.planner->PlanDeployment(*call.map.grid, call.inputs, call.robots, stop));
+      RELAYPLAN_ASSIGN_OR_RETURN(PlanResult result,
+                                 api::WithFieldViolation(deps_.planner->PlanDeployment(
+                                     *call.map.grid, call.inputs, call.robots, call.strategy, call.mission, stop)));
+      api::AppendTimings(result.timings, metrics);
+      *response.mutable_tree() = api::ToProto(result.tree);
+      *response.mutable_order() = api::ToProto(result.order, result.tree, result.costs.distance);
+      *response.mutable_plan() = api::ToProto(result.plan, result.tree, result.strategy);
+      response.set_chosen_strategy(api::ToProto(result.strategy));
+      response.set_automatic(result.automatic);
+      for (const StrategyOutcome& outcome : result.runners_up) *response.add_runners_up() = api::ToProto(outcome);
     }
     metrics.set_total_ms(MillisecondsSince(scope.start()));
     return absl::OkStatus();

@@ -9,7 +9,9 @@
 #include "absl/strings/str_format.h"
 #include "core/common/status_macros.h"
 #include "proto/api/grid_conversion.h"
+#include "proto/api/order_conversion.h"
 #include "proto/api/relay_tree_conversion.h"
+#include "proto/api/strategy.h"
 #include "proto/grid_digest.h"
 #include "proto/status_details.h"
 #include "server/call_budget.h"
@@ -112,21 +114,26 @@ void CheckBaseStation(const Point2& base_station, const OccupancyGrid& grid, Vio
   }
 }
 
-relayplan::v1::Strategy CheckStrategy(relayplan::v1::Strategy strategy, bool auto_allowed, ViolationCollector& violations) {
+// nullopt for AUTO (and UNSPECIFIED when AUTO is allowed) or a violation.
+std::optional<Strategy> CheckStrategy(relayplan::v1::Strategy strategy, bool auto_allowed,
+                                      ViolationCollector& violations) {
   if (!relayplan::v1::Strategy_IsValid(strategy)) {
     violations.Add("strategy", absl::StrCat("unknown value ", static_cast<int>(strategy)));
-    return relayplan::v1::STRATEGY_UNSPECIFIED;
+    return std::nullopt;
   }
   if (strategy == relayplan::v1::STRATEGY_UNSPECIFIED) {
-    if (auto_allowed) return relayplan::v1::STRATEGY_AUTO;
-    violations.Add("strategy", "is required: one of S1..S8 or C1..C9");
-    return strategy;
+    if (!auto_allowed) violations.Add("strategy", "is required: one of S1..S8 or C1..C9");
+    return std::nullopt;
   }
-  if (strategy == relayplan::v1::STRATEGY_AUTO && !auto_allowed) {
-    violations.Add("strategy",
-                   "STRATEGY_AUTO needs the mission executor, so only PlanDeployment takes it; choose S1..S8 or C1..C9");
+  if (strategy == relayplan::v1::STRATEGY_AUTO) {
+    if (!auto_allowed) {
+      violations.Add("strategy",
+                     "STRATEGY_AUTO needs the mission executor, so only PlanDeployment takes it; choose S1..S8 or "
+                     "C1..C9");
+    }
+    return std::nullopt;
   }
-  return strategy;
+  return api::FromProto(strategy);
 }
 
 std::optional<RelayTree> CheckTree(const relayplan::v1::RelayTree& tree, bool present, ViolationCollector& violations) {
@@ -135,54 +142,6 @@ std::optional<RelayTree> CheckTree(const relayplan::v1::RelayTree& tree, bool pr
     return std::nullopt;
   }
   return api::FromProto(tree, "tree", violations);
-}
-
-void CheckOrderAgainstTree(const relayplan::v1::ClusterOrder& order, const RelayTree& tree,
-                           ViolationCollector& violations) {
-  if (order.map_digest() != tree.map_digest) {
-    violations.Add("order.map_digest", "differs from tree.map_digest: the order was made for another map");
-  }
-  if ((order.unknown_is_free()) != (tree.blocking_rule == BlockingRule::kUnknownIsFree)) {
-    violations.Add("order.unknown_is_free", "differs from tree.unknown_is_free");
-  }
-  if (api::FromProto(order.base_station()) != tree.base_station) {
-    violations.Add("order.base_station", "differs from tree.base_station");
-  }
-  if (order.comm_range_m() != tree.range_m) violations.Add("order.comm_range_m", "differs from tree.comm_range_m");
-  if (!relayplan::v1::Strategy_IsValid(order.strategy()) || order.strategy() == relayplan::v1::STRATEGY_UNSPECIFIED ||
-      order.strategy() == relayplan::v1::STRATEGY_AUTO) {
-    violations.Add("order.strategy", "must be the S1..S8 or C1..C9 strategy that made the order");
-  }
-  const int clusters = static_cast<int>(tree.clusters.size());
-  absl::flat_hash_set<int> seen;
-  for (int i = 0; i < order.sequence_size(); ++i) {
-    const int cluster = order.sequence(i);
-    const std::string path = FieldPath("order.sequence", static_cast<size_t>(i));
-    if (cluster < 0 || cluster >= clusters) {
-      violations.Add(path, absl::StrCat("is ", cluster, "; the tree has ", clusters, " clusters"));
-    } else if (!seen.insert(cluster).second) {
-      violations.Add(path, absl::StrCat("cluster ", cluster, " appears twice"));
-    }
-  }
-  for (int i = 0; i < order.graph_size(); ++i) {
-    const relayplan::v1::ClusterGraphNode& node = order.graph(i);
-    const std::string path = FieldPath("order.graph", static_cast<size_t>(i));
-    if (node.cluster() < 0 || node.cluster() >= clusters) {
-      violations.Add(FieldPath(path, "cluster"), absl::StrCat("is ", node.cluster(), "; the tree has ", clusters,
-                                                              " clusters"));
-    }
-    if (node.parent() < -1 || node.parent() >= clusters || node.parent() == node.cluster()) {
-      violations.Add(FieldPath(path, "parent"), "must be -1 (the base station) or another cluster of the tree");
-    }
-    if (node.level() < 1) violations.Add(FieldPath(path, "level"), "must be at least 1");
-  }
-  for (int i = 0; i < order.removed_clusters_size(); ++i) {
-    const int cluster = order.removed_clusters(i);
-    if (cluster < 0 || cluster >= clusters) {
-      violations.Add(FieldPath("order.removed_clusters", static_cast<size_t>(i)),
-                     absl::StrCat("is ", cluster, "; the tree has ", clusters, " clusters"));
-    }
-  }
 }
 
 }  // namespace
@@ -224,7 +183,9 @@ absl::StatusOr<OrderClustersCall> ValidateRequest(const relayplan::v1::OrderClus
   std::optional<RelayTree> tree = CheckTree(request.tree(), request.has_tree(), violations);
   if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
   if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.robots = std::move(*robots);
-  call.strategy = CheckStrategy(request.strategy(), /*auto_allowed=*/false, violations);
+  if (auto strategy = CheckStrategy(request.strategy(), /*auto_allowed=*/false, violations)) {
+    call.strategy = *strategy;
+  }
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
@@ -249,17 +210,20 @@ absl::StatusOr<AllocateCall> ValidateRequest(const relayplan::v1::AllocateReques
   if (!request.has_order()) violations.Add("order", "is required: the order OrderClusters returned for this tree");
   if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
   if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.robots = std::move(*robots);
-  call.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps", "metres per second",
-                                        violations);
-  call.service_time_s = NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
+  call.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
+                                                "metres per second", violations);
+  call.mission.service_time_s =
+      NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
-  if (tree.has_value() && request.has_order()) CheckOrderAgainstTree(request.order(), *tree, violations);
+  std::optional<ClusterOrder> order;
+  if (request.has_order()) order = api::FromProto(request.order(), "order", violations);
+  if (tree.has_value() && request.has_order()) api::CheckOrderFitsTree(request.order(), *tree, "order", violations);
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
 
   RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));
   call.tree = std::move(*tree);
-  call.order = request.order();
+  call.order = *std::move(order);
   api::CheckTreeFitsGrid(call.tree, *call.map.grid, "tree", violations);
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
   return call;
@@ -284,9 +248,10 @@ absl::StatusOr<PlanDeploymentCall> ValidateRequest(const relayplan::v1::PlanDepl
   call.strategy = CheckStrategy(request.strategy(), /*auto_allowed=*/true, violations);
   call.inputs.comm_range_m =
       NonNegativeOrDefault(request.comm_range_m(), kDefaultCommRangeM, "comm_range_m", "metres", violations);
-  call.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps", "metres per second",
-                                        violations);
-  call.service_time_s = NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
+  call.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
+                                                "metres per second", violations);
+  call.mission.service_time_s =
+      NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());

@@ -23,6 +23,9 @@
 
 #include "absl/status/statusor.h"
 #include "core/grid/occupancy_grid.h"
+#include "core/mission/plan.h"
+#include "core/order/cluster_order.h"
+#include "core/order/strategy.h"
 #include "core/relay/relay_tree.h"
 #include "proto/api/fleet_conversion.h"
 #include "relayplan/v1/planner_service.pb.h"
@@ -52,8 +55,8 @@ struct ComputeRelayTreeCall {
 struct OrderClustersCall {
   ResolvedMap map;
   RelayTree tree;
-  std::vector<api::RobotStart> robots;
-  relayplan::v1::Strategy strategy = relayplan::v1::STRATEGY_UNSPECIFIED;  // S1..S8 or C1..C9
+  std::vector<Robot> robots;
+  Strategy strategy = Strategy::kS1ClusterDistance;
   std::optional<std::chrono::nanoseconds> timeout;
   bool validate_only = false;
 };
@@ -61,12 +64,11 @@ struct OrderClustersCall {
 struct AllocateCall {
   ResolvedMap map;
   RelayTree tree;
-  // Kept as the message until core/order's type exists; structurally checked
-  // against the tree.
-  relayplan::v1::ClusterOrder order;
-  std::vector<api::RobotStart> robots;
-  double speed_mps = kDefaultSpeedMps;
-  double service_time_s = 0.0;
+  // Structurally checked, and made for the tree (digest, BS, range); whether
+  // it covers the (pruned) tree's clusters is the executor's check.
+  ClusterOrder order;
+  std::vector<Robot> robots;
+  MissionOptions mission;  // speed defaulted
   std::optional<std::chrono::nanoseconds> timeout;
   bool validate_only = false;
 };
@@ -74,10 +76,9 @@ struct AllocateCall {
 struct PlanDeploymentCall {
   ResolvedMap map;
   RelayTreeInputs inputs;
-  std::vector<api::RobotStart> robots;
-  relayplan::v1::Strategy strategy = relayplan::v1::STRATEGY_AUTO;  // UNSPECIFIED -> AUTO
-  double speed_mps = kDefaultSpeedMps;
-  double service_time_s = 0.0;
+  std::vector<Robot> robots;
+  std::optional<Strategy> strategy;  // nullopt: AUTO (also for UNSPECIFIED)
+  MissionOptions mission;            // speed defaulted
   std::optional<std::chrono::nanoseconds> timeout;
   bool validate_only = false;
 };

@@ -1,5 +1,6 @@
 #include "proto/api/field_violations.h"
 
+#include <cctype>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -50,6 +51,63 @@ absl::Status ViolationCollector::ToStatus() const {
   }
   AttachDetail(status, bad_request);
   return status;
+}
+
+namespace {
+
+// The length of a field path at the start of `text` ("a_b[3].c"), 0 if none.
+size_t LeadingFieldPath(std::string_view text) {
+  size_t i = 0;
+  while (true) {
+    const size_t name_start = i;
+    while (i < text.size() && (std::islower(static_cast<unsigned char>(text[i])) || text[i] == '_' ||
+                               (i > name_start && std::isdigit(static_cast<unsigned char>(text[i]))))) {
+      ++i;
+    }
+    if (i == name_start) return 0;
+    while (i < text.size() && text[i] == '[') {
+      size_t j = i + 1;
+      while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
+      if (j == i + 1 || j >= text.size() || text[j] != ']') return 0;
+      i = j + 1;
+    }
+    if (i < text.size() && text[i] == '.') {
+      ++i;
+      continue;
+    }
+    return i;
+  }
+}
+
+// Core's names for fields whose proto name differs.
+std::string ProtoFieldPath(std::string path) {
+  if (path.rfind("robots[", 0) == 0) {
+    const size_t dot = path.find("].start");
+    if (dot != std::string::npos && (dot + 7 == path.size() || path[dot + 7] == '.')) {
+      path.replace(dot, 7, "].start_position");
+    }
+  }
+  constexpr std::string_view kGraphParent = "order.graph.parent[";
+  if (path.rfind(kGraphParent, 0) == 0 && path.back() == ']') {
+    const std::string index = path.substr(kGraphParent.size(), path.size() - kGraphParent.size() - 1);
+    path = absl::StrCat("order.graph[", index, "].parent");
+  }
+  if (path == "range_m") path = "comm_range_m";
+  return path;
+}
+
+}  // namespace
+
+absl::Status WithFieldViolation(const absl::Status& status, std::string_view prefix) {
+  if (status.code() != absl::StatusCode::kInvalidArgument) return status;
+  if (GetDetail<google::rpc::BadRequest>(status).has_value()) return status;
+  const std::string_view message(status.message().data(), status.message().size());
+  const size_t length = LeadingFieldPath(message);
+  if (length == 0 || message.substr(length, 2) != ": ") return status;
+  ViolationCollector violations;
+  violations.Add(FieldPath(prefix, ProtoFieldPath(std::string(message.substr(0, length)))),
+                 std::string(message.substr(length + 2)));
+  return violations.ToStatus();
 }
 
 }  // namespace relayplan::api

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 
 namespace relayplan::api {
 
@@ -51,6 +52,21 @@ class ViolationCollector {
   std::vector<FieldViolation> violations_;
   size_t total_ = 0;
 };
+
+// Core reports bad input as InvalidArgument whose message starts with the
+// field ("goals[3].position: coordinates must be finite numbers",
+// "robots[0].start: is on a blocked cell", "speed_mps: ..."). This turns such
+// a status into the wire form: one BadRequest field violation with the proto
+// path (`prefix` joined in front; core's "robots[i].start" becomes
+// "robots[i].start_position", "order.graph.parent[i]" "order.graph[i].parent"),
+// keeping the message. Any other status, or one that already carries a
+// BadRequest, comes back unchanged.
+[[nodiscard]] absl::Status WithFieldViolation(const absl::Status& status, std::string_view prefix = "");
+template <typename T>
+[[nodiscard]] absl::StatusOr<T> WithFieldViolation(absl::StatusOr<T> result, std::string_view prefix = "") {
+  if (result.ok()) return result;
+  return WithFieldViolation(result.status(), prefix);
+}
 
 }  // namespace relayplan::api
 

@@ -8,16 +8,16 @@
 
 namespace relayplan::api {
 
-std::optional<std::vector<RobotStart>> FromProto(const google::protobuf::RepeatedPtrField<relayplan::v1::Robot>& robots,
+std::optional<std::vector<Robot>> FromProto(const google::protobuf::RepeatedPtrField<relayplan::v1::Robot>& robots,
                                                  std::string_view path, ViolationCollector& violations) {
   const size_t before = violations.total();
-  std::vector<RobotStart> out;
+  std::vector<Robot> out;
   out.reserve(robots.size());
   absl::flat_hash_set<std::string> ids;
   for (int i = 0; i < robots.size(); ++i) {
     const relayplan::v1::Robot& robot = robots[i];
     const std::string robot_path = FieldPath(path, static_cast<size_t>(i));
-    RobotStart value;
+    Robot value;
     value.id = robot.id().empty() ? absl::StrCat(i) : robot.id();
     if (!ids.insert(value.id).second) {
       violations.Add(FieldPath(robot_path, "id"),
@@ -33,7 +33,7 @@ std::optional<std::vector<RobotStart>> FromProto(const google::protobuf::Repeate
   return out;
 }
 
-relayplan::v1::Robot ToProto(const RobotStart& robot) {
+relayplan::v1::Robot ToProto(const Robot& robot) {
   relayplan::v1::Robot out;
   out.set_id(robot.id);
   *out.mutable_start_position() = ToProto(robot.start);

@@ -1,7 +1,5 @@
-// FromProto/ToProto for the robots of a request (relayplan.v1.Robot).
-//
-// Core has no robot type yet (core/allocate and core/mission are being
-// written); RobotStart is the value the server hands on until they land.
+// FromProto/ToProto for the robots of a request (relayplan.v1.Robot) and
+// core's Robot (core/mission/plan.h).
 //
 // Thread safety: free functions on values.
 #ifndef RELAYPLAN_PROTO_API_FLEET_CONVERSION_H_
@@ -13,24 +11,22 @@
 #include <vector>
 
 #include "core/common/geometry.h"
+#include "core/mission/plan.h"
 #include "google/protobuf/repeated_field.h"
 #include "proto/api/field_violations.h"
 #include "relayplan/v1/plan.pb.h"
 
 namespace relayplan::api {
 
-struct RobotStart {
-  std::string id;
-  Point2 start;  // metres
-  friend bool operator==(const RobotStart&, const RobotStart&) = default;
-};
+// Kept for callers written before core had a robot type.
+using RobotStart = ::relayplan::Robot;
 
 // Each start_position set and finite; ids unique, an empty id becoming the
 // robot's index in decimal. `path` is the repeated field ("robots").
-[[nodiscard]] std::optional<std::vector<RobotStart>> FromProto(
+[[nodiscard]] std::optional<std::vector<Robot>> FromProto(
     const google::protobuf::RepeatedPtrField<relayplan::v1::Robot>& robots, std::string_view path,
     ViolationCollector& violations);
-[[nodiscard]] relayplan::v1::Robot ToProto(const RobotStart& robot);
+[[nodiscard]] relayplan::v1::Robot ToProto(const Robot& robot);
 
 }  // namespace relayplan::api
 

@@ -38,14 +38,9 @@ constexpr Entry kEntries[] = {
 }  // namespace
 
 absl::StatusOr<relayplan::v1::Strategy> ParseStrategy(std::string_view text) {
-  std::string upper = absl::AsciiStrToUpper(absl::string_view(text.data(), text.size()));
-  for (const Entry& entry : kEntries) {
-    const std::string enum_name = relayplan::v1::Strategy_Name(entry.strategy);
-    if (upper == absl::AsciiStrToUpper(absl::string_view(entry.short_name.data(), entry.short_name.size())) ||
-        upper == enum_name || absl::StrCat("STRATEGY_", upper) == enum_name) {
-      return entry.strategy;
-    }
-  }
+  const std::string upper = absl::AsciiStrToUpper(absl::string_view(text.data(), text.size()));
+  if (upper == "AUTO" || upper == "STRATEGY_AUTO") return relayplan::v1::STRATEGY_AUTO;
+  if (absl::StatusOr<Strategy> core = ::relayplan::ParseStrategy(text); core.ok()) return ToProto(*core);
   return absl::InvalidArgumentError(
       absl::StrCat("unknown strategy \"", absl::string_view(text.data(), text.size()),
                    "\"; use S1..S8, C1..C9, auto, or an enum name such as STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS"));
@@ -66,6 +61,41 @@ bool IsSequentialStrategy(relayplan::v1::Strategy strategy) {
 bool IsConcurrentStrategy(relayplan::v1::Strategy strategy) {
   return strategy >= relayplan::v1::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS &&
          strategy <= relayplan::v1::STRATEGY_C9_RELAY_DISTANCE_LEVEL_MOST_PRIMARIES;
+}
+
+// The wire enum lists S1..C9 in core's order, one after AUTO.
+static_assert(static_cast<int>(Strategy::kS1ClusterDistance) + 1 == relayplan::v1::STRATEGY_S1_CLUSTER_DISTANCE);
+static_assert(static_cast<int>(Strategy::kC1RelayLevelLowestChains) + 1 ==
+              relayplan::v1::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS);
+static_assert(static_cast<int>(Strategy::kC9RelayDistanceLevelMostPrimaries) + 1 ==
+              relayplan::v1::STRATEGY_C9_RELAY_DISTANCE_LEVEL_MOST_PRIMARIES);
+
+relayplan::v1::Strategy ToProto(Strategy strategy) {
+  if (!IsValidStrategy(strategy)) return relayplan::v1::STRATEGY_UNSPECIFIED;
+  return static_cast<relayplan::v1::Strategy>(static_cast<int>(strategy) + 1);
+}
+
+std::optional<Strategy> FromProto(relayplan::v1::Strategy strategy) {
+  if (!IsSequentialStrategy(strategy) && !IsConcurrentStrategy(strategy)) return std::nullopt;
+  return static_cast<Strategy>(static_cast<int>(strategy) - 1);
+}
+
+relayplan::v1::ClusterGraphKind ToProto(ClusterGraphKind kind) {
+  switch (kind) {
+    case ClusterGraphKind::kRelayLevel: return relayplan::v1::CLUSTER_GRAPH_KIND_RELAY_LEVEL;
+    case ClusterGraphKind::kDistanceLevel: return relayplan::v1::CLUSTER_GRAPH_KIND_DISTANCE_LEVEL;
+    case ClusterGraphKind::kRelayDistanceLevel: return relayplan::v1::CLUSTER_GRAPH_KIND_RELAY_DISTANCE_LEVEL;
+  }
+  return relayplan::v1::CLUSTER_GRAPH_KIND_UNSPECIFIED;
+}
+
+relayplan::v1::ChainPolicy ToProto(ChainPolicy policy) {
+  switch (policy) {
+    case ChainPolicy::kLowestLevelChains: return relayplan::v1::CHAIN_POLICY_LOWEST_LEVEL_CHAINS;
+    case ChainPolicy::kMostChains: return relayplan::v1::CHAIN_POLICY_MOST_CHAINS;
+    case ChainPolicy::kMostPrimaries: return relayplan::v1::CHAIN_POLICY_MOST_PRIMARIES;
+  }
+  return relayplan::v1::CHAIN_POLICY_UNSPECIFIED;
 }
 
 }  // namespace relayplan::api

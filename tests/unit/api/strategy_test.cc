@@ -53,3 +53,33 @@ TEST(StrategyTest, Families) {
 
 }  // namespace
 }  // namespace relayplan::api
+
+namespace relayplan::api {
+namespace {
+
+TEST(StrategyConversionTest, EveryCoreStrategyRoundTrips) {
+  for (const Strategy strategy : AllStrategies()) {
+    const relayplan::v1::Strategy wire = ToProto(strategy);
+    EXPECT_EQ(StrategyShortName(wire), ::relayplan::StrategyShortName(strategy));
+    EXPECT_EQ(IsSequentialStrategy(wire), IsSequential(strategy));
+    EXPECT_EQ(FromProto(wire), strategy);
+  }
+  EXPECT_EQ(FromProto(relayplan::v1::STRATEGY_AUTO), std::nullopt);
+  EXPECT_EQ(FromProto(relayplan::v1::STRATEGY_UNSPECIFIED), std::nullopt);
+  EXPECT_EQ(FromProto(static_cast<relayplan::v1::Strategy>(99)), std::nullopt);
+}
+
+TEST(StrategyConversionTest, GraphKindAndPolicyFollowTheStrategy) {
+  EXPECT_EQ(ToProto(GraphKindOf(Strategy::kC1RelayLevelLowestChains)), relayplan::v1::CLUSTER_GRAPH_KIND_RELAY_LEVEL);
+  EXPECT_EQ(ToProto(PolicyOf(Strategy::kC1RelayLevelLowestChains)), relayplan::v1::CHAIN_POLICY_LOWEST_LEVEL_CHAINS);
+  EXPECT_EQ(ToProto(GraphKindOf(Strategy::kC5DistanceLevelMostChains)),
+            relayplan::v1::CLUSTER_GRAPH_KIND_DISTANCE_LEVEL);
+  EXPECT_EQ(ToProto(PolicyOf(Strategy::kC5DistanceLevelMostChains)), relayplan::v1::CHAIN_POLICY_MOST_CHAINS);
+  EXPECT_EQ(ToProto(GraphKindOf(Strategy::kC9RelayDistanceLevelMostPrimaries)),
+            relayplan::v1::CLUSTER_GRAPH_KIND_RELAY_DISTANCE_LEVEL);
+  EXPECT_EQ(ToProto(PolicyOf(Strategy::kC9RelayDistanceLevelMostPrimaries)),
+            relayplan::v1::CHAIN_POLICY_MOST_PRIMARIES);
+}
+
+}  // namespace
+}  // namespace relayplan::api

@@ -1,0 +1,218 @@
+#include "proto/api/plan_conversion.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "proto/api/field_violations.h"
+#include "proto/api/grid_conversion.h"
+#include "proto/api/relay_tree_conversion.h"
+#include "proto/api/strategy.h"
+
+namespace relayplan::api {
+namespace {
+
+int32_t SaturatingInt32(int64_t value) {
+  return static_cast<int32_t>(std::clamp<int64_t>(value, 0, std::numeric_limits<int32_t>::max()));
+}
+
+relayplan::v1::Segment SegmentToProto(const Segment& segment) {
+  relayplan::v1::Segment out;
+  if (segment.is_leg) {
+    relayplan::v1::Leg* leg = out.mutable_leg();
+    for (const Point2& point : segment.path) *leg->add_path() = ToProto(point);
+    leg->set_start_s(segment.start_s);
+    leg->set_end_s(segment.end_s);
+  } else {
+    relayplan::v1::Stay* stay = out.mutable_stay();
+    if (!segment.path.empty()) *stay->mutable_position() = ToProto(segment.path.front());
+    stay->set_from_s(segment.start_s);
+    stay->set_to_s(segment.end_s);
+  }
+  out.set_role(ToProto(segment.role));
+  out.set_cluster(segment.cluster);
+  return out;
+}
+
+}  // namespace
+
+relayplan::v1::Role ToProto(RobotRole role) {
+  switch (role) {
+    case RobotRole::kIdle: return relayplan::v1::ROLE_IDLE;
+    case RobotRole::kRelay: return relayplan::v1::ROLE_RELAY;
+    case RobotRole::kPrimary: return relayplan::v1::ROLE_PRIMARY;
+  }
+  return relayplan::v1::ROLE_UNSPECIFIED;
+}
+
+std::optional<RobotRole> FromProto(relayplan::v1::Role role) {
+  switch (role) {
+    case relayplan::v1::ROLE_IDLE: return RobotRole::kIdle;
+    case relayplan::v1::ROLE_RELAY: return RobotRole::kRelay;
+    case relayplan::v1::ROLE_PRIMARY: return RobotRole::kPrimary;
+    default: return std::nullopt;
+  }
+}
+
+relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy strategy) {
+  relayplan::v1::Plan out;
+  out.set_map_digest(plan.map_digest);
+  out.set_strategy(ToProto(strategy));
+  const auto goal_id = [&tree](int goal) -> std::string {
+    return goal >= 0 && goal < static_cast<int>(tree.goals.size()) ? tree.goals[goal].id : std::string();
+  };
+  const auto robot_id = [&plan](int robot) -> std::string {
+    return robot >= 0 && robot < static_cast<int>(plan.robots.size()) ? plan.robots[robot].id : std::string();
+  };
+  for (const RobotPlan& robot : plan.robots) {
+    relayplan::v1::RobotSchedule* schedule = out.add_robots();
+    schedule->set_robot_id(robot.id);
+    *schedule->mutable_start_position() = ToProto(robot.start);
+    schedule->set_reaches_base_station(robot.reaches_base_station);
+    schedule->set_distance_m(robot.distance_m);
+    bool worked = false;
+    for (const Segment& segment : robot.segments) {
+      *schedule->add_segments() = SegmentToProto(segment);
+      worked = worked || segment.role != RobotRole::kIdle;
+    }
+    if (!robot.reaches_base_station) {
+      relayplan::v1::ExcludedRobot* excluded = out.add_excluded_robots();
+      excluded->set_robot_id(robot.id);
+      excluded->set_reason(relayplan::v1::ROBOT_EXCLUSION_REASON_UNREACHABLE);
+    } else if (!worked) {
+      out.add_idle_robot_ids(robot.id);
+    }
+  }
+  for (const Service& service : plan.services) {
+    relayplan::v1::GoalService* wire = out.add_services();
+    wire->set_goal_index(service.goal);
+    wire->set_goal_id(goal_id(service.goal));
+    wire->set_cluster(service.cluster);
+    wire->set_robot_index(service.robot);
+    wire->set_robot_id(robot_id(service.robot));
+    wire->set_start_s(service.start_s);
+    wire->set_end_s(service.end_s);
+    for (const ChainLink& link : service.chain) {
+      relayplan::v1::ChainLink* wire_link = wire->add_chain();
+      wire_link->set_robot_index(link.robot);
+      wire_link->set_robot_id(robot_id(link.robot));
+      *wire_link->mutable_position() = ToProto(link.position);
+    }
+  }
+  for (const UnservedGoal& unserved : plan.unserved) {
+    relayplan::v1::UnservedGoal* wire = out.add_unserved();
+    wire->set_goal_index(unserved.goal);
+    wire->set_goal_id(goal_id(unserved.goal));
+    wire->set_reason(ToProto(unserved.reason));
+  }
+  out.set_mission_time_s(plan.mission_time_s);
+  out.set_lower_bound_s(plan.lower_bound_s);
+  out.set_relays_used(plan.relays_used);
+  out.set_total_distance_m(plan.total_distance_m);
+  return out;
+}
+
+absl::StatusOr<Plan> FromProto(const relayplan::v1::Plan& plan) {
+  ViolationCollector violations;
+  Plan out;
+  out.map_digest = plan.map_digest();
+  const int robots = plan.robots_size();
+  const auto check_robot = [&](int robot, const std::string& field) {
+    if (robot < 0 || robot >= robots) {
+      violations.Add(field, absl::StrCat("is ", robot, "; the plan has ", robots, " robots"));
+    }
+  };
+  for (int r = 0; r < robots; ++r) {
+    const relayplan::v1::RobotSchedule& schedule = plan.robots(r);
+    const std::string robot_path = FieldPath("plan.robots", static_cast<size_t>(r));
+    RobotPlan robot;
+    robot.id = schedule.robot_id();
+    robot.start = FromProto(schedule.start_position());
+    robot.reaches_base_station = schedule.reaches_base_station();
+    robot.distance_m = schedule.distance_m();
+    for (int s = 0; s < schedule.segments_size(); ++s) {
+      const relayplan::v1::Segment& wire = schedule.segments(s);
+      const std::string segment_path = FieldPath(FieldPath(robot_path, "segments"), static_cast<size_t>(s));
+      Segment segment;
+      if (wire.has_leg()) {
+        segment.is_leg = true;
+        for (const relayplan::v1::Point2& point : wire.leg().path()) segment.path.push_back(FromProto(point));
+        segment.start_s = wire.leg().start_s();
+        segment.end_s = wire.leg().end_s();
+      } else if (wire.has_stay()) {
+        segment.path.push_back(FromProto(wire.stay().position()));
+        segment.start_s = wire.stay().from_s();
+        segment.end_s = wire.stay().to_s();
+      } else {
+        violations.Add(segment_path, "must be a leg or a stay");
+      }
+      const std::optional<RobotRole> role = FromProto(wire.role());
+      if (!role.has_value()) violations.Add(FieldPath(segment_path, "role"), "must be RELAY, PRIMARY or IDLE");
+      segment.role = role.value_or(RobotRole::kIdle);
+      segment.cluster = wire.cluster();
+      robot.segments.push_back(std::move(segment));
+    }
+    out.robots.push_back(std::move(robot));
+  }
+  for (int i = 0; i < plan.services_size(); ++i) {
+    const relayplan::v1::GoalService& wire = plan.services(i);
+    const std::string service_path = FieldPath("plan.services", static_cast<size_t>(i));
+    Service service;
+    service.goal = wire.goal_index();
+    service.cluster = wire.cluster();
+    service.robot = wire.robot_index();
+    check_robot(service.robot, FieldPath(service_path, "robot_index"));
+    service.start_s = wire.start_s();
+    service.end_s = wire.end_s();
+    for (int c = 0; c < wire.chain_size(); ++c) {
+      const int robot = wire.chain(c).robot_index();
+      check_robot(robot,
+                  FieldPath(FieldPath(FieldPath(service_path, "chain"), static_cast<size_t>(c)), "robot_index"));
+      service.chain.push_back(ChainLink{robot, FromProto(wire.chain(c).position())});
+    }
+    out.services.push_back(std::move(service));
+  }
+  for (int i = 0; i < plan.unserved_size(); ++i) {
+    const std::optional<UnservedReason> reason = FromProto(plan.unserved(i).reason());
+    if (!reason.has_value()) {
+      violations.Add(FieldPath(FieldPath("plan.unserved", static_cast<size_t>(i)), "reason"), "is unknown");
+    }
+    out.unserved.push_back(UnservedGoal{plan.unserved(i).goal_index(), reason.value_or(UnservedReason::kNotCoverable)});
+  }
+  out.mission_time_s = plan.mission_time_s();
+  out.lower_bound_s = plan.lower_bound_s();
+  out.relays_used = plan.relays_used();
+  out.total_distance_m = plan.total_distance_m();
+  if (!violations.empty()) return violations.ToStatus();
+  return out;
+}
+
+relayplan::v1::StrategyOutcome ToProto(const StrategyOutcome& outcome) {
+  relayplan::v1::StrategyOutcome out;
+  out.set_strategy(ToProto(outcome.strategy));
+  out.set_ok(outcome.ok);
+  out.set_mission_time_s(outcome.mission_time_s);
+  out.set_error(outcome.error);
+  return out;
+}
+
+void AppendTimings(absl::Span<const StageTiming> timings, relayplan::v1::Metrics& metrics) {
+  int64_t hits = metrics.cache_hits();
+  int64_t misses = metrics.cache_misses();
+  for (const StageTiming& timing : timings) {
+    relayplan::v1::StageTiming* wire = metrics.add_stages();
+    wire->set_stage(timing.stage);
+    wire->set_duration_ms(timing.milliseconds);
+    wire->set_cache_hits(SaturatingInt32(timing.cache_hits));
+    wire->set_cache_misses(SaturatingInt32(timing.cache_misses));
+    hits += timing.cache_hits;
+    misses += timing.cache_misses;
+  }
+  metrics.set_cache_hits(SaturatingInt32(hits));
+  metrics.set_cache_misses(SaturatingInt32(misses));
+}
+
+}  // namespace relayplan::api

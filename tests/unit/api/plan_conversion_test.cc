@@ -1,0 +1,169 @@
+#include "proto/api/plan_conversion.h"
+
+#include <string>
+
+#include "gmock/gmock.h"
+#include "google/rpc/error_details.pb.h"
+#include "gtest/gtest.h"
+#include "proto/api/field_violations.h"
+#include "proto/api/json.h"
+#include "proto/status_details.h"
+#include "tests/testing/status_matchers.h"
+
+namespace relayplan::api {
+namespace {
+
+using ::relayplan::testing::StatusIs;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+RelayTree TwoGoalTree() {
+  RelayTree tree;
+  tree.goals = {{"g-a", {2.5, 0.5}}, {"g-b", {9.5, 9.5}}, {"g-c", {-1.0, 0.0}}};
+  return tree;
+}
+
+Plan SamplePlan() {
+  Plan plan;
+  plan.map_digest = std::string(64, 'c');
+  RobotPlan relay{"r0", {0.5, 0.5}, true, {}, 2.0};
+  relay.segments.push_back(Segment{true, {{0.5, 0.5}, {1.5, 0.5}, {2.5, 0.5}}, 0.0, 10.0, RobotRole::kRelay, 1});
+  relay.segments.push_back(Segment{false, {{2.5, 0.5}}, 10.0, 20.0, RobotRole::kRelay, 1});
+  RobotPlan visitor{"r1", {0.5, 0.5}, true, {}, 0.0};
+  visitor.segments.push_back(Segment{false, {{0.5, 0.5}}, 0.0, 20.0, RobotRole::kPrimary, 0});
+  RobotPlan idle{"r2", {0.5, 1.5}, true, {}, 0.0};
+  RobotPlan stuck{"r3", {7.5, 7.5}, false, {}, 0.0};
+  plan.robots = {relay, visitor, idle, stuck};
+  plan.services.push_back(Service{0, 0, 1, 12.0, 12.0, {ChainLink{0, {2.5, 0.5}}}});
+  plan.unserved = {UnservedGoal{1, UnservedReason::kTeamTooSmall}, UnservedGoal{2, UnservedReason::kOutsideMap}};
+  plan.mission_time_s = 12.0;
+  plan.lower_bound_s = 10.0;
+  plan.relays_used = 1;
+  plan.total_distance_m = 2.0;
+  return plan;
+}
+
+TEST(PlanConversionTest, PlanRoundTripsWithIdsAndDerivedFields) {
+  const RelayTree tree = TwoGoalTree();
+  const Plan plan = SamplePlan();
+  const relayplan::v1::Plan wire = ToProto(plan, tree, Strategy::kC1RelayLevelLowestChains);
+  EXPECT_EQ(wire.strategy(), relayplan::v1::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS);
+  ASSERT_EQ(wire.robots_size(), 4);
+  EXPECT_EQ(wire.robots(0).segments(0).leg().path_size(), 3);
+  EXPECT_EQ(wire.robots(0).segments(0).role(), relayplan::v1::ROLE_RELAY);
+  EXPECT_EQ(wire.robots(0).segments(1).stay().to_s(), 20.0);
+  EXPECT_EQ(wire.robots(1).segments(0).role(), relayplan::v1::ROLE_PRIMARY);
+  EXPECT_FALSE(wire.robots(3).reaches_base_station());
+  ASSERT_EQ(wire.services_size(), 1);
+  EXPECT_EQ(wire.services(0).goal_id(), "g-a");
+  EXPECT_EQ(wire.services(0).robot_id(), "r1");
+  EXPECT_EQ(wire.services(0).robot_index(), 1);
+  EXPECT_EQ(wire.services(0).chain(0).robot_id(), "r0");
+  EXPECT_EQ(wire.unserved(0).goal_id(), "g-b");
+  EXPECT_EQ(wire.unserved(0).reason(), relayplan::v1::UNSERVED_REASON_TEAM_TOO_SMALL);
+  EXPECT_THAT(wire.idle_robot_ids(), ElementsAre("r2"));
+  ASSERT_EQ(wire.excluded_robots_size(), 1);
+  EXPECT_EQ(wire.excluded_robots(0).robot_id(), "r3");
+  EXPECT_EQ(wire.excluded_robots(0).reason(), relayplan::v1::ROBOT_EXCLUSION_REASON_UNREACHABLE);
+  EXPECT_EQ(wire.relays_used(), 1);
+
+  // Through JSON and back to core.
+  ASSERT_OK_AND_ASSIGN(const std::string json, ToJson(wire, /*pretty=*/false));
+  EXPECT_THAT(json, HasSubstr("\"relays_used\":1"));
+  relayplan::v1::Plan parsed;
+  ASSERT_OK(FromJson(json, parsed));
+  ASSERT_OK_AND_ASSIGN(const Plan back, FromProto(parsed));
+  EXPECT_EQ(back.map_digest, plan.map_digest);
+  ASSERT_EQ(back.robots.size(), plan.robots.size());
+  for (size_t r = 0; r < plan.robots.size(); ++r) {
+    EXPECT_EQ(back.robots[r].id, plan.robots[r].id);
+    EXPECT_EQ(back.robots[r].start, plan.robots[r].start);
+    EXPECT_EQ(back.robots[r].reaches_base_station, plan.robots[r].reaches_base_station);
+    EXPECT_EQ(back.robots[r].distance_m, plan.robots[r].distance_m);
+    ASSERT_EQ(back.robots[r].segments.size(), plan.robots[r].segments.size());
+    for (size_t s = 0; s < plan.robots[r].segments.size(); ++s) {
+      const Segment& a = back.robots[r].segments[s];
+      const Segment& b = plan.robots[r].segments[s];
+      EXPECT_EQ(a.is_leg, b.is_leg);
+      EXPECT_EQ(a.path, b.path);
+      EXPECT_EQ(a.start_s, b.start_s);
+      EXPECT_EQ(a.end_s, b.end_s);
+      EXPECT_EQ(a.role, b.role);
+      EXPECT_EQ(a.cluster, b.cluster);
+    }
+  }
+  ASSERT_EQ(back.services.size(), 1u);
+  EXPECT_EQ(back.services[0].goal, 0);
+  EXPECT_EQ(back.services[0].cluster, 0);
+  EXPECT_EQ(back.services[0].robot, 1);
+  EXPECT_EQ(back.services[0].start_s, 12.0);
+  ASSERT_EQ(back.services[0].chain.size(), 1u);
+  EXPECT_EQ(back.services[0].chain[0].robot, 0);
+  EXPECT_EQ(back.services[0].chain[0].position, (Point2{2.5, 0.5}));
+  ASSERT_EQ(back.unserved.size(), 2u);
+  EXPECT_EQ(back.unserved[1].reason, UnservedReason::kOutsideMap);
+  EXPECT_EQ(back.mission_time_s, 12.0);
+  EXPECT_EQ(back.lower_bound_s, 10.0);
+  EXPECT_EQ(back.relays_used, 1);
+  EXPECT_EQ(back.total_distance_m, 2.0);
+}
+
+TEST(PlanConversionTest, MalformedWirePlanNamesTheField) {
+  relayplan::v1::Plan wire = ToProto(SamplePlan(), TwoGoalTree(), Strategy::kS1ClusterDistance);
+  wire.mutable_robots(0)->mutable_segments(1)->clear_kind();
+  wire.mutable_services(0)->set_robot_index(7);
+  EXPECT_THAT(FromProto(wire), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("plan.robots[0].segments[1]")));
+}
+
+TEST(PlanConversionTest, OutcomesAndTimings) {
+  const relayplan::v1::StrategyOutcome outcome =
+      ToProto(StrategyOutcome{Strategy::kS2RequiredRelays, false, 0.0, "deadline"});
+  EXPECT_EQ(outcome.strategy(), relayplan::v1::STRATEGY_S2_REQUIRED_RELAYS);
+  EXPECT_FALSE(outcome.ok());
+  EXPECT_EQ(outcome.error(), "deadline");
+
+  relayplan::v1::Metrics metrics;
+  AppendTimings({StageTiming{"relay_tree", 3.5, 2, 1}, StageTiming{"auto", 10.0, 40, 0}}, metrics);
+  ASSERT_EQ(metrics.stages_size(), 2);
+  EXPECT_EQ(metrics.stages(0).stage(), "relay_tree");
+  EXPECT_EQ(metrics.stages(0).duration_ms(), 3.5);
+  EXPECT_EQ(metrics.stages(1).cache_hits(), 40);
+  EXPECT_EQ(metrics.cache_hits(), 42);
+  EXPECT_EQ(metrics.cache_misses(), 1);
+}
+
+std::vector<std::string> Fields(const absl::Status& status) {
+  std::vector<std::string> fields;
+  if (auto bad = GetDetail<google::rpc::BadRequest>(status)) {
+    for (const auto& violation : bad->field_violations()) fields.push_back(violation.field());
+  }
+  return fields;
+}
+
+TEST(WithFieldViolationTest, CoreMessagesBecomeFieldViolations) {
+  absl::Status status = WithFieldViolation(absl::InvalidArgumentError("robots[3].start: is on a blocked cell"));
+  EXPECT_THAT(status, StatusIs(absl::StatusCode::kInvalidArgument, "robots[3].start_position: is on a blocked cell"));
+  EXPECT_THAT(Fields(status), ElementsAre("robots[3].start_position"));
+
+  EXPECT_THAT(Fields(WithFieldViolation(absl::InvalidArgumentError("goals[12].position: coordinates must be finite"))),
+              ElementsAre("goals[12].position"));
+  EXPECT_THAT(Fields(WithFieldViolation(absl::InvalidArgumentError("speed_mps: must be positive"))),
+              ElementsAre("speed_mps"));
+  EXPECT_THAT(Fields(WithFieldViolation(absl::InvalidArgumentError("order.graph.parent[2]: 5 is not a cluster"))),
+              ElementsAre("order.graph[2].parent"));
+  EXPECT_THAT(Fields(WithFieldViolation(absl::InvalidArgumentError("sequence: bad"), "order")),
+              ElementsAre("order.sequence"));
+
+  // Not a field message, not InvalidArgument, or already detailed: unchanged.
+  const absl::Status plain = absl::InvalidArgumentError("tree.clusters is empty: there is nothing to order");
+  EXPECT_EQ(WithFieldViolation(plain), plain);
+  const absl::Status deadline = absl::DeadlineExceededError("speed_mps: late");
+  EXPECT_EQ(WithFieldViolation(deadline), deadline);
+  ViolationCollector violations;
+  violations.Add("goals", "none");
+  const absl::Status detailed = violations.ToStatus();
+  EXPECT_EQ(WithFieldViolation(detailed), detailed);
+}
+
+}  // namespace
+}  // namespace relayplan::api
