@@ -1,1 +1,49 @@
-# client library and relayctl (not yet written)
+# The client side (DESIGN.md "Layout"):
+#   relayplan::client   the C++ client library of relayplan.v1.DeploymentPlanner
+#                       (digest handshake, deadlines, retries, TLS, status
+#                       details); depends on relayplan::proto only, no core.
+#                       Only deployment_planner_client.cc includes gRPC headers.
+#   relayplan::picture  SVG / PNG pictures of maps, fields, trees and plans
+#                       (wire messages + libpng; no core, no gRPC)
+#   relayplan::relayctl_lib  relayctl's pieces (flags, inputs, local planner),
+#                       linking api + core for --local
+#   relayctl            the CLI (DESIGN.md "The CLI contract")
+relayplan_cc_library(NAME client
+  HDRS deployment_planner_client.h status_text.h
+  SRCS deployment_planner_client.cc status_text.cc
+  DEPS relayplan::proto absl::status absl::statusor absl::strings
+  PRIVATE_DEPS relayplan::grpc_health_proto gRPC::grpc++ absl::str_format)
+
+relayplan_cc_library(NAME picture
+  HDRS picture.h
+  SRCS picture.cc
+  DEPS relayplan::proto_generated absl::status absl::statusor absl::span
+  PRIVATE_DEPS PNG::PNG absl::strings absl::str_format)
+
+relayplan_cc_library(NAME relayctl_lib
+  HDRS cli_flags.h cli_inputs.h local_planner.h progress.h cli_output.h
+  SRCS cli_flags.cc cli_inputs.cc local_planner.cc progress.cc cli_output.cc
+  DEPS relayplan::api relayplan::proto relayplan::grid relayplan::common absl::status absl::statusor
+       absl::strings
+  PRIVATE_DEPS relayplan::planner relayplan::mission relayplan::order relayplan::relay relayplan::comm
+               relayplan::fmm absl::str_format Threads::Threads)
+
+add_executable(relayctl relayctl.cc)
+target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::client relayplan::picture relayplan::api
+                      relayplan::fmm relayplan::grid absl::str_format absl::strings Threads::Threads)
+relayplan_warnings(relayctl)
+
+if(RELAYPLAN_BUILD_TESTS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/unit/client ${CMAKE_CURRENT_BINARY_DIR}/tests_unit_client)
+  # tests/integration/CMakeLists.txt belongs to the server tests; relayctl's
+  # end-to-end test is registered here.
+  relayplan_cc_test(NAME relayctl_test
+    SRCS ${PROJECT_SOURCE_DIR}/tests/integration/relayctl_test.cc
+    DEPS relayplan::proto relayplan::api relayplan::grid absl::strings
+    LABELS integration
+    TIMEOUT 300)
+  target_compile_definitions(relayctl_test PRIVATE
+    RELAYCTL_BINARY="$<TARGET_FILE:relayctl>"
+    RELAYPLAN_SERVER_BINARY="$<TARGET_FILE:relayplan-server>")
+  add_dependencies(relayctl_test relayctl relayplan-server)
+endif()
