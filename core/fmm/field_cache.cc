@@ -267,6 +267,14 @@ absl::StatusOr<float> Field::Distance(CellIndex cell, const StopCondition& stop)
   return *value;
 }
 
+std::optional<float> Field::FrozenDistance(CellIndex cell) const {
+  if (cell < 0 || cell >= width_ * height_) return std::nullopt;
+  if (complete()) return marcher_.Value(cell);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!marcher_.IsFrozen(cell)) return std::nullopt;
+  return marcher_.Value(cell);
+}
+
 absl::Status Field::EnsureFrozen(absl::Span<const CellIndex> cells, const StopCondition& stop) {
   for (const CellIndex cell : cells) {
     if (cell < 0 || cell >= width_ * height_) {

@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -91,6 +92,9 @@ class Field {
   // InvalidArgument for a cell outside the map; DeadlineExceeded/Cancelled
   // from `stop` (the field stays valid and resumable).
   [[nodiscard]] absl::StatusOr<float> Distance(CellIndex cell, const StopCondition& stop = StopCondition());
+  // The cell's value when it is frozen already, nullopt otherwise (or when
+  // the cell is outside the map); never marches.
+  [[nodiscard]] std::optional<float> FrozenDistance(CellIndex cell) const;
   // Marches until every cell in `cells` is frozen. Same codes as Distance.
   [[nodiscard]] absl::Status EnsureFrozen(absl::Span<const CellIndex> cells,
                                           const StopCondition& stop = StopCondition());

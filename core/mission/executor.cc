@@ -25,86 +25,100 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kStopCheckInterval = 64;
 
 // Travel costs and paths between cells, from the uniform-speed fields of the
-// cache. A cost matrix is read from the fields of whichever side has fewer
-// distinct cells (the robots' cells or the targets'), and the legs of that
-// decision descend the same fields, so no other field is marched for them.
+// cache (metres).
+//
+// Every trip goes to a target that belongs to a cluster, and each cluster's
+// x_mc has a complete field (the cluster costs need it), which serves as a
+// hub. Each (robot, target) pair is costed and routed by the first rule that
+// applies, and its leg descends the same fields as its cost:
+// - nearby trips (a robot picking its next goal inside its cluster): the
+//   robot's field, marched only until the cluster's goals are frozen (exact);
+// - the robot's field is complete: its value and its descent (exact);
+// - the target's field is complete: likewise (exact);
+// - otherwise the hub h of the target's cluster: the cost is D_h(r) + D_h(t),
+//   an upper bound of the distance, and the path follows the hub field's
+//   descent from r until it enters the part of t's field frozen out to h,
+//   then descends t's field.
+// So no field is completed for a single trip: a cold plan marches one
+// complete field per cluster plus partial fields around the targets.
 class Travel {
  public:
+  struct Target {
+    CellIndex cell;
+    CellIndex hub;  // the x_mc of the target's cluster
+  };
+
   Travel(const OccupancyGrid& grid, FieldCache& cache, const StopCondition& stop)
       : grid_(grid), cache_(cache), stop_(stop) {}
 
-  // Metres from each `from` cell (rows) to each `to` cell (columns).
-  // `*from_side` says which fields were used, for Path.
-  //
-  // `reach` says how far the fields are marched: kNearby marches each only
-  // until the other side's cells are frozen (a robot picking its next goal
-  // inside a cluster); kAcross completes them, since trips between clusters
-  // span most of the map and a completed field serves every later request
-  // (other strategies, other robots) without marching again.
-  enum class Reach { kNearby, kAcross };
-  absl::StatusOr<Eigen::MatrixXd> Costs(absl::Span<const CellIndex> from, absl::Span<const CellIndex> to,
-                                        Reach reach, bool* from_side) {
-    const std::vector<CellIndex> distinct_from = Distinct(from);
-    const std::vector<CellIndex> distinct_to = Distinct(to);
-    // The side whose fields need the least marching: fewer incomplete fields,
-    // then fewer fields.
-    RELAYPLAN_ASSIGN_OR_RETURN(const int incomplete_from, IncompleteFields(distinct_from));
-    RELAYPLAN_ASSIGN_OR_RETURN(const int incomplete_to, IncompleteFields(distinct_to));
-    *from_side = incomplete_from != incomplete_to ? incomplete_from < incomplete_to
-                                                  : distinct_from.size() <= distinct_to.size();
+  // Metres from each `from` cell (rows) to each target (columns).
+  absl::StatusOr<Eigen::MatrixXd> Costs(absl::Span<const CellIndex> from, absl::Span<const Target> to, bool nearby) {
     Eigen::MatrixXd costs(from.size(), to.size());
-    const std::vector<CellIndex>& sources = *from_side ? distinct_from : distinct_to;
-    const std::vector<CellIndex>& targets = *from_side ? distinct_to : distinct_from;
-    std::unordered_map<CellIndex, std::shared_ptr<Field>> fields;
-    for (CellIndex source : sources) {
-      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(source));
-      if (reach == Reach::kAcross) {
-        RELAYPLAN_RETURN_IF_ERROR(field->Complete(stop_));
-      } else {
+    if (nearby) {
+      std::vector<CellIndex> targets;
+      for (const Target& t : to) targets.push_back(t.cell);
+      for (size_t i = 0; i < from.size(); ++i) {
+        RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(from[i]));
         RELAYPLAN_RETURN_IF_ERROR(field->EnsureFrozen(targets, stop_));
+        for (size_t j = 0; j < to.size(); ++j) {
+          RELAYPLAN_ASSIGN_OR_RETURN(const float value, field->Distance(to[j].cell, stop_));
+          costs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
+        }
       }
-      fields.emplace(source, std::move(field));
+      return costs;
     }
     for (size_t i = 0; i < from.size(); ++i) {
+      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> robot, FieldAt(from[i]));
       for (size_t j = 0; j < to.size(); ++j) {
-        const CellIndex source = *from_side ? from[i] : to[j];
-        const CellIndex target = *from_side ? to[j] : from[i];
-        RELAYPLAN_ASSIGN_OR_RETURN(const float value, fields[source]->Distance(target, stop_));
+        double value;
+        if (robot->complete()) {
+          value = robot->CompleteDistance(to[j].cell);
+        } else {
+          RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, FieldAt(to[j].cell));
+          if (target->complete()) {
+            value = target->CompleteDistance(from[i]);
+          } else {
+            RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(to[j].hub));
+            value = static_cast<double>(hub->CompleteDistance(from[i])) + hub->CompleteDistance(to[j].cell);
+          }
+        }
         costs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
       }
     }
     return costs;
   }
 
-  // The path from `from` to `to` (cells, centres), descending the field of
-  // `from` (reversed) or of `to`.
-  absl::StatusOr<GridPath> Path(CellIndex from, CellIndex to, bool from_side) {
-    if (from_side) {
-      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(from));
-      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, field->DescendFrom(grid_, to, stop_));
+  // The path from `from` to `to` (cells and centres), by the rules above.
+  absl::StatusOr<GridPath> Path(CellIndex from, const Target& to, bool nearby) {
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> robot, FieldAt(from));
+    if (nearby || robot->complete()) {
+      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, robot->DescendFrom(grid_, to.cell, stop_));
       std::reverse(path.cells.begin(), path.cells.end());
       std::reverse(path.points.begin(), path.points.end());
       return path;
     }
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(to));
-    return field->DescendFrom(grid_, from, stop_);
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, FieldAt(to.cell));
+    if (target->complete()) return target->DescendFrom(grid_, from, stop_);
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(to.hub));
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath approach, hub->DescendFrom(grid_, from, stop_));
+    if (to.cell == to.hub) return approach;
+    RELAYPLAN_RETURN_IF_ERROR(target->EnsureFrozen({to.hub}, stop_));
+    size_t junction = 0;
+    while (junction + 1 < approach.cells.size() && !target->FrozenDistance(approach.cells[junction])) ++junction;
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath rest, target->DescendFrom(grid_, approach.cells[junction], stop_));
+    approach.cells.resize(junction);
+    approach.points.resize(junction);
+    approach.cells.insert(approach.cells.end(), rest.cells.begin(), rest.cells.end());
+    approach.points.insert(approach.points.end(), rest.points.begin(), rest.points.end());
+    approach.length_m = PathLength(approach.points);
+    return approach;
   }
 
  private:
-  static std::vector<CellIndex> Distinct(absl::Span<const CellIndex> cells) {
-    std::vector<CellIndex> distinct(cells.begin(), cells.end());
-    std::sort(distinct.begin(), distinct.end());
-    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-    return distinct;
-  }
-
-  absl::StatusOr<int> IncompleteFields(const std::vector<CellIndex>& sources) {
-    int incomplete = 0;
-    for (CellIndex source : sources) {
-      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(source));
-      if (!field->complete()) ++incomplete;
-    }
-    return incomplete;
+  absl::StatusOr<std::shared_ptr<Field>> CompleteFieldAt(CellIndex source) {
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(source));
+    RELAYPLAN_RETURN_IF_ERROR(field->Complete(stop_));
+    return field;
   }
 
   absl::StatusOr<std::shared_ptr<Field>> FieldAt(CellIndex source) {
@@ -306,12 +320,12 @@ class Mission {
 
     // Relay positions of the clusters being opened, in one assignment.
     std::vector<std::pair<int, int>> slot_refs;  // (cluster, slot)
-    std::vector<CellIndex> slot_cells;
+    std::vector<Travel::Target> slot_cells;
     for (int c : opening) {
       plan_.relays_used += Relays(c);
       for (int s = 0; s < Relays(c); ++s) {
         slot_refs.push_back({c, s});
-        slot_cells.push_back(clusters_[c].slots[s]);
+        slot_cells.push_back({clusters_[c].slots[s], tree_.clusters[c].x_mc.index});
       }
       if (Relays(c) == 0) clusters_[c].ready = true;
     }
@@ -330,14 +344,12 @@ class Mission {
   // Assigns robots to target cells by Hungarian on travel distance and sends
   // them. For relay slots `slot_refs` names each cell's (cluster, slot); for
   // visitors the caller sends them itself (the returned robot per cell).
-  absl::StatusOr<std::vector<int>> AssignCells(absl::Span<const int> robots, absl::Span<const CellIndex> cells,
+  absl::StatusOr<std::vector<int>> AssignCells(absl::Span<const int> robots, absl::Span<const Travel::Target> cells,
                                                double now, RobotRole role,
                                                const std::vector<std::pair<int, int>>* slot_refs) {
     std::vector<CellIndex> robot_cells;
     for (int r : robots) robot_cells.push_back(runtime_[r].cell);
-    bool from_side = true;
-    RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs,
-                               travel_.Costs(robot_cells, cells, Travel::Reach::kAcross, &from_side));
+    RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs, travel_.Costs(robot_cells, cells, /*nearby=*/false));
     RELAYPLAN_ASSIGN_OR_RETURN(const Assignment assignment, SolveLinearAssignment(costs, stop_));
     std::vector<int> robot_of_cell(cells.size(), -1);
     for (size_t j = 0; j < cells.size(); ++j) {
@@ -354,11 +366,10 @@ class Mission {
         robot.state = RobotState::kToRelay;
         robot.cluster = c;
         robot.slot = s;
-        RELAYPLAN_RETURN_IF_ERROR(Depart(robots[row], cells[j], now, RobotRole::kRelay, c, from_side,
-                                         EventKind::kArriveRelay));
+        RELAYPLAN_RETURN_IF_ERROR(
+            Depart(robots[row], cells[j], now, RobotRole::kRelay, c, /*nearby=*/false, EventKind::kArriveRelay));
       }
     }
-    last_from_side_ = from_side;
     return robot_of_cell;
   }
 
@@ -426,11 +437,12 @@ class Mission {
     }
     if (wanting.empty()) return absl::OkStatus();
     const std::vector<int> share = ProportionalShares(static_cast<int>(free.size()), unassigned);
-    std::vector<CellIndex> share_cells;
+    std::vector<Travel::Target> share_cells;
     std::vector<int> share_cluster;
     for (size_t i = 0; i < wanting.size(); ++i) {
+      const CellIndex x_mc = tree_.clusters[wanting[i]].x_mc.index;
       for (int k = 0; k < share[i]; ++k) {
-        share_cells.push_back(tree_.clusters[wanting[i]].x_mc.index);
+        share_cells.push_back({x_mc, x_mc});
         share_cluster.push_back(wanting[i]);
       }
     }
@@ -443,11 +455,10 @@ class Mission {
       if (members.empty()) continue;
       std::sort(members.begin(), members.end());
       ClusterRuntime& cluster = clusters_[c];
-      std::vector<CellIndex> goal_cells;
-      for (int g : cluster.unassigned) goal_cells.push_back(tree_.goal_cells[g]);
+      std::vector<Travel::Target> goal_cells;
+      for (int g : cluster.unassigned) goal_cells.push_back({tree_.goal_cells[g], tree_.clusters[c].x_mc.index});
       RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<int> robot_of_goal,
                                  AssignCells(members, goal_cells, now, RobotRole::kPrimary, nullptr));
-      const bool from_side = last_from_side_;
       std::vector<int> still_unassigned;
       for (size_t j = 0; j < cluster.unassigned.size(); ++j) {
         const int r = robot_of_goal[j];
@@ -455,19 +466,20 @@ class Mission {
           still_unassigned.push_back(cluster.unassigned[j]);
           continue;
         }
-        RELAYPLAN_RETURN_IF_ERROR(SendToGoal(r, c, cluster.unassigned[j], now, from_side));
+        RELAYPLAN_RETURN_IF_ERROR(SendToGoal(r, c, cluster.unassigned[j], now, /*nearby=*/false));
       }
       cluster.unassigned.swap(still_unassigned);
     }
     return absl::OkStatus();
   }
 
-  absl::Status SendToGoal(int r, int c, int goal, double now, bool from_side) {
+  absl::Status SendToGoal(int r, int c, int goal, double now, bool nearby) {
     RobotRuntime& robot = runtime_[r];
     robot.state = RobotState::kToGoal;
     robot.cluster = c;
     robot.goal = goal;
-    return Depart(r, tree_.goal_cells[goal], now, RobotRole::kPrimary, c, from_side, EventKind::kArriveGoal);
+    return Depart(r, {tree_.goal_cells[goal], tree_.clusters[c].x_mc.index}, now, RobotRole::kPrimary, c, nearby,
+                  EventKind::kArriveGoal);
   }
 
   void CloseStay(int r, double now) {
@@ -492,13 +504,14 @@ class Mission {
     runtime_[r].stay_cluster = cluster;
   }
 
-  absl::Status Depart(int r, CellIndex target, double now, RobotRole role, int cluster, bool from_side,
+  absl::Status Depart(int r, Travel::Target to, double now, RobotRole role, int cluster, bool nearby,
                       EventKind arrival) {
+    const CellIndex target = to.cell;
     RobotRuntime& robot = runtime_[r];
     CloseStay(r, now);
     double arrival_time = now;
     if (target != robot.cell || !(robot.position == grid_.CellCentre(target))) {
-      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, travel_.Path(robot.cell, target, from_side));
+      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, travel_.Path(robot.cell, to, nearby));
       if (!(path.points.front() == robot.position)) path.points.insert(path.points.begin(), robot.position);
       const double length = PathLength(path.points);
       arrival_time = now + length / options_.speed_mps;
@@ -583,18 +596,16 @@ class Mission {
     --cluster.remaining;
 
     if (!cluster.unassigned.empty()) {
-      std::vector<CellIndex> goal_cells;
-      for (int g : cluster.unassigned) goal_cells.push_back(tree_.goal_cells[g]);
-      bool from_side = true;
+      std::vector<Travel::Target> goal_cells;
+      for (int g : cluster.unassigned) goal_cells.push_back({tree_.goal_cells[g], tree_.clusters[c].x_mc.index});
       const CellIndex here[1] = {robot.cell};
-      RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs,
-                                 travel_.Costs(here, goal_cells, Travel::Reach::kNearby, &from_side));
+      RELAYPLAN_ASSIGN_OR_RETURN(const Eigen::MatrixXd costs, travel_.Costs(here, goal_cells, /*nearby=*/true));
       std::vector<int> all(cluster.unassigned.size());
       for (size_t j = 0; j < all.size(); ++j) all[j] = static_cast<int>(j);
       RELAYPLAN_ASSIGN_OR_RETURN(const int pick, CheapestRemainingTask(costs.row(0), all));
       const int goal = cluster.unassigned[pick];
       cluster.unassigned.erase(cluster.unassigned.begin() + pick);
-      return SendToGoal(r, c, goal, now, from_side);
+      return SendToGoal(r, c, goal, now, /*nearby=*/true);
     }
     Free(r, now);
     if (cluster.remaining == 0) {
@@ -631,7 +642,6 @@ class Mission {
   int64_t next_event_ = 0;
   size_t next_in_sequence_ = 0;
   bool freed_ = false;
-  bool last_from_side_ = true;
   Plan plan_;
 };
 
