@@ -3,7 +3,8 @@
 # Idempotent: when every package is already installed it exits within a second
 # without touching apt. Usage: docker/install-deps.sh [build|runtime|test]
 #   build   (default) compilers, libraries and headers to build everything
-#   test    build + the tools the test suite drives (python grpc client, ccache)
+#   test    build + the tools the test suite drives (python grpc client, ccache,
+#           nginx for the map-affinity test of deploy/)
 #   runtime the shared libraries the server binary needs (used by the container)
 set -euo pipefail
 
@@ -19,6 +20,7 @@ build_packages=(
 )
 test_packages=(
   python3 python3-grpcio python3-grpc-tools python3-protobuf openssl procps
+  nginx
 )
 runtime_packages=(
   libgrpc++1.51 libprotobuf32 libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0
