@@ -27,20 +27,23 @@ constexpr int kStopCheckInterval = 64;
 // Travel costs and paths between cells, from the uniform-speed fields of the
 // cache (metres).
 //
-// Every trip goes to a target that belongs to a cluster, and each cluster's
-// x_mc has a complete field (the cluster costs need it), which serves as a
-// hub. Each (robot, target) pair is costed and routed by the first rule that
-// applies, and its leg descends the same fields as its cost:
+// Anchors are the BS and the clusters' x_mc: their fields are completed once
+// and shared by every trip (the cluster costs computed most of them). Every
+// target belongs to a cluster, whose x_mc is its hub. Each (robot, target)
+// pair is costed and routed by the first rule that applies, and its leg
+// descends the same fields as its cost:
 // - nearby trips (a robot picking its next goal inside its cluster): the
 //   robot's field, marched only until the cluster's goals are frozen (exact);
-// - the robot's field is complete: its value and its descent (exact);
-// - the target's field is complete: likewise (exact);
+// - the robot stands on an anchor: the anchor's field (exact);
+// - the target is an anchor: the anchor's field (exact);
 // - otherwise the hub h of the target's cluster: the cost is D_h(r) + D_h(t),
 //   an upper bound of the distance, and the path follows the hub field's
-//   descent from r until it enters the part of t's field frozen out to h,
-//   then descends t's field.
-// So no field is completed for a single trip: a cold plan marches one
-// complete field per cluster plus partial fields around the targets.
+//   descent from r until it enters the ball D_t < D_t(h) around t (frozen
+//   once h is), then descends t's field.
+// The rules depend only on the cells, never on what the cache holds, and a
+// partial field's frozen values equal a complete one's, so a plan does not
+// depend on the cache's history. No field is completed for a single trip: a
+// cold plan marches the anchors' fields plus partial fields around targets.
 class Travel {
  public:
   struct Target {
@@ -48,8 +51,9 @@ class Travel {
     CellIndex hub;  // the x_mc of the target's cluster
   };
 
-  Travel(const OccupancyGrid& grid, FieldCache& cache, const StopCondition& stop)
-      : grid_(grid), cache_(cache), stop_(stop) {}
+  Travel(const OccupancyGrid& grid, FieldCache& cache, const StopCondition& stop,
+         std::unordered_set<CellIndex> anchors)
+      : grid_(grid), cache_(cache), stop_(stop), anchors_(std::move(anchors)) {}
 
   // Metres from each `from` cell (rows) to each target (columns).
   absl::StatusOr<Eigen::MatrixXd> Costs(absl::Span<const CellIndex> from, absl::Span<const Target> to, bool nearby) {
@@ -68,14 +72,17 @@ class Travel {
       return costs;
     }
     for (size_t i = 0; i < from.size(); ++i) {
-      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> robot, FieldAt(from[i]));
+      std::shared_ptr<Field> robot;
+      if (anchors_.count(from[i])) {
+        RELAYPLAN_ASSIGN_OR_RETURN(robot, CompleteFieldAt(from[i]));
+      }
       for (size_t j = 0; j < to.size(); ++j) {
         double value;
-        if (robot->complete()) {
+        if (robot) {
           value = robot->CompleteDistance(to[j].cell);
         } else {
-          RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, FieldAt(to[j].cell));
-          if (target->complete()) {
+          if (anchors_.count(to[j].cell)) {
+            RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, CompleteFieldAt(to[j].cell));
             value = target->CompleteDistance(from[i]);
           } else {
             RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(to[j].hub));
@@ -90,21 +97,24 @@ class Travel {
 
   // The path from `from` to `to` (cells and centres), by the rules above.
   absl::StatusOr<GridPath> Path(CellIndex from, const Target& to, bool nearby) {
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> robot, FieldAt(from));
-    if (nearby || robot->complete()) {
+    if (nearby || anchors_.count(from)) {
+      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> robot, FieldAt(from));
       RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, robot->DescendFrom(grid_, to.cell, stop_));
       std::reverse(path.cells.begin(), path.cells.end());
       std::reverse(path.points.begin(), path.points.end());
       return path;
     }
     RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, FieldAt(to.cell));
-    if (target->complete()) return target->DescendFrom(grid_, from, stop_);
+    if (anchors_.count(to.cell)) return target->DescendFrom(grid_, from, stop_);
     RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(to.hub));
     RELAYPLAN_ASSIGN_OR_RETURN(GridPath approach, hub->DescendFrom(grid_, from, stop_));
-    if (to.cell == to.hub) return approach;
-    RELAYPLAN_RETURN_IF_ERROR(target->EnsureFrozen({to.hub}, stop_));
+    RELAYPLAN_ASSIGN_OR_RETURN(const float radius, target->Distance(to.hub, stop_));
     size_t junction = 0;
-    while (junction + 1 < approach.cells.size() && !target->FrozenDistance(approach.cells[junction])) ++junction;
+    auto inside = [&](CellIndex c) {
+      const std::optional<float> d = target->FrozenDistance(c);
+      return d.has_value() && *d < radius;
+    };
+    while (junction + 1 < approach.cells.size() && !inside(approach.cells[junction])) ++junction;
     RELAYPLAN_ASSIGN_OR_RETURN(GridPath rest, target->DescendFrom(grid_, approach.cells[junction], stop_));
     approach.cells.resize(junction);
     approach.points.resize(junction);
@@ -132,6 +142,7 @@ class Travel {
   const OccupancyGrid& grid_;
   FieldCache& cache_;
   const StopCondition& stop_;
+  const std::unordered_set<CellIndex> anchors_;
   // Fields this mission used, kept alive even if the cache evicts them.
   std::unordered_map<CellIndex, std::shared_ptr<Field>> held_;
 };
@@ -187,8 +198,14 @@ class Mission {
         order_(order),
         options_(options),
         stop_(stop),
-        travel_(grid, cache, stop) {
+        travel_(grid, cache, stop, Anchors(tree)) {
     if (order.graph) graph_order_ = GraphOrder(*order.graph, cluster_distance);
+  }
+
+  static std::unordered_set<CellIndex> Anchors(const RelayTree& tree) {
+    std::unordered_set<CellIndex> anchors{tree.base_station_cell.index};
+    for (const Cluster& cluster : tree.clusters) anchors.insert(cluster.x_mc.index);
+    return anchors;
   }
 
   absl::StatusOr<Plan> Run() {
