@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""Map-affinity test of deploy/nginx/local/nginx.conf against real servers.
+"""Map-affinity test of deploy/nginx/local/nginx.conf (or deploy/haproxy/local.cfg)
+against real servers.
 
 Starts three relayplan-server processes on 127.0.0.1 (free ports, --port_file),
-nginx from a scratch prefix in front of them (the committed local config with
-its ports replaced), and checks through nginx that
+nginx from a scratch prefix (or haproxy) in front of them (the committed local
+config with its ports replaced), and checks through the balancer that
   1. every call carrying the same x-map-digest lands on the same backend
      (the backend is identified by which server's JSON log holds the call's
      x-request-id), and the digests spread over more than one backend;
@@ -18,7 +19,7 @@ grpc.health.v1.Health/Check with an empty request (SERVING = b"\\x08\\x01").
 A transport failure (UNAVAILABLE, a 502 turned UNKNOWN/INTERNAL by nginx) is
 what the test rejects. Kills only the processes it started; bounded by --timeout.
 
-Usage: affinity_test.py --server BIN --nginx-conf FILE [--nginx nginx] [--timeout 50]
+Usage: affinity_test.py --server BIN (--nginx-conf FILE | --haproxy-conf FILE) [--timeout 50]
 """
 import argparse
 import hashlib
@@ -67,7 +68,7 @@ class Harness:
         self.args = args
         self.dir = tempfile.mkdtemp(prefix="relayplan-affinity-")
         self.servers = []  # dicts: proc, port, log
-        self.nginx = None
+        self.lb = None
         self.channel = None
 
     # --- processes --------------------------------------------------------
@@ -89,43 +90,50 @@ class Harness:
                 raise Failure(f"relayplan-server exited with {s['proc'].returncode}: {open(s['log']).read()[-2000:]}")
             s["port"] = int(open(s["port_file"]).read().strip())
 
-    def start_nginx(self):
-        conf = open(self.args.nginx_conf).read()
-        template_ports = ["50061", "50062", "50063"]
-        for template, s in zip(template_ports, self.servers):
+    def start_balancer(self):
+        """Starts nginx (--nginx-conf) or haproxy (--haproxy-conf) on a free port, backends replaced."""
+        kind = "haproxy" if self.args.haproxy_conf else "nginx"
+        conf_file = self.args.haproxy_conf or self.args.nginx_conf
+        conf = open(conf_file).read()
+        for template, s in zip(["50061", "50062", "50063"], self.servers):
             if f"127.0.0.1:{template} " not in conf:
-                raise Failure(f"{self.args.nginx_conf} has no backend 127.0.0.1:{template}")
+                raise Failure(f"{conf_file} has no backend 127.0.0.1:{template}")
             conf = conf.replace(f"127.0.0.1:{template} ", f"127.0.0.1:{s['port']} ")
-        if "listen 127.0.0.1:8080 http2;" not in conf:
-            raise Failure(f"{self.args.nginx_conf} has no 'listen 127.0.0.1:8080 http2;'")
+        listen = "listen 127.0.0.1:8080 http2;" if kind == "nginx" else "bind 127.0.0.1:8081 proto h2"
+        if listen not in conf:
+            raise Failure(f"{conf_file} has no '{listen}'")
         self.lb_port = free_port()
-        conf = conf.replace("listen 127.0.0.1:8080 http2;", f"listen 127.0.0.1:{self.lb_port} http2;")
-        prefix = os.path.join(self.dir, "nginx")
+        conf = conf.replace(listen, listen.replace(listen.split()[1], f"127.0.0.1:{self.lb_port}"))
+        prefix = os.path.join(self.dir, kind)
         os.makedirs(prefix)
-        conf_path = os.path.join(prefix, "nginx.conf")
+        conf_path = os.path.join(prefix, os.path.basename(conf_file))
         with open(conf_path, "w") as f:
             f.write(conf)
-        self.nginx_log = os.path.join(self.dir, "nginx.stderr")
-        with open(self.nginx_log, "wb") as log:
-            self.nginx = subprocess.Popen([self.args.nginx, "-p", prefix, "-e", "stderr", "-c", conf_path],
-                                          stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
-        self.access_log = os.path.join(prefix, "access.log")
+        self.lb_log = os.path.join(self.dir, f"{kind}.stderr")
+        if kind == "nginx":
+            command = [self.args.nginx, "-p", prefix, "-e", "stderr", "-c", conf_path]
+        else:
+            command = [self.args.haproxy, "-db", "-f", conf_path]
+        with open(self.lb_log, "wb") as log:
+            self.lb = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                          cwd=prefix)
 
         def listening():
-            if self.nginx.poll() is not None:
-                raise Failure(f"nginx exited with {self.nginx.returncode}: {open(self.nginx_log).read()[-2000:]}")
+            if self.lb.poll() is not None:
+                raise Failure(f"{kind} exited with {self.lb.returncode}: {open(self.lb_log).read()[-2000:]}")
             try:
                 socket.create_connection(("127.0.0.1", self.lb_port), timeout=0.2).close()
                 return True
             except OSError:
                 return False
-        wait_for(listening, "nginx to listen", 10)
+        wait_for(listening, f"{kind} to listen", 10)
         self.channel = grpc.insecure_channel(f"127.0.0.1:{self.lb_port}")
+        return kind
 
     def stop(self):
         if self.channel is not None:
             self.channel.close()
-        procs = ([self.nginx] if self.nginx else []) + [s["proc"] for s in self.servers]
+        procs = ([self.lb] if self.lb else []) + [s["proc"] for s in self.servers]
         for p in procs:
             if p.poll() is None:
                 p.send_signal(signal.SIGTERM)
@@ -178,8 +186,11 @@ class Harness:
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--server", required=True)
-    parser.add_argument("--nginx-conf", required=True)
+    group = parser.add_mutually_exclusive_group(required=True)
+    group.add_argument("--nginx-conf")
+    group.add_argument("--haproxy-conf")
     parser.add_argument("--nginx", default="nginx")
+    parser.add_argument("--haproxy", default="haproxy")
     parser.add_argument("--timeout", type=float, default=50)
     parser.add_argument("--keep", action="store_true", help="keep the scratch folder (logs) for debugging")
     args = parser.parse_args()
@@ -194,8 +205,8 @@ def main():
     started = time.monotonic()
     try:
         h.start_servers(3)
-        h.start_nginx()
-        wait_for(lambda: h.health(), "health SERVING through nginx", 10)
+        kind = h.start_balancer()
+        wait_for(lambda: h.health(), f"health SERVING through {kind}", 10)
 
         digests = [hashlib.sha256(f"relayplan-map-{i}".encode()).hexdigest() for i in range(13)]
         rounds = 4
@@ -256,7 +267,7 @@ def main():
         if len(used) < 2:
             raise Failure(f"calls without x-map-digest all went to backend {used}")
         print(f"no header: 12 calls spread over backends {used}")
-        print(f"affinity_test: OK in {time.monotonic() - started:.1f} s")
+        print(f"affinity_test ({kind}): OK in {time.monotonic() - started:.1f} s")
         return 0
     except Failure as e:
         print(f"affinity_test: FAIL: {e}", file=sys.stderr)

@@ -9,6 +9,7 @@
 #      `haproxy -c` on deploy/haproxy/*.cfg
 #   d. map affinity and failover through the local nginx config in front of
 #      three real relayplan-server processes (tests/deploy/affinity_test.py)
+#   e. the same through the local haproxy config
 # A part whose tool is missing (kubectl, npm/node, nginx, haproxy, python3-grpcio,
 # the server binary) is skipped with a message saying so; a part that runs and
 # fails fails the check. Exit 0 when nothing failed, 1 when a part failed (or,
@@ -129,6 +130,20 @@ else
     pass "d affinity:"; sed 's/^/      /' "$work/affinity.out"
   else
     fail d "affinity:"; sed 's/^/      /' "$work/affinity.out"
+  fi
+fi
+
+# --- e. affinity through haproxy ---------------------------------------------------------
+if ! command -v haproxy >/dev/null; then
+  skip e "haproxy not found: haproxy affinity test not run (the alternative balancer)"
+elif [ -z "$server" ] || [ ! -x "$server" ] || ! /usr/bin/python3 -c 'import grpc' 2>/dev/null; then
+  skip e "relayplan-server or python3-grpcio missing: haproxy affinity test not run"
+else
+  if /usr/bin/python3 "$here/affinity_test.py" --server "$server" \
+       --haproxy-conf "$repo/deploy/haproxy/local.cfg" --timeout 45 >"$work/affinity-haproxy.out" 2>&1; then
+    pass "e affinity:"; sed 's/^/      /' "$work/affinity-haproxy.out"
+  else
+    fail e "affinity (haproxy):"; sed 's/^/      /' "$work/affinity-haproxy.out"
   fi
 fi
 
