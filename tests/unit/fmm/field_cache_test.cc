@@ -67,6 +67,25 @@ TEST(FieldCacheTest, FieldValuesEqualTheSolver) {
   EXPECT_THAT(field->Distance(-3), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("outside")));
 }
 
+TEST(FieldCacheTest, FrozenDistanceNeverMarches) {
+  const OccupancyGrid grid = testing::RandomObstacleGrid(200, 200, 0.1, 8, 0.2, 8);
+  const CellIndex s = FreeNear(grid, 100, 100);
+  ASSERT_OK_AND_ASSIGN(const std::vector<float> full, SolveFastMarching(grid, {s}));
+  FieldCache cache;
+  ASSERT_OK_AND_ASSIGN(auto field, cache.GetField(grid, s, SpeedKind::kUniform));
+  const CellIndex near = FreeNear(grid, 103, 100);
+  const CellIndex far = FreeNear(grid, 190, 190);
+  EXPECT_FALSE(field->FrozenDistance(far).has_value());
+  ASSERT_OK(field->EnsureFrozen({near}));
+  ASSERT_TRUE(field->FrozenDistance(near).has_value());
+  EXPECT_EQ(*field->FrozenDistance(near), full[near]);
+  EXPECT_FALSE(field->FrozenDistance(far).has_value());
+  EXPECT_FALSE(field->FrozenDistance(-1).has_value());
+  EXPECT_FALSE(field->complete());
+  ASSERT_OK(field->Complete());
+  EXPECT_EQ(*field->FrozenDistance(far), full[far]);
+}
+
 TEST(FieldCacheTest, EightThreadsSameKeyComputeOnce) {
   const OccupancyGrid grid = testing::RandomObstacleGrid(400, 300, 0.05, 5, 0.2, 10);
   const CellIndex s = FreeNear(grid, 200, 150);
