@@ -31,8 +31,9 @@ std::string Lower(std::string text) {
 
 absl::StatusOr<std::string> ReadFileText(const std::string& path) {
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": no such file"));
+  if (!std::filesystem::exists(path, error)) return absl::InvalidArgumentError(absl::StrCat(path, ": no such file"));
+  if (std::filesystem::is_directory(path, error)) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": is a directory, not a file"));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) return absl::InvalidArgumentError(absl::StrCat(path, ": cannot read"));
@@ -72,7 +73,7 @@ absl::StatusOr<LoadedMap> LoadMapFromFlags(const CliFlags& flags) {
       options.resolution_m = **resolution;
     }
     std::error_code error;
-    if (!std::filesystem::is_regular_file(loaded.source, error)) {
+    if (!std::filesystem::exists(loaded.source, error)) {
       return absl::InvalidArgumentError(absl::StrCat("--map: ", loaded.source, ": no such file"));
     }
     auto file = LoadMapFile(loaded.source, options);

@@ -105,6 +105,19 @@ PrunedTree PruneForTeam(const OccupancyGrid& grid, const RelayTree& tree, const 
   return pruned;
 }
 
+// As the server: a team that reaches nothing is bad input.
+absl::Status CheckTeamServes(const PrunedTree& pruned) {
+  if (pruned.usable_robots == 0) {
+    return absl::InvalidArgumentError(
+        "robots: none of the robots can reach the base station (their start cells are not connected to it)");
+  }
+  if (pruned.tree.clusters.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("robots: the ", pruned.usable_robots,
+                                                   " robots that reach the base station cannot serve any cluster"));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 LocalPlanner::LocalPlanner(std::function<void(const std::string&)> on_stage)
@@ -171,11 +184,7 @@ absl::StatusOr<v1::OrderClustersResponse> LocalPlanner::OrderClusters(const Occu
   AddValidateStage(metrics, start);
   if (!request.validate_only()) {
     PrunedTree pruned = PruneForTeam(grid, *tree, *robots);
-    if (pruned.tree.clusters.empty()) {
-      return absl::FailedPreconditionError(
-          pruned.usable_robots == 0 ? "robots: no robot can reach the base station"
-                                    : "tree: no cluster fits the team (every cluster is team-too-small)");
-    }
+    RELAYPLAN_RETURN_IF_ERROR(CheckTeamServes(pruned));
     ClusterCosts costs;
     {
       Stage stage("cluster_costs", *cache_, metrics, on_stage_);
@@ -240,11 +249,7 @@ absl::StatusOr<v1::AllocateResponse> LocalPlanner::Allocate(const OccupancyGrid&
   AddValidateStage(metrics, start);
   if (!request.validate_only()) {
     PrunedTree pruned = PruneForTeam(grid, *tree, *robots);
-    if (pruned.tree.clusters.empty()) {
-      return absl::FailedPreconditionError(
-          pruned.usable_robots == 0 ? "robots: no robot can reach the base station"
-                                    : "tree: no cluster fits the team (every cluster is team-too-small)");
-    }
+    RELAYPLAN_RETURN_IF_ERROR(CheckTeamServes(pruned));
     ClusterCosts costs;
     {
       Stage stage("cluster_costs", *cache_, metrics, on_stage_);

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "client/status_text.h"
 #include "gmock/gmock.h"
 #include "google/rpc/error_details.pb.h"
@@ -122,7 +123,7 @@ class ClientTest : public ::testing::Test {
     ASSERT_NE(server_, nullptr);
     ASSERT_GT(port_, 0);
     ClientOptions options;
-    options.target = "127.0.0.1:" + std::to_string(port_);
+    options.target = absl::StrCat("127.0.0.1:", port_);
     options.default_deadline = std::chrono::seconds(10);
     options.retry.initial_backoff = std::chrono::milliseconds(10);
     options.retry.max_backoff = std::chrono::milliseconds(50);
@@ -141,7 +142,7 @@ class ClientTest : public ::testing::Test {
     grid->set_height(3);
     grid->set_resolution_m(0.5);
     grid->set_data(std::string(12, '\0'));
-    for (int i = 0; i < goals; ++i) request.add_goals()->set_id("g" + std::to_string(i));
+    for (int i = 0; i < goals; ++i) request.add_goals()->set_id(absl::StrCat("g", i));
     return request;
   }
 

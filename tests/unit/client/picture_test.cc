@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -44,7 +45,7 @@ v1::RelayTree SmallTree() {
   tree.set_comm_range_m(3.0);
   for (int i = 0; i < 3; ++i) {
     v1::Goal* goal = tree.add_goals();
-    goal->set_id("g" + std::to_string(i));
+    goal->set_id(absl::StrCat("g", i));
     *goal->mutable_position() = P(8.0 + i, 4.0);
   }
   v1::Cluster* bs_cluster = tree.add_clusters();
