@@ -1,6 +1,7 @@
 #include "server/request_validation.h"
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -31,7 +32,9 @@ struct PendingMap {
 
 absl::Status CheckMapLimits(const relayplan::v1::MapRef& map, const RequestLimits& limits) {
   if (!map.has_grid()) return absl::OkStatus();
-  const int64_t cells = int64_t{map.grid().width()} * map.grid().height();
+  // uint32 x uint32 fits uint64; saturate into the int64 the limit takes.
+  const uint64_t product = uint64_t{map.grid().width()} * map.grid().height();
+  const int64_t cells = product > static_cast<uint64_t>(INT64_MAX) ? INT64_MAX : static_cast<int64_t>(product);
   return CheckLimit("map.grid", "max_cells", cells, limits.max_cells);
 }
 

@@ -13,3 +13,16 @@ relayplan_cc_test(NAME server_integration_test
 target_compile_definitions(server_integration_test PRIVATE
   RELAYPLAN_SERVER_BINARY="$<TARGET_FILE:relayplan-server>")
 add_dependencies(server_integration_test relayplan-server)
+
+# The planning RPCs on the default scenario (chained vs one-shot, AUTO, bad
+# input, load, SIGTERM under load, re-planning). Smaller scenarios when built
+# with RELAYPLAN_SANITIZE.
+relayplan_cc_test(NAME planning_integration_test
+  SRCS planning_integration_test.cc
+  DEPS relayplan::api relayplan::proto relayplan::grid relayplan::grpc_health_proto gRPC::grpc++
+  LABELS integration
+  TIMEOUT 240)
+target_compile_definitions(planning_integration_test PRIVATE
+  RELAYPLAN_SERVER_BINARY="$<TARGET_FILE:relayplan-server>"
+  $<$<BOOL:${RELAYPLAN_SANITIZE}>:RELAYPLAN_SANITIZED=1>)
+add_dependencies(planning_integration_test relayplan-server)

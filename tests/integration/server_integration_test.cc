@@ -221,7 +221,7 @@ TEST_F(ServerTest, DigestHandshakeWithValidateOnly) {
   EXPECT_EQ(response.metrics().stages(0).cache_hits(), 1);
 }
 
-TEST_F(ServerTest, ComputeRelayTreeThenUnbuiltOrderStage) {
+TEST_F(ServerTest, ComputeRelayTreeThenOrderClusters) {
   const relayplan::v1::OccupancyGrid grid = FreeGrid(10, 10);
   relayplan::v1::ComputeRelayTreeResponse response;
   auto context = Context();
@@ -237,7 +237,7 @@ TEST_F(ServerTest, ComputeRelayTreeThenUnbuiltOrderStage) {
   ASSERT_GE(response.metrics().stages_size(), 2);
   EXPECT_EQ(response.metrics().stages(1).stage(), "relay_tree");
 
-  // The tree taken back: valid, but the ordering stage is not in this build.
+  // The tree taken back and ordered.
   relayplan::v1::OrderClustersRequest order;
   order.mutable_map()->set_digest(tree.map_digest());
   *order.mutable_tree() = tree;
@@ -246,9 +246,12 @@ TEST_F(ServerTest, ComputeRelayTreeThenUnbuiltOrderStage) {
   relayplan::v1::OrderClustersResponse order_response;
   auto order_context = Context();
   const grpc::Status ordered = Planner()->OrderClusters(order_context.get(), order, &order_response);
-  if (ordered.ok()) GTEST_SKIP() << "the order stage is linked";
-  EXPECT_EQ(ordered.error_code(), grpc::StatusCode::UNIMPLEMENTED);
-  EXPECT_THAT(ordered.error_message(), HasSubstr("not linked"));
+  ASSERT_TRUE(ordered.ok()) << ordered.error_message();
+  EXPECT_EQ(order_response.order().strategy(), relayplan::v1::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS);
+  EXPECT_EQ(order_response.order().map_digest(), tree.map_digest());
+  ASSERT_EQ(order_response.order().graph_size(), 1);
+  EXPECT_EQ(order_response.order().graph(0).parent(), -1);
+  EXPECT_EQ(order_response.order().policy(), relayplan::v1::CHAIN_POLICY_LOWEST_LEVEL_CHAINS);
 }
 
 TEST_F(ServerTest, RequestTimeoutIsDeadlineExceeded) {
