@@ -26,3 +26,11 @@ target_compile_definitions(planning_integration_test PRIVATE
   RELAYPLAN_SERVER_BINARY="$<TARGET_FILE:relayplan-server>"
   $<$<BOOL:${RELAYPLAN_SANITIZE}>:RELAYPLAN_SANITIZED=1>)
 add_dependencies(planning_integration_test relayplan-server)
+
+# A non-C++ client: Debian's python3-grpcio (/usr/bin/python3, not a pyenv
+# python) with stubs generated from proto/ at test time. Exit 77 = skipped
+# (grpcio or grpc_tools missing).
+add_test(NAME python_client_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py
+          $<TARGET_FILE:relayplan-server> ${PROJECT_SOURCE_DIR}/proto)
+set_tests_properties(python_client_test PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
