@@ -3,9 +3,10 @@
 # and with --run smoke-runs it: start, relayctl health, SIGTERM, exit code 0.
 # Not part of CI (minutes, and it needs podman); see docker/README.md.
 #
-# Usage: docker/build-image.sh [--tag NAME] [--run] [--scratch DIR]
+# Usage: docker/build-image.sh [--tag NAME] [--run] [--no-build] [--scratch DIR]
 #   --tag NAME     image name (default localhost/relayplan:dev)
 #   --run          smoke-run the built image on 127.0.0.1 (host network)
+#   --no-build     skip the build (with --run: smoke-run the image already built)
 #   --scratch DIR  podman storage, config and base-image folder
 #                  (default /var/tmp/relayplan-image; kept between runs so
 #                  rebuilds reuse the cached layers; delete it to reclaim disk)
@@ -23,6 +24,7 @@ set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 tag="localhost/relayplan:dev"
 run=0
+build=1
 scratch="${RELAYPLAN_IMAGE_SCRATCH:-/var/tmp/relayplan-image}"
 base="docker.io/library/debian:bookworm-slim"
 
@@ -30,6 +32,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --tag) tag="$2"; shift 2 ;;
     --run) run=1; shift ;;
+    --no-build) build=0; shift ;;
     --scratch) scratch="$2"; shift 2 ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "build-image: unknown argument $1" >&2; exit 2 ;;
@@ -51,7 +54,7 @@ export CONTAINERS_STORAGE_CONF="$scratch/storage.conf"
 log() { echo "build-image: $*" >&2; }
 
 # --- base image -------------------------------------------------------------
-if ! podman image exists "$base"; then
+if [ "$build" -eq 1 ] && ! podman image exists "$base"; then
   if ! command -v debootstrap >/dev/null; then
     log "$base is not present and debootstrap is missing (apt-get install debootstrap)"
     exit 1
@@ -82,12 +85,14 @@ SOURCES
 fi
 
 # --- build --------------------------------------------------------------------
-log "building $tag from $repo"
-start=$(date +%s)
-podman build --pull=never --network host --format docker -f "$repo/docker/Dockerfile" -t "$tag" "$repo"
-elapsed=$(( $(date +%s) - start ))
-size=$(podman image inspect --format '{{.Size}}' "$tag")
-log "built $tag in ${elapsed}s, $(( size / 1000000 )) MB"
+if [ "$build" -eq 1 ]; then
+  log "building $tag from $repo"
+  start=$(date +%s)
+  podman build --pull=never --network host --format docker -f "$repo/docker/Dockerfile" -t "$tag" "$repo"
+  elapsed=$(( $(date +%s) - start ))
+  size=$(podman image inspect --format '{{.Size}}' "$tag")
+  log "built $tag in ${elapsed}s, $(( size / 1000000 )) MB"
+fi
 
 [ "$run" -eq 1 ] || exit 0
 
