@@ -131,11 +131,15 @@ class Travel {
     return field;
   }
 
+  // Anchors' fields are held for the whole mission; every other field is
+  // fetched from the cache each time, so the cache's byte bound also bounds
+  // what a mission keeps (an evicted field is marched again if needed, to
+  // the same values).
   absl::StatusOr<std::shared_ptr<Field>> FieldAt(CellIndex source) {
     auto it = held_.find(source);
     if (it != held_.end()) return it->second;
     RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, cache_.GetField(grid_, source, SpeedKind::kUniform));
-    held_.emplace(source, field);
+    if (anchors_.count(source)) held_.emplace(source, field);
     return field;
   }
 
@@ -143,8 +147,7 @@ class Travel {
   FieldCache& cache_;
   const StopCondition& stop_;
   const std::unordered_set<CellIndex> anchors_;
-  // Fields this mission used, kept alive even if the cache evicts them.
-  std::unordered_map<CellIndex, std::shared_ptr<Field>> held_;
+  std::unordered_map<CellIndex, std::shared_ptr<Field>> held_;  // anchors' fields
 };
 
 enum class RobotState : uint8_t { kStranded, kFree, kToRelay, kAtRelay, kToGoal, kWaiting, kServing };
