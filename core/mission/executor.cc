@@ -28,15 +28,15 @@ constexpr int kStopCheckInterval = 64;
 // cache (metres).
 //
 // Anchors are the BS and the clusters' x_mc: their fields are completed once
-// and shared by every trip (the cluster costs computed most of them). Every
-// target belongs to a cluster, whose x_mc is its hub. Each (robot, target)
+// and shared by every trip (the cluster costs computed most of them). A
+// target's hub is the anchor nearest to it (ties: smaller cell index). Each (robot, target)
 // pair is costed and routed by the first rule that applies, and its leg
 // descends the same fields as its cost:
 // - nearby trips (a robot picking its next goal inside its cluster): the
 //   robot's field, marched only until the cluster's goals are frozen (exact);
 // - the robot stands on an anchor: the anchor's field (exact);
 // - the target is an anchor: the anchor's field (exact);
-// - otherwise the hub h of the target's cluster: the cost is D_h(r) + D_h(t),
+// - otherwise the target's hub h: the cost is D_h(r) + D_h(t),
 //   an upper bound of the distance, and the path follows the hub field's
 //   descent from r until it enters the ball D_t < D_t(h) around t (frozen
 //   once h is), then descends t's field.
@@ -48,12 +48,18 @@ class Travel {
  public:
   struct Target {
     CellIndex cell;
-    CellIndex hub;  // the x_mc of the target's cluster
+    CellIndex hub;  // the x_mc of the target's cluster (an anchor)
   };
 
   Travel(const OccupancyGrid& grid, FieldCache& cache, const StopCondition& stop,
          std::unordered_set<CellIndex> anchors)
-      : grid_(grid), cache_(cache), stop_(stop), anchors_(std::move(anchors)) {}
+      : grid_(grid),
+        cache_(cache),
+        stop_(stop),
+        anchors_(std::move(anchors)),
+        sorted_anchors_(anchors_.begin(), anchors_.end()) {
+    std::sort(sorted_anchors_.begin(), sorted_anchors_.end());
+  }
 
   // Metres from each `from` cell (rows) to each target (columns).
   absl::StatusOr<Eigen::MatrixXd> Costs(absl::Span<const CellIndex> from, absl::Span<const Target> to, bool nearby) {
@@ -85,7 +91,8 @@ class Travel {
             RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, CompleteFieldAt(to[j].cell));
             value = target->CompleteDistance(from[i]);
           } else {
-            RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(to[j].hub));
+            RELAYPLAN_ASSIGN_OR_RETURN(const CellIndex h, HubOf(to[j]));
+            RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(h));
             value = static_cast<double>(hub->CompleteDistance(from[i])) + hub->CompleteDistance(to[j].cell);
           }
         }
@@ -106,9 +113,11 @@ class Travel {
     }
     RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, FieldAt(to.cell));
     if (anchors_.count(to.cell)) return target->DescendFrom(grid_, from, stop_);
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(to.hub));
+    RELAYPLAN_ASSIGN_OR_RETURN(const CellIndex h, HubOf(to));
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(h));
     RELAYPLAN_ASSIGN_OR_RETURN(GridPath approach, hub->DescendFrom(grid_, from, stop_));
-    RELAYPLAN_ASSIGN_OR_RETURN(const float radius, target->Distance(to.hub, stop_));
+    if (h == to.cell) return approach;
+    RELAYPLAN_ASSIGN_OR_RETURN(const float radius, target->Distance(h, stop_));
     size_t junction = 0;
     auto inside = [&](CellIndex c) {
       const std::optional<float> d = target->FrozenDistance(c);
@@ -125,6 +134,26 @@ class Travel {
   }
 
  private:
+  // The anchor nearest to the target (its own cluster's x_mc is one), so the
+  // target's field is marched over the smallest ball.
+  absl::StatusOr<CellIndex> HubOf(const Target& target) {
+    auto it = hub_of_.find(target.cell);
+    if (it != hub_of_.end()) return it->second;
+    CellIndex best = target.hub;
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> own, CompleteFieldAt(target.hub));
+    float best_distance = own->CompleteDistance(target.cell);
+    for (CellIndex anchor : sorted_anchors_) {
+      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, CompleteFieldAt(anchor));
+      const float d = field->CompleteDistance(target.cell);
+      if (d < best_distance || (d == best_distance && anchor < best)) {
+        best = anchor;
+        best_distance = d;
+      }
+    }
+    hub_of_.emplace(target.cell, best);
+    return best;
+  }
+
   absl::StatusOr<std::shared_ptr<Field>> CompleteFieldAt(CellIndex source) {
     RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(source));
     RELAYPLAN_RETURN_IF_ERROR(field->Complete(stop_));
@@ -147,6 +176,8 @@ class Travel {
   FieldCache& cache_;
   const StopCondition& stop_;
   const std::unordered_set<CellIndex> anchors_;
+  std::vector<CellIndex> sorted_anchors_;
+  std::unordered_map<CellIndex, CellIndex> hub_of_;
   std::unordered_map<CellIndex, std::shared_ptr<Field>> held_;  // anchors' fields
 };
 
