@@ -60,8 +60,9 @@ BENCHMARK(BM_InProcessWarm)->Unit(benchmark::kMillisecond)->UseRealTime();
 class Server {
  public:
   static Server& Get() {
-    static Server* server = new Server();
-    return *server;
+    // Destroyed at exit, which stops the process it started (by its pid).
+    static Server server;
+    return server;
   }
   bool ok() const { return process_.ok(); }
   std::shared_ptr<grpc::Channel> NewChannel() const {
