@@ -256,9 +256,9 @@ TEST(RequestValidationTest, PlanDeploymentDefaults) {
   request.add_goals()->mutable_position()->set_x(2.5);
   request.add_robots()->mutable_start_position()->set_x(0.5);
   ASSERT_OK_AND_ASSIGN(PlanDeploymentCall call, ValidateRequest(request, RequestLimits(), cache));
-  EXPECT_EQ(call.strategy, relayplan::v1::STRATEGY_AUTO);
-  EXPECT_EQ(call.speed_mps, kDefaultSpeedMps);
-  EXPECT_EQ(call.service_time_s, 0.0);
+  EXPECT_FALSE(call.strategy.has_value());  // AUTO
+  EXPECT_EQ(call.mission.speed_mps, kDefaultSpeedMps);
+  EXPECT_EQ(call.mission.service_time_s, 0.0);
 
   request.set_speed_mps(-1);
   request.set_service_time_s(std::nan(""));
