@@ -34,7 +34,11 @@ std::vector<Robot> TeamAt(int count, Point2 start) {
 // Every strategy and AUTO on one scenario: each plan valid, mission time at
 // least the lower bound, every goal of a served cluster served, AUTO no worse
 // than any strategy.
-void CheckAllStrategies(const OccupancyGrid& grid, const PlanRequest& base, FieldCache& cache) {
+void CheckAllStrategies(const OccupancyGrid& grid, const PlanRequest& given, FieldCache& cache) {
+  // A budget the tour solvers never reach, so their effort limit alone decides
+  // and separate runs agree (slow sanitizer builds would hit 50 ms).
+  PlanRequest base = given;
+  base.tour_budget = std::chrono::seconds(30);
   const LineOfSightModel model = LineOfSightModel::Create(base.range_m).value();
   double best = std::numeric_limits<double>::infinity();
   PlanRequest first = base;
