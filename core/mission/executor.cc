@@ -781,13 +781,43 @@ absl::Status ValidateMissionInput(const OccupancyGrid& grid, absl::Span<const Ro
 
 std::vector<bool> RobotsReachingBaseStation(const OccupancyGrid& grid, const RelayTree& tree,
                                             absl::Span<const Robot> robots) {
-  std::vector<uint8_t> reachable(grid.cell_count(), 0);
-  for (CellIndex c : ReachableFreeCells(grid, tree.base_station_cell.position)) reachable[c] = 1;
-  std::vector<bool> result(robots.size(), false);
+  // Breadth-first search from the BS that stops once every robot's cell is
+  // met (robots usually start at the BS, so it rarely leaves the first cell).
+  std::vector<uint8_t> state(grid.cell_count(), 0);  // 1 seen, bit 2: a robot's cell
+  constexpr uint8_t kSeen = 1;
+  constexpr uint8_t kWanted = 2;
+  std::vector<CellIndex> robot_cells(robots.size(), -1);
+  int wanted = 0;
   for (size_t r = 0; r < robots.size(); ++r) {
     const std::optional<Cell> cell = grid.WorldToCell(robots[r].start);
-    result[r] = cell && reachable[grid.Index(*cell)] != 0;
+    if (!cell) continue;
+    robot_cells[r] = grid.Index(*cell);
+    if (!(state[robot_cells[r]] & kWanted)) {
+      state[robot_cells[r]] |= kWanted;
+      ++wanted;
+    }
   }
+  const CellIndex bs = tree.base_station_cell.index;
+  std::vector<CellIndex> queue;
+  if (bs >= 0 && bs < grid.cell_count() && grid.IsFree(bs)) {
+    queue.push_back(bs);
+    state[bs] |= kSeen;
+  }
+  for (size_t head = 0; head < queue.size() && wanted > 0; ++head) {
+    const CellIndex c = queue[head];
+    if (state[c] & kWanted) --wanted;
+    const Cell cell = grid.CellOf(c);
+    for (const Cell& n : {Cell{cell.x + 1, cell.y}, Cell{cell.x - 1, cell.y}, Cell{cell.x, cell.y + 1},
+                          Cell{cell.x, cell.y - 1}}) {
+      if (!grid.InBounds(n.x, n.y)) continue;
+      const CellIndex index = grid.Index(n);
+      if ((state[index] & kSeen) || grid.IsBlocked(index)) continue;
+      state[index] |= kSeen;
+      queue.push_back(index);
+    }
+  }
+  std::vector<bool> result(robots.size(), false);
+  for (size_t r = 0; r < robots.size(); ++r) result[r] = robot_cells[r] >= 0 && (state[robot_cells[r]] & kSeen);
   return result;
 }
 
