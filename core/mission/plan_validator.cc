@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/grid/scenarios.h"
 
 namespace relayplan {
 namespace {
@@ -28,20 +28,12 @@ double Length(const std::vector<Point2>& points) {
   return length;
 }
 
+// Free cells 4-connected to `start` (1) or not (0), from the grid's own
+// breadth-first search, which the construction code does not use.
 std::vector<uint8_t> ConnectedToCell(const OccupancyGrid& grid, CellIndex start) {
-  std::vector<uint8_t> seen(grid.cell_count(), 0);
-  std::deque<CellIndex> queue{start};
-  seen[start] = 1;
-  while (!queue.empty()) {
-    const Cell c = grid.CellOf(queue.front());
-    queue.pop_front();
-    for (const Cell& n : {Cell{c.x + 1, c.y}, Cell{c.x - 1, c.y}, Cell{c.x, c.y + 1}, Cell{c.x, c.y - 1}}) {
-      if (!grid.InBounds(n.x, n.y) || grid.IsBlocked(n.x, n.y) || seen[grid.Index(n)]) continue;
-      seen[grid.Index(n)] = 1;
-      queue.push_back(grid.Index(n));
-    }
-  }
-  return seen;
+  std::vector<uint8_t> reachable(grid.cell_count(), 0);
+  for (CellIndex c : ReachableFreeCells(grid, grid.CellCentre(start))) reachable[c] = 1;
+  return reachable;
 }
 
 absl::Status CheckStep(const OccupancyGrid& grid, const Point2& from, const Point2& to, const std::string& name) {

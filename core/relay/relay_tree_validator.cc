@@ -1,33 +1,22 @@
 #include "core/relay/relay_tree_validator.h"
 
 #include <cmath>
-#include <deque>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/grid/scenarios.h"
 
 namespace relayplan {
 namespace {
 
 absl::Status Violation(const std::string& what) { return absl::FailedPreconditionError(what); }
 
+// Free cells 4-connected to `start` (1) or not (0), from the grid's own
+// breadth-first search, which the construction code does not use.
 std::vector<uint8_t> ConnectedTo(const OccupancyGrid& grid, CellIndex start) {
-  std::vector<uint8_t> seen(grid.cell_count(), 0);
-  std::deque<CellIndex> queue{start};
-  seen[start] = 1;
-  while (!queue.empty()) {
-    const Cell c = grid.CellOf(queue.front());
-    queue.pop_front();
-    const Cell next[4] = {{c.x + 1, c.y}, {c.x - 1, c.y}, {c.x, c.y + 1}, {c.x, c.y - 1}};
-    for (const Cell& n : next) {
-      if (!grid.InBounds(n.x, n.y) || grid.IsBlocked(n.x, n.y)) continue;
-      const CellIndex index = grid.Index(n);
-      if (seen[index]) continue;
-      seen[index] = 1;
-      queue.push_back(index);
-    }
-  }
-  return seen;
+  std::vector<uint8_t> reachable(grid.cell_count(), 0);
+  for (CellIndex c : ReachableFreeCells(grid, grid.CellCentre(start))) reachable[c] = 1;
+  return reachable;
 }
 
 absl::Status CheckPosition(const OccupancyGrid& grid, const GridPosition& p, const std::string& name) {

@@ -1,6 +1,7 @@
 // ValidateRelayTree: an independent check of a relay tree against its grid
 // and communication model, written apart from the construction code (it uses
-// only CommunicationModel::Linked and its own breadth-first search).
+// only CommunicationModel::Linked and the grid's breadth-first search,
+// ReachableFreeCells, where the builder reads FMM distances).
 //
 // It checks: the tree was made for this grid (digest, blocking rule) and
 // model (range); the BS position snaps to the recorded BS cell, which is free;
