@@ -60,7 +60,11 @@ void AddStage(relayplan::v1::Metrics& metrics, std::string_view stage, double du
 class CallScope {
  public:
   CallScope(std::string_view method, grpc::ServerContext& context, ServerMetrics& metrics)
-      : method_(method), context_(context), metrics_(metrics), start_(Clock::now()), request_id_(RequestId(context)) {
+      : method_(method),
+        context_(context),
+        metrics_(metrics),
+        start_(Clock::now()),
+        request_id_(RequestId(context)) {
     context_.AddInitialMetadata("x-request-id", request_id_);
   }
 
@@ -70,8 +74,11 @@ class CallScope {
     const std::string_view code = StatusCodeName(status.code());
     metrics_.RecordRpc(method_, code, ms / 1000.0);
     LogEvent event("rpc");
-    event.Add("method", method_).Add("request_id", request_id_).Add("peer", context_.peer()).Add("code", code).Add(
-        "ms", ms);
+    event.Add("method", method_)
+        .Add("request_id", request_id_)
+        .Add("peer", context_.peer())
+        .Add("code", code)
+        .Add("ms", ms);
     if (!digest_.empty()) event.Add("map_digest", digest_);
     if (!status.ok()) event.Add("message", std::string(status.message().substr(0, 300)));
     if (status.code() == absl::StatusCode::kInternal || status.code() == absl::StatusCode::kUnknown) {
@@ -98,7 +105,8 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
  public:
   explicit DeploymentPlannerService(ServiceDependencies deps) : deps_(std::move(deps)) {}
 
-  grpc::Status ComputeRelayTree(grpc::ServerContext* context, const relayplan::v1::ComputeRelayTreeRequest* request,
+  grpc::Status ComputeRelayTree(grpc::ServerContext* context,
+                                const relayplan::v1::ComputeRelayTreeRequest* request,
                                 relayplan::v1::ComputeRelayTreeResponse* response) override {
     CallScope scope("ComputeRelayTree", *context, *deps_.metrics);
     return scope.Finish(DoComputeRelayTree(*context, *request, *response, scope));
@@ -116,16 +124,22 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
     return scope.Finish(DoAllocate(*context, *request, *response, scope));
   }
 
-  grpc::Status PlanDeployment(grpc::ServerContext* context, const relayplan::v1::PlanDeploymentRequest* request,
+  grpc::Status PlanDeployment(grpc::ServerContext* context,
+                              const relayplan::v1::PlanDeploymentRequest* request,
                               relayplan::v1::PlanDeploymentResponse* response) override {
     CallScope scope("PlanDeployment", *context, *deps_.metrics);
     return scope.Finish(DoPlanDeployment(*context, *request, *response, scope));
   }
 
  private:
-  absl::Status DoComputeRelayTree(grpc::ServerContext& context, const relayplan::v1::ComputeRelayTreeRequest& request,
-                                  relayplan::v1::ComputeRelayTreeResponse& response, CallScope& scope) {
-    RELAYPLAN_ASSIGN_OR_RETURN(ComputeRelayTreeCall call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
+  // The steps every RPC shares: validate the request (limits, fields, map),
+  // record the validate stage, then unless validate_only take a solve slot,
+  // build the call's stop condition and run `solve(call, stop, metrics)`;
+  // total_ms last.
+  template <typename Request, typename Response, typename Solve>
+  absl::Status Handle(grpc::ServerContext& context, const Request& request, Response& response,
+                      CallScope& scope, Solve solve) {
+    RELAYPLAN_ASSIGN_OR_RETURN(auto call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
     scope.set_digest(call.map.grid->digest());
     relayplan::v1::Metrics& metrics = *response.mutable_metrics();
     AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
@@ -133,83 +147,84 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
     if (!call.validate_only) {
       RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
       const StopCondition stop = MakeStopCondition(context, call.timeout);
-      const Clock::time_point solve_start = Clock::now();
-      RELAYPLAN_ASSIGN_OR_RETURN(
-          RelayTree tree, api::WithFieldViolation(deps_.planner->ComputeRelayTree(*call.map.grid, call.inputs, stop)));
-      AddStage(metrics, "relay_tree", MillisecondsSince(solve_start));
-      *response.mutable_tree() = api::ToProto(tree);
+      RELAYPLAN_RETURN_IF_ERROR(solve(call, stop, metrics));
     }
     metrics.set_total_ms(MillisecondsSince(scope.start()));
     return absl::OkStatus();
   }
 
-  absl::Status DoOrderClusters(grpc::ServerContext& context, const relayplan::v1::OrderClustersRequest& request,
+  absl::Status DoComputeRelayTree(grpc::ServerContext& context,
+                                  const relayplan::v1::ComputeRelayTreeRequest& request,
+                                  relayplan::v1::ComputeRelayTreeResponse& response, CallScope& scope) {
+    return Handle(context, request, response, scope,
+                  [&](const ComputeRelayTreeCall& call, const StopCondition& stop,
+                      relayplan::v1::Metrics& metrics) -> absl::Status {
+                    const Clock::time_point solve_start = Clock::now();
+                    RELAYPLAN_ASSIGN_OR_RETURN(RelayTree tree,
+                                               api::WithFieldViolation(deps_.planner->ComputeRelayTree(
+                                                   *call.map.grid, call.inputs, stop)));
+                    AddStage(metrics, "relay_tree", MillisecondsSince(solve_start));
+                    *response.mutable_tree() = api::ToProto(tree);
+                    return absl::OkStatus();
+                  });
+  }
+
+  absl::Status DoOrderClusters(grpc::ServerContext& context,
+                               const relayplan::v1::OrderClustersRequest& request,
                                relayplan::v1::OrderClustersResponse& response, CallScope& scope) {
-    RELAYPLAN_ASSIGN_OR_RETURN(OrderClustersCall call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
-    scope.set_digest(call.map.grid->digest());
-    relayplan::v1::Metrics& metrics = *response.mutable_metrics();
-    AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
-             call.map.cache_hit ? 0 : 1);
-    if (!call.validate_only) {
-      RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
-      const StopCondition stop = MakeStopCondition(context, call.timeout);
-      RELAYPLAN_ASSIGN_OR_RETURN(
-          OrderOutcome outcome,
-          api::WithFieldViolation(deps_.planner->OrderClusters(*call.map.grid, call.tree, call.robots,
-                                                               call.strategy, stop)));
-      api::AppendTimings(outcome.pruned.timings, metrics);
-      *response.mutable_order() =
-          api::ToProto(outcome.order, outcome.pruned.tree, outcome.pruned.costs.distance,
-                       outcome.pruned.removed_clusters);
-      *response.mutable_tree() = api::ToProto(outcome.pruned.tree);
-    }
-    metrics.set_total_ms(MillisecondsSince(scope.start()));
-    return absl::OkStatus();
+    return Handle(context, request, response, scope,
+                  [&](const OrderClustersCall& call, const StopCondition& stop,
+                      relayplan::v1::Metrics& metrics) -> absl::Status {
+                    RELAYPLAN_ASSIGN_OR_RETURN(
+                        OrderOutcome outcome,
+                        api::WithFieldViolation(deps_.planner->OrderClusters(
+                            *call.map.grid, call.tree, call.robots, call.strategy, stop)));
+                    api::AppendTimings(outcome.pruned.timings, metrics);
+                    *response.mutable_order() =
+                        api::ToProto(outcome.order, outcome.pruned.tree, outcome.pruned.costs.distance,
+                                     outcome.pruned.removed_clusters);
+                    *response.mutable_tree() = api::ToProto(outcome.pruned.tree);
+                    return absl::OkStatus();
+                  });
   }
 
   absl::Status DoAllocate(grpc::ServerContext& context, const relayplan::v1::AllocateRequest& request,
                           relayplan::v1::AllocateResponse& response, CallScope& scope) {
-    RELAYPLAN_ASSIGN_OR_RETURN(AllocateCall call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
-    scope.set_digest(call.map.grid->digest());
-    relayplan::v1::Metrics& metrics = *response.mutable_metrics();
-    AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
-             call.map.cache_hit ? 0 : 1);
-    if (!call.validate_only) {
-      RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
-      const StopCondition stop = MakeStopCondition(context, call.timeout);
-      RELAYPLAN_ASSIGN_OR_RETURN(AllocateOutcome outcome,
-                                 api::WithFieldViolation(deps_.planner->Allocate(
-                                     *call.map.grid, call.tree, call.order, call.robots, call.mission, stop)));
-      api::AppendTimings(outcome.pruned.timings, metrics);
-      *response.mutable_plan() = api::ToProto(outcome.plan, outcome.pruned.tree, call.order.strategy);
-    }
-    metrics.set_total_ms(MillisecondsSince(scope.start()));
-    return absl::OkStatus();
+    return Handle(context, request, response, scope,
+                  [&](const AllocateCall& call, const StopCondition& stop,
+                      relayplan::v1::Metrics& metrics) -> absl::Status {
+                    RELAYPLAN_ASSIGN_OR_RETURN(
+                        AllocateOutcome outcome,
+                        api::WithFieldViolation(deps_.planner->Allocate(*call.map.grid, call.tree, call.order,
+                                                                        call.robots, call.mission, stop)));
+                    api::AppendTimings(outcome.pruned.timings, metrics);
+                    *response.mutable_plan() =
+                        api::ToProto(outcome.plan, outcome.pruned.tree, call.order.strategy);
+                    return absl::OkStatus();
+                  });
   }
 
-  absl::Status DoPlanDeployment(grpc::ServerContext& context, const relayplan::v1::PlanDeploymentRequest& request,
+  absl::Status DoPlanDeployment(grpc::ServerContext& context,
+                                const relayplan::v1::PlanDeploymentRequest& request,
                                 relayplan::v1::PlanDeploymentResponse& response, CallScope& scope) {
-    RELAYPLAN_ASSIGN_OR_RETURN(PlanDeploymentCall call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
-    scope.set_digest(call.map.grid->digest());
-    relayplan::v1::Metrics& metrics = *response.mutable_metrics();
-    AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
-             call.map.cache_hit ? 0 : 1);
-    if (!call.validate_only) {
-      RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
-      const StopCondition stop = MakeStopCondition(context, call.timeout);
-      RELAYPLAN_ASSIGN_OR_RETURN(PlanResult result,
-                                 api::WithFieldViolation(deps_.planner->PlanDeployment(
-                                     *call.map.grid, call.inputs, call.robots, call.strategy, call.mission, stop)));
-      api::AppendTimings(result.timings, metrics);
-      *response.mutable_tree() = api::ToProto(result.tree);
-      *response.mutable_order() = api::ToProto(result.order, result.tree, result.costs.distance);
-      *response.mutable_plan() = api::ToProto(result.plan, result.tree, result.strategy);
-      response.set_chosen_strategy(api::ToProto(result.strategy));
-      response.set_automatic(result.automatic);
-      for (const StrategyOutcome& outcome : result.runners_up) *response.add_runners_up() = api::ToProto(outcome);
-    }
-    metrics.set_total_ms(MillisecondsSince(scope.start()));
-    return absl::OkStatus();
+    return Handle(context, request, response, scope,
+                  [&](const PlanDeploymentCall& call, const StopCondition& stop,
+                      relayplan::v1::Metrics& metrics) -> absl::Status {
+                    RELAYPLAN_ASSIGN_OR_RETURN(
+                        PlanResult result,
+                        api::WithFieldViolation(deps_.planner->PlanDeployment(
+                            *call.map.grid, call.inputs, call.robots, call.strategy, call.mission, stop)));
+                    api::AppendTimings(result.timings, metrics);
+                    *response.mutable_tree() = api::ToProto(result.tree);
+                    *response.mutable_order() =
+                        api::ToProto(result.order, result.tree, result.costs.distance);
+                    *response.mutable_plan() = api::ToProto(result.plan, result.tree, result.strategy);
+                    response.set_chosen_strategy(api::ToProto(result.strategy));
+                    response.set_automatic(result.automatic);
+                    for (const StrategyOutcome& outcome : result.runners_up)
+                      *response.add_runners_up() = api::ToProto(outcome);
+                    return absl::OkStatus();
+                  });
   }
 
   ServiceDependencies deps_;
