@@ -118,6 +118,19 @@ absl::Status CheckTeamServes(const PrunedTree& pruned) {
   return absl::OkStatus();
 }
 
+// The request's tree (as ComputeRelayTree returned it), checked against the
+// map; nullopt with violations recorded when absent or unfit.
+std::optional<RelayTree> ReadTree(bool present, const v1::RelayTree& message, const OccupancyGrid& grid,
+                                  api::ViolationCollector& violations) {
+  if (!present) {
+    violations.Add("tree", "is required (as ComputeRelayTree returned it)");
+    return std::nullopt;
+  }
+  std::optional<RelayTree> tree = api::FromProto(message, "tree", violations);
+  if (tree.has_value()) api::CheckTreeFitsGrid(*tree, grid, "tree", violations);
+  return tree;
+}
+
 }  // namespace
 
 LocalPlanner::LocalPlanner(std::function<void(const std::string&)> on_stage)
@@ -160,13 +173,7 @@ absl::StatusOr<v1::OrderClustersResponse> LocalPlanner::OrderClusters(const Occu
   const Clock::time_point start = Clock::now();
   if (on_stage_) on_stage_("validate");
   api::ViolationCollector violations;
-  std::optional<RelayTree> tree;
-  if (!request.has_tree()) {
-    violations.Add("tree", "is required (as ComputeRelayTree returned it)");
-  } else {
-    tree = api::FromProto(request.tree(), "tree", violations);
-    if (tree.has_value()) api::CheckTreeFitsGrid(*tree, grid, "tree", violations);
-  }
+  const std::optional<RelayTree> tree = ReadTree(request.has_tree(), request.tree(), grid, violations);
   const std::optional<std::vector<Robot>> robots = api::FromProto(request.robots(), "robots", violations);
   if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
   const std::optional<Strategy> strategy = api::FromProto(request.strategy());
@@ -213,13 +220,7 @@ absl::StatusOr<v1::AllocateResponse> LocalPlanner::Allocate(const OccupancyGrid&
   const Clock::time_point start = Clock::now();
   if (on_stage_) on_stage_("validate");
   api::ViolationCollector violations;
-  std::optional<RelayTree> tree;
-  if (!request.has_tree()) {
-    violations.Add("tree", "is required (as ComputeRelayTree returned it)");
-  } else {
-    tree = api::FromProto(request.tree(), "tree", violations);
-    if (tree.has_value()) api::CheckTreeFitsGrid(*tree, grid, "tree", violations);
-  }
+  const std::optional<RelayTree> tree = ReadTree(request.has_tree(), request.tree(), grid, violations);
   std::optional<ClusterOrder> order;
   if (!request.has_order()) {
     violations.Add("order", "is required (as OrderClusters returned it)");
