@@ -28,6 +28,14 @@ absl::Status CoverageArea(const CommunicationModel& model, const OccupancyGrid& 
   return absl::OkStatus();
 }
 
+void CommunicationModel::LinkedRuns(const OccupancyGrid& grid, CellIndex centre, std::vector<CellRun>* out) const {
+  std::vector<CellIndex> cells;
+  LinkedCells(grid, centre, &cells);
+  out->clear();
+  out->reserve(cells.size());
+  for (const CellIndex cell : cells) out->push_back(CellRun{cell, 1, false});
+}
+
 void LinkedCellsByPairs(const CommunicationModel& model, const OccupancyGrid& grid, CellIndex centre,
                         std::vector<CellIndex>* out) {
   out->clear();

@@ -26,6 +26,21 @@
 
 namespace relayplan {
 
+// `length` cells starting at `first` and stepping along a grid row (+1) or,
+// when `vertical`, along a column (+width): first, first + step, …
+struct CellRun {
+  CellIndex first = 0;
+  int32_t length = 0;  // cells, >= 1
+  bool vertical = false;
+
+  friend bool operator==(const CellRun&, const CellRun&) = default;
+};
+
+// The index step of a run on `grid`: 1, or grid.width() when vertical.
+inline CellIndex RunStep(const OccupancyGrid& grid, const CellRun& run) {
+  return run.vertical ? grid.width() : 1;
+}
+
 class CommunicationModel {
  public:
   virtual ~CommunicationModel() = default;
@@ -48,6 +63,14 @@ class CommunicationModel {
   // vector do not allocate.
   virtual void LinkedCells(const OccupancyGrid& grid, CellIndex centre,
                            std::vector<CellIndex>* out) const = 0;
+
+  // The same cells as LinkedCells, as disjoint runs (each linked cell in
+  // exactly one run, every cell of a run linked), in an unspecified but
+  // deterministic order. Replaces `*out`, keeping its capacity. The default
+  // makes one run per LinkedCells cell; a model whose sweep meets cells in
+  // rows or columns (LineOfSightModel) returns far fewer, longer runs, which
+  // is what makes per-cell work over a coverage area cheap (and storable).
+  virtual void LinkedRuns(const OccupancyGrid& grid, CellIndex centre, std::vector<CellRun>* out) const;
 
   // Linked() for two positions in metres (map frame), each snapped to the cell
   // that contains it; false when either is outside the map.

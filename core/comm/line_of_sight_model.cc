@@ -93,12 +93,56 @@ struct Octant {
   bool own_diagonal;  // this octant reports the targets with v == u
 };
 
+// Sinks take the visible cells of one octant column in ascending q: Add(index)
+// for a visible cell, Break() after the last one of each stretch of
+// consecutive visible q (a hidden or blocked cell, or the end of a gap).
+class CellSink {
+ public:
+  explicit CellSink(std::vector<CellIndex>* out) : out_(out) {}
+  void StartOctant(int64_t /*dv*/) {}
+  void Add(int64_t index) { out_->push_back(static_cast<CellIndex>(index)); }
+  void Break() {}
+
+ private:
+  std::vector<CellIndex>* out_;
+};
+
+// Stretches along q become CellRuns: along a grid row when the octant's q
+// step is ±1, along a column when it is ±width; normalised to start at the
+// smaller index.
+class RunSink {
+ public:
+  explicit RunSink(std::vector<CellRun>* out) : out_(out) {}
+  void StartOctant(int64_t dv) {
+    dv_ = dv;
+    vertical_ = dv != 1 && dv != -1;
+  }
+  void Add(int64_t index) {
+    if (length_++ == 0) start_ = index;
+  }
+  void Break() {
+    if (length_ == 0) return;
+    const int64_t first = dv_ > 0 ? start_ : start_ + (length_ - 1) * dv_;
+    out_->push_back(CellRun{static_cast<CellIndex>(first), length_, vertical_});
+    length_ = 0;
+  }
+
+ private:
+  std::vector<CellRun>* out_;
+  int64_t dv_ = 1;
+  bool vertical_ = false;
+  int64_t start_ = 0;
+  int32_t length_ = 0;
+};
+
 // `row_limit[p]`: the largest q with p² + q² in range (p <= radius).
+template <typename Sink>
 void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int radius,
                  const absl::InlinedVector<int64_t, 128>& row_limit, GapList& gaps_storage,
-                 GapList& next_storage, std::vector<CellIndex>* out) {
+                 GapList& next_storage, Sink& sink) {
   const int last_column = std::min(radius, o.ucap);
   if (last_column < 1) return;
+  sink.StartOctant(o.dv);
   const auto row_cap = [&](int p) -> int64_t { return std::min<int64_t>({p, row_limit[p], o.vcap}); };
   // The visible intervals of this column and the next; swapped by pointer
   // (swapping inlined storage would copy it).
@@ -120,11 +164,14 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
       const int64_t q_last = std::min(top, LargestBelow(int64_t{g.hi.num} * u, g.hi.den, !g.hi.closed));
       for (int64_t q = q_first; q <= q_last; ++q) {
         const int64_t index = column + q * o.dv;
-        if (blocked[index] != 0) continue;
-        if (q == 0 && !o.own_axis) continue;
-        if (q == u && (!o.own_diagonal || blocked[column + (u - 1) * o.dv] != 0)) continue;
-        out->push_back(static_cast<CellIndex>(index));
+        if (blocked[index] != 0 || (q == 0 && !o.own_axis) ||
+            (q == u && (!o.own_diagonal || blocked[column + (u - 1) * o.dv] != 0))) {
+          sink.Break();
+          continue;
+        }
+        sink.Add(index);
       }
+      sink.Break();
     }
     if (u == last_column) break;
 
@@ -245,12 +292,12 @@ bool LineOfSightModel::Linked(const OccupancyGrid& grid, CellIndex a, CellIndex 
   return true;
 }
 
-void LineOfSightModel::LinkedCells(const OccupancyGrid& grid, CellIndex centre,
-                                   std::vector<CellIndex>* out) const {
-  out->clear();
-  if (centre < 0 || centre >= grid.cell_count() || grid.IsBlocked(centre)) return;
-  out->push_back(centre);
-  const int64_t max_d2 = MaxSquaredCellDistance(grid.resolution());
+namespace {
+
+// Every cell linked to the free in-grid `centre` except `centre` itself,
+// octant by octant, into `sink`.
+template <typename Sink>
+void SweepAround(const OccupancyGrid& grid, CellIndex centre, int64_t max_d2, Sink& sink) {
   const int width = grid.width();
   const int height = grid.height();
   const int radius = static_cast<int>(std::min<int64_t>(IntegerSqrt(max_d2), std::max(width, height)));
@@ -269,14 +316,33 @@ void LineOfSightModel::LinkedCells(const OccupancyGrid& grid, CellIndex centre,
       // u along x, v along y: owns the diagonals and the x axis (for sy > 0).
       SweepOctant(blocked, centre,
                   Octant{sx, int64_t{sy} * width, x_room, y_room, /*own_axis=*/sy > 0, /*own_diagonal=*/true},
-                  radius, row_limit, gaps, next, out);
+                  radius, row_limit, gaps, next, sink);
       // u along y, v along x: owns the y axis (for sx > 0).
       SweepOctant(
           blocked, centre,
           Octant{int64_t{sy} * width, sx, y_room, x_room, /*own_axis=*/sx > 0, /*own_diagonal=*/false},
-          radius, row_limit, gaps, next, out);
+          radius, row_limit, gaps, next, sink);
     }
   }
+}
+
+}  // namespace
+
+void LineOfSightModel::LinkedCells(const OccupancyGrid& grid, CellIndex centre,
+                                   std::vector<CellIndex>* out) const {
+  out->clear();
+  if (centre < 0 || centre >= grid.cell_count() || grid.IsBlocked(centre)) return;
+  out->push_back(centre);
+  CellSink sink(out);
+  SweepAround(grid, centre, MaxSquaredCellDistance(grid.resolution()), sink);
+}
+
+void LineOfSightModel::LinkedRuns(const OccupancyGrid& grid, CellIndex centre, std::vector<CellRun>* out) const {
+  out->clear();
+  if (centre < 0 || centre >= grid.cell_count() || grid.IsBlocked(centre)) return;
+  out->push_back(CellRun{centre, 1, false});
+  RunSink sink(out);
+  SweepAround(grid, centre, MaxSquaredCellDistance(grid.resolution()), sink);
 }
 
 }  // namespace relayplan

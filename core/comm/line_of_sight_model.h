@@ -60,6 +60,11 @@ class LineOfSightModel final : public CommunicationModel {
 
   [[nodiscard]] bool Linked(const OccupancyGrid& grid, CellIndex a, CellIndex b) const override;
   void LinkedCells(const OccupancyGrid& grid, CellIndex centre, std::vector<CellIndex>* out) const override;
+  // The same sweep; each stretch of consecutive visible cells of one octant
+  // column is one run (horizontal in four octants, vertical in the other
+  // four): about 7 cells per run for a 10 m area on the default map, 32 on
+  // the large scenario.
+  void LinkedRuns(const OccupancyGrid& grid, CellIndex centre, std::vector<CellRun>* out) const override;
 
   // The range threshold on grid cells of `resolution_m` (see "Range policy"):
   // the largest squared cell distance dx² + dy² that is in range. At most

@@ -16,9 +16,6 @@
 namespace relayplan {
 namespace {
 
-// Coverage areas are kept in memory up to this many cell entries in total
-// (64 MiB); beyond it they are swept again when needed (the large scenario).
-constexpr int64_t kStoredCoverageBudget = int64_t{16} << 20;
 constexpr int kStopCheckInterval = 32;
 
 GridPosition PositionOf(const OccupancyGrid& grid, CellIndex index) {
@@ -28,25 +25,63 @@ GridPosition PositionOf(const OccupancyGrid& grid, CellIndex index) {
 // A cell holding goals that still need an x_mc.
 struct GoalCell {
   CellIndex cell = 0;
-  std::vector<int> goals;      // request indices, ascending
-  std::vector<CellIndex> area;  // coverage area, when stored
+  std::vector<int> goals;     // request indices, ascending
+  std::vector<CellRun> runs;  // the linked cells, when stored (empty otherwise)
   bool connected = false;
 };
 
-// The greedy's priority structure: cells bucketed by their coverage count,
-// each bucket ordered by (distance from the BS, cell index) once the greedy
-// reaches it. Counts only decrease, so a bucket receives entries only while
-// the greedy is above it (stale entries are moved down when met), and the
-// first current entry of the top bucket is the greedy's pick.
+// Adds `delta` to count[c] for every cell c of every run.
+void AddOverRuns(const OccupancyGrid& grid, absl::Span<const CellRun> runs, int32_t delta, int32_t* count) {
+  const CellIndex width = grid.width();
+  for (const CellRun& run : runs) {
+    int32_t* cell = count + run.first;
+    if (run.vertical) {
+      for (int32_t i = 0; i < run.length; ++i) cell[int64_t{i} * width] += delta;
+    } else {
+      for (int32_t i = 0; i < run.length; ++i) cell[i] += delta;
+    }
+  }
+}
+
+// True when some cell of the runs is reachable (the coverage area, linked
+// and reachable cells, is not empty). Under line of sight the first run is
+// the goal's own reachable cell, so this returns at once.
+bool AnyReachable(const OccupancyGrid& grid, absl::Span<const CellRun> runs, absl::Span<const uint8_t> reachable) {
+  for (const CellRun& run : runs) {
+    const CellIndex step = RunStep(grid, run);
+    for (int32_t i = 0; i < run.length; ++i) {
+      if (reachable[run.first + static_cast<CellIndex>(i) * step] != 0) return true;
+    }
+  }
+  return false;
+}
+
+// The greedy's priority structure: reachable cells bucketed by their coverage
+// count, each bucket ordered by (distance from the BS, cell index) once the
+// greedy reaches it. Counts only decrease, so a bucket receives entries only
+// while the greedy is above it: an entry met with a smaller count than its
+// bucket's (stale) is moved down to its current count's bucket (dropped at
+// 0), and the first current entry of the top bucket is the greedy's pick.
+// A bucket's stale entries are moved down before it is sorted, so only
+// current entries are sorted.
 class CoverageBuckets {
  public:
-  CoverageBuckets(const std::vector<int32_t>& count, absl::Span<const float> distance)
-      : count_(count), distance_(distance) {}
-
-  void Add(CellIndex cell) {
-    const int32_t c = count_[cell];
-    if (c >= static_cast<int32_t>(buckets_.size())) buckets_.resize(c + 1);
-    buckets_[c].push_back(Key(cell));
+  // `count` is read at every call and may decrease between calls; cells with
+  // a non-zero `reachable` entry and a positive count take part.
+  CoverageBuckets(const std::vector<int32_t>& count, absl::Span<const float> distance,
+                  absl::Span<const uint8_t> reachable)
+      : count_(count), distance_(distance) {
+    std::vector<size_t> sizes;
+    for (size_t c = 0; c < count.size(); ++c) {
+      if (count[c] <= 0 || reachable[c] == 0) continue;
+      if (static_cast<size_t>(count[c]) >= sizes.size()) sizes.resize(count[c] + 1, 0);
+      ++sizes[count[c]];
+    }
+    buckets_.resize(sizes.size());
+    for (size_t k = 0; k < sizes.size(); ++k) buckets_[k].reserve(sizes[k]);
+    for (size_t c = 0; c < count.size(); ++c) {
+      if (count[c] > 0 && reachable[c] != 0) buckets_[count[c]].push_back(Key(static_cast<CellIndex>(c)));
+    }
   }
 
   // The cell with the largest current count (ties: smaller distance, then
@@ -56,15 +91,15 @@ class CoverageBuckets {
       if (top_ == 0) {
         top_ = static_cast<int32_t>(buckets_.size()) - 1;
         if (top_ <= 0) return -1;
-        Sort();
+        MoveStaleDownAndSort();
       }
       std::vector<uint64_t>& bucket = buckets_[top_];
       while (cursor_ < bucket.size()) {
-        const CellIndex cell = static_cast<CellIndex>(bucket[cursor_] & 0xffffffffu);
+        const CellIndex cell = CellOf(bucket[cursor_]);
         const int32_t c = count_[cell];
         if (c == top_) return cell;
         ++cursor_;
-        if (c > 0) buckets_[c].push_back(Key(cell));
+        if (c > 0) buckets_[c].push_back(bucket[cursor_ - 1]);
       }
       buckets_.pop_back();
       top_ = 0;
@@ -73,12 +108,27 @@ class CoverageBuckets {
   }
 
  private:
+  static CellIndex CellOf(uint64_t key) { return static_cast<CellIndex>(key & 0xffffffffu); }
   uint64_t Key(CellIndex cell) const {
     // Non-negative finite floats order like their bit patterns.
     return (uint64_t{std::bit_cast<uint32_t>(distance_[cell])} << 32) | static_cast<uint32_t>(cell);
   }
-  void Sort() {
-    std::sort(buckets_[top_].begin(), buckets_[top_].end());
+  // Keeps the top bucket's current entries (moving the others down) and
+  // sorts them.
+  void MoveStaleDownAndSort() {
+    std::vector<uint64_t>& bucket = buckets_[top_];
+    size_t kept = 0;
+    for (size_t i = 0; i < bucket.size(); ++i) {
+      const uint64_t key = bucket[i];
+      const int32_t c = count_[CellOf(key)];
+      if (c == top_) {
+        bucket[kept++] = key;
+      } else if (c > 0) {
+        buckets_[c].push_back(key);
+      }
+    }
+    bucket.resize(kept);
+    std::sort(bucket.begin(), bucket.end());
     cursor_ = 0;
   }
 
@@ -203,7 +253,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
 
   // Goals needing relays, grouped by cell (random goals repeat cells).
   std::vector<GoalCell> goal_cells;
-  std::unordered_map<CellIndex, int> goal_cell_of;
+  std::vector<int32_t> goal_cell_at(grid.cell_count(), -1);  // index into goal_cells
   for (size_t i = 0; i < request.goals.size(); ++i) {
     const std::optional<Cell> cell = grid.WorldToCell(request.goals[i].position);
     const int goal = static_cast<int>(i);
@@ -220,44 +270,41 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     } else if (model.Linked(grid, index, bs)) {
       base_cluster.goals.push_back(goal);
     } else {
-      auto [it, inserted] = goal_cell_of.emplace(index, static_cast<int>(goal_cells.size()));
-      if (inserted) goal_cells.push_back(GoalCell{index, {}, {}, false});
-      goal_cells[it->second].goals.push_back(goal);
+      if (goal_cell_at[index] < 0) {
+        goal_cell_at[index] = static_cast<int32_t>(goal_cells.size());
+        goal_cells.push_back(GoalCell{index, {}, {}, false});
+      }
+      goal_cells[goal_cell_at[index]].goals.push_back(goal);
     }
   }
 
   std::vector<uint8_t> reachable(grid.cell_count());
   for (int c = 0; c < grid.cell_count(); ++c) reachable[c] = std::isfinite(distance[c]) ? 1 : 0;
 
-  // Coverage counts: the number of not-yet-connected goals covering a cell.
+  // Coverage counts: the number of not-yet-connected goals linked to a cell
+  // (meaningful on reachable cells; the runs also hold linked unreachable
+  // cells, whose counts the greedy never reads).
   std::vector<int32_t> count(grid.cell_count(), 0);
-  std::vector<CellIndex> area;
+  std::vector<CellRun> runs;
   int64_t stored = 0;
   size_t unconnected = 0;
-  std::vector<CellIndex> candidates;
   for (size_t g = 0; g < goal_cells.size(); ++g) {
     if (g % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
     GoalCell& goal_cell = goal_cells[g];
-    RELAYPLAN_RETURN_IF_ERROR(CoverageArea(model, grid, goal_cell.cell, reachable, &area));
-    if (area.empty()) {
+    model.LinkedRuns(grid, goal_cell.cell, &runs);
+    if (!AnyReachable(grid, runs, reachable)) {
       for (int goal : goal_cell.goals) tree.unserved.push_back({goal, UnservedReason::kNotCoverable});
       goal_cell.connected = true;
       continue;
     }
     ++unconnected;
-    const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
-    for (CellIndex c : area) {
-      if (count[c] == 0) candidates.push_back(c);
-      count[c] += weight;
-    }
-    if (stored + static_cast<int64_t>(area.size()) <= kStoredCoverageBudget) {
-      stored += static_cast<int64_t>(area.size());
-      goal_cell.area = area;
+    AddOverRuns(grid, runs, static_cast<int32_t>(goal_cell.goals.size()), count.data());
+    if (stored + static_cast<int64_t>(runs.size()) <= fields.stored_run_budget) {
+      stored += static_cast<int64_t>(runs.size());
+      goal_cell.runs = runs;
     }
   }
-  CoverageBuckets buckets(count, distance);
-  for (CellIndex c : candidates) buckets.Add(c);
-  std::vector<CellIndex>().swap(candidates);
+  CoverageBuckets buckets(count, distance, reachable);
 
   if (!base_cluster.goals.empty()) tree.clusters.push_back(std::move(base_cluster));
   std::vector<CellIndex> linked;
@@ -275,22 +322,21 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     model.LinkedCells(grid, pick, &linked);
     int32_t taken = 0;
     for (CellIndex c : linked) {
-      auto it = goal_cell_of.find(c);
-      if (it == goal_cell_of.end()) continue;
-      GoalCell& goal_cell = goal_cells[it->second];
+      if (goal_cell_at[c] < 0) continue;
+      GoalCell& goal_cell = goal_cells[goal_cell_at[c]];
       if (goal_cell.connected) continue;
       goal_cell.connected = true;
       --unconnected;
       cluster.goals.insert(cluster.goals.end(), goal_cell.goals.begin(), goal_cell.goals.end());
       const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
       taken += weight;
-      if (goal_cell.area.empty()) {
-        RELAYPLAN_RETURN_IF_ERROR(CoverageArea(model, grid, goal_cell.cell, reachable, &area));
+      if (goal_cell.runs.empty()) {
+        model.LinkedRuns(grid, goal_cell.cell, &runs);
       } else {
-        area.swap(goal_cell.area);
+        runs.swap(goal_cell.runs);
       }
-      for (CellIndex a : area) count[a] -= weight;
-      std::vector<CellIndex>().swap(goal_cell.area);
+      AddOverRuns(grid, runs, -weight, count.data());
+      std::vector<CellRun>().swap(goal_cell.runs);
     }
     if (taken != current || count[pick] != 0) {
       return absl::InternalError(absl::StrCat("coverage count of cell ", pick, " was ", current, " but ",

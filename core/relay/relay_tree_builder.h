@@ -31,9 +31,14 @@
 // counts never increase with k.
 //
 // Complexity: three fields (BS speed-1, obstacle distance, BS clearance), one
-// coverage area per goal needing relays (O(range²) each), O(C log C) for the
-// greedy over the C covered cells, and per cluster a path descent plus
-// O(path · hops) distance checks with a line-of-sight test per candidate.
+// coverage area per goal needing relays (O(range²) each) taken as runs of
+// cells (CommunicationModel::LinkedRuns), so counting adds and later
+// subtracts each goal's weight run by run; runs are kept up to
+// RelayTreeFields::stored_run_budget and swept again beyond it. The greedy
+// is O(C log C) over the C covered cells (a bucket is sorted when the greedy
+// reaches it, its stale entries moved down first), and per cluster a path
+// descent plus O(path · hops) distance checks with a line-of-sight test per
+// candidate.
 //
 // Thread safety: BuildRelayTree is re-entrant; the field cache it uses is
 // thread-safe.
@@ -56,6 +61,9 @@ namespace relayplan {
 class FieldCache;
 
 inline constexpr double kDefaultCommRangeM = 10.0;
+// 96 MiB of coverage runs: every area of 5000 goals at 200 cells' range on
+// the large scenario (about 6.1 M runs).
+inline constexpr int64_t kDefaultStoredRunBudget = int64_t{8} << 20;
 
 struct RelayTreeRequest {
   Point2 base_station;      // metres, map frame
@@ -87,6 +95,11 @@ struct RelayTreeFields {
   // The Voronoi path from a free reachable cell to the BS: cells from `from`
   // (first) to the BS cell (last), consecutive cells 8-adjacent.
   std::function<absl::StatusOr<std::vector<CellIndex>>(CellIndex from)> voronoi_path;
+  // At most this many coverage runs (CommunicationModel::LinkedRuns, 12
+  // bytes each) are kept between counting and the greedy; the areas beyond
+  // it are swept again when their goals are taken. The tree is the same
+  // whatever the budget.
+  int64_t stored_run_budget = kDefaultStoredRunBudget;
 };
 
 [[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid,

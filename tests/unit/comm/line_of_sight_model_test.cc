@@ -474,6 +474,89 @@ TEST(LineOfSightPropertyTest, MatchesBruteForceOnDefaultMap) {
   }
 }
 
+// The cells of LinkedRuns, run by run, checking that every run stays on one
+// grid row or column.
+std::vector<CellIndex> ExpandRuns(const OccupancyGrid& grid, const std::vector<CellRun>& runs) {
+  std::vector<CellIndex> cells;
+  for (const CellRun& run : runs) {
+    EXPECT_GE(run.length, 1);
+    const Cell first = grid.CellOf(run.first);
+    const Cell last = grid.CellOf(run.first + (run.length - 1) * RunStep(grid, run));
+    if (run.vertical) {
+      EXPECT_EQ(first.x, last.x);
+    } else {
+      EXPECT_EQ(first.y, last.y);
+    }
+    for (int32_t i = 0; i < run.length; ++i) cells.push_back(run.first + i * RunStep(grid, run));
+  }
+  return cells;
+}
+
+// Runs cover exactly LinkedCells' cells, each once: random grids of every
+// density and range, grids one cell wide or high, and the default map.
+TEST(LinkedRunsTest, CoverExactlyTheLinkedCells) {
+  std::mt19937_64 rng(21);
+  std::uniform_int_distribution<int> side(1, 40);
+  std::uniform_real_distribution<double> range_cells(0.0, 30.0);
+  const double densities[] = {0.0, 0.03, 0.1, 0.25, 0.5, 0.8};
+  std::vector<CellRun> runs;
+  for (int trial = 0; trial < 200; ++trial) {
+    const OccupancyGrid grid = RandomGrid(rng, trial % 17 == 0 ? 1 : side(rng), side(rng), densities[trial % 6]);
+    const LineOfSightModel model = Model(range_cells(rng) * 0.2);
+    for (CellIndex a = 0; a < grid.cell_count(); a += 1 + trial % 3) {
+      model.LinkedRuns(grid, a, &runs);
+      std::vector<CellIndex> cells = ExpandRuns(grid, runs);
+      ASSERT_FALSE(HasDuplicates(cells)) << "trial " << trial << " centre " << a;
+      std::sort(cells.begin(), cells.end());
+      ASSERT_EQ(cells, SortedLinkedCells(model, grid, a)) << "trial " << trial << " centre " << a;
+    }
+  }
+  const OccupancyGrid& grid = DefaultMap();
+  const LineOfSightModel model = Model(10.0);
+  ASSERT_OK_AND_ASSIGN(const Point2 base_station, DefaultBaseStation("centre"));
+  for (const Point2& goal : RandomReachableGoals(grid, base_station, 40, 9)) {
+    const CellIndex a = grid.Index(*grid.WorldToCell(goal));
+    model.LinkedRuns(grid, a, &runs);
+    EXPECT_LT(runs.size() * 3, SortedLinkedCells(model, grid, a).size()) << "runs should be long";
+    std::vector<CellIndex> cells = ExpandRuns(grid, runs);
+    std::sort(cells.begin(), cells.end());
+    ASSERT_EQ(cells, SortedLinkedCells(model, grid, a)) << "goal " << a;
+  }
+}
+
+// The base class's LinkedRuns (one run per cell) for models without a sweep.
+class PairwiseModel final : public CommunicationModel {
+ public:
+  explicit PairwiseModel(LineOfSightModel inner) : inner_(inner) {}
+  std::string_view name() const override { return "pairwise"; }
+  double range_m() const override { return inner_.range_m(); }
+  bool Linked(const OccupancyGrid& grid, CellIndex a, CellIndex b) const override {
+    return inner_.Linked(grid, a, b);
+  }
+  void LinkedCells(const OccupancyGrid& grid, CellIndex centre, std::vector<CellIndex>* out) const override {
+    LinkedCellsByPairs(*this, grid, centre, out);
+  }
+
+ private:
+  LineOfSightModel inner_;
+};
+
+TEST(LinkedRunsTest, DefaultIsOneRunPerLinkedCell) {
+  std::mt19937_64 rng(4);
+  const OccupancyGrid grid = RandomGrid(rng, 23, 19, 0.15);
+  const PairwiseModel model(Model(1.4));
+  std::vector<CellRun> runs = {CellRun{3, 2, true}};  // replaced
+  for (CellIndex a = 0; a < grid.cell_count(); a += 5) {
+    model.LinkedRuns(grid, a, &runs);
+    std::vector<CellIndex> expected;
+    model.LinkedCells(grid, a, &expected);
+    ASSERT_EQ(runs.size(), expected.size());
+    EXPECT_EQ(ExpandRuns(grid, runs), expected);
+  }
+  model.LinkedRuns(grid, -1, &runs);
+  EXPECT_TRUE(runs.empty());
+}
+
 TEST(LineOfSightTest, ConcurrentCallsAgree) {
   std::mt19937_64 rng(5);
   const OccupancyGrid grid = RandomGrid(rng, 90, 80, 0.05);

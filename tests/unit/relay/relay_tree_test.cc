@@ -1,10 +1,14 @@
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "core/comm/line_of_sight_model.h"
+#include "core/common/status_macros.h"
 #include "core/fmm/field_cache.h"
 #include "core/grid/map_loader.h"
 #include "core/grid/occupancy_grid.h"
@@ -280,6 +284,124 @@ TEST(RelayTreePropertyTest, RandomMaps) {
     FieldCache cache;
     ASSERT_OK_AND_ASSIGN(RelayTree tree, BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, model, cache));
     ExpectPropertiesHold(grid, tree, model);
+  }
+}
+
+// DESIGN.md's greedy written the slow, obvious way: per pick, count for every
+// reachable cell the unconnected goals linked to it (Linked() per pair), take
+// the largest count, then the smaller BS distance, then the smaller index.
+// Returns the x_mc cells and their goal lists, in pick order.
+std::vector<std::pair<CellIndex, std::vector<int>>> ReferenceGreedy(const OccupancyGrid& grid,
+                                                                    const RelayTree& tree,
+                                                                    const CommunicationModel& model,
+                                                                    const std::vector<float>& distance) {
+  std::vector<int> open;  // goals that need an x_mc
+  for (const Cluster& c : tree.clusters) {
+    if (!c.at_base_station) open.insert(open.end(), c.goals.begin(), c.goals.end());
+  }
+  std::sort(open.begin(), open.end());
+  std::vector<std::pair<CellIndex, std::vector<int>>> picks;
+  while (!open.empty()) {
+    CellIndex best = -1;
+    size_t best_count = 0;
+    std::vector<int> best_goals;
+    for (CellIndex c = 0; c < grid.cell_count(); ++c) {
+      if (!std::isfinite(distance[c])) continue;
+      std::vector<int> covered;
+      for (int g : open) {
+        if (model.Linked(grid, tree.goal_cells[g], c)) covered.push_back(g);
+      }
+      const bool better = covered.size() > best_count ||
+                          (covered.size() == best_count && best >= 0 && distance[c] < distance[best]);
+      if (!covered.empty() && better) {
+        best = c;
+        best_count = covered.size();
+        best_goals = covered;
+      }
+    }
+    if (best < 0) break;
+    for (int g : best_goals) open.erase(std::find(open.begin(), open.end(), g));
+    picks.emplace_back(best, best_goals);
+  }
+  return picks;
+}
+
+// The builder (coverage runs, stored or swept again, bucketed greedy) picks
+// exactly the reference's x_mc and goals, under line of sight (long runs) and
+// under a model with the base class's one-cell runs.
+TEST(RelayTreePropertyTest, GreedyMatchesTheReferenceOnRandomMaps) {
+  std::mt19937 rng(11);
+  int compared = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    OccupancyMessage message;
+    message.width = 12 + static_cast<int>(rng() % 20);
+    message.height = 12 + static_cast<int>(rng() % 20);
+    message.resolution = 0.5;
+    message.data.assign(static_cast<size_t>(message.width) * message.height, 0);
+    for (int8_t& v : message.data) v = static_cast<int>(rng() % 100) < 12 + trial % 3 * 8 ? 100 : 0;
+    ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(message));
+    std::vector<CellIndex> free;
+    for (CellIndex c = 0; c < grid.cell_count(); ++c)
+      if (grid.IsFree(c)) free.push_back(c);
+    if (free.size() < 2) continue;
+    const Point2 bs = grid.CellCentre(free[rng() % free.size()]);
+    std::vector<Point2> goals;
+    for (int g = 0; g < 30; ++g) goals.push_back(grid.CellCentre(free[rng() % free.size()]));
+    const LineOfSightModel los = Model(1.0 + (rng() % 50) / 10.0);
+    // Jams one goal's cell: that goal is not coverable.
+    const JammedModel jammed(los, {grid.Index(*grid.WorldToCell(goals[rng() % goals.size()]))});
+    for (const CommunicationModel* model : {static_cast<const CommunicationModel*>(&los),
+                                            static_cast<const CommunicationModel*>(&jammed)}) {
+      FieldCache cache;
+      SCOPED_TRACE(absl::StrCat("trial ", trial, " model ", std::string(model->name())));
+      absl::StatusOr<RelayTree> built_tree = BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, *model, cache);
+      // A jammed cell in a one-cell-wide stretch of a Voronoi path blocks
+      // every chain through it; that is the model's doing, not the greedy's.
+      if (model == &jammed && absl::IsInternal(built_tree.status())) continue;
+      ASSERT_OK_AND_ASSIGN(RelayTree tree, std::move(built_tree));
+      ExpectPropertiesHold(grid, tree, *model);
+      ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field,
+                           cache.GetCompleteField(grid, grid.Index(*grid.WorldToCell(bs)), SpeedKind::kUniform));
+      ASSERT_OK_AND_ASSIGN(const std::vector<float> distance, field->Values());
+      const auto expected = ReferenceGreedy(grid, tree, *model, distance);
+      std::vector<std::pair<CellIndex, std::vector<int>>> built;
+      for (const Cluster& c : tree.clusters) {
+        if (!c.at_base_station) built.emplace_back(c.x_mc.index, c.goals);
+      }
+      ASSERT_EQ(built, expected);
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 40);
+}
+
+// Areas swept again (a run budget of 0, or one that runs out part way) give
+// the same tree as stored ones.
+TEST(RelayTreePropertyTest, StoredRunBudgetDoesNotChangeTheTree) {
+  const OccupancyGrid& grid = DefaultMap();
+  const LineOfSightModel model = Model(10.0);
+  ASSERT_OK_AND_ASSIGN(const Point2 bs, DefaultBaseStation("extreme"));
+  const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 300, 2))};
+  FieldCache cache;
+  ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, cache));
+  const CellIndex bs_cell = grid.Index(*grid.WorldToCell(bs));
+  ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field, cache.GetCompleteField(grid, bs_cell, SpeedKind::kUniform));
+  ASSERT_OK_AND_ASSIGN(const std::vector<float> distance, field->Values());
+  RelayTreeFields fields;
+  fields.base_station_distance = distance;
+  fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs_cell, from));
+    return std::move(path.cells);
+  };
+  for (const int64_t budget : {int64_t{0}, int64_t{3000}, int64_t{60000}}) {
+    fields.stored_run_budget = budget;
+    ASSERT_OK_AND_ASSIGN(const RelayTree tree, BuildRelayTreeFromFields(grid, request, model, fields));
+    ASSERT_EQ(tree.clusters.size(), expected.clusters.size()) << budget;
+    for (size_t k = 0; k < tree.clusters.size(); ++k) {
+      EXPECT_EQ(tree.clusters[k].x_mc, expected.clusters[k].x_mc) << budget << " cluster " << k;
+      EXPECT_EQ(tree.clusters[k].chain, expected.clusters[k].chain) << budget << " cluster " << k;
+      EXPECT_EQ(tree.clusters[k].goals, expected.clusters[k].goals) << budget << " cluster " << k;
+    }
   }
 }
 
