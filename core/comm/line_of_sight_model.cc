@@ -1,6 +1,8 @@
 #include "core/comm/line_of_sight_model.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <cmath>
 #include <cstdlib>
 #include <utility>
@@ -93,46 +95,56 @@ struct Octant {
   bool own_diagonal;  // this octant reports the targets with v == u
 };
 
-// Sinks take the visible cells of one octant column in ascending q: Add(index)
-// for a visible cell, Break() after the last one of each stretch of
-// consecutive visible q (a hidden or blocked cell, or the end of a gap).
+// The first q in [from, to] whose cell `column + q * dv` is blocked, or
+// to + 1 when there is none. Rows along the byte mask (dv = ±1) are scanned
+// eight cells per load; only cells of [from, to] are read.
+inline int64_t NextBlocked(const uint8_t* blocked, int64_t column, int64_t dv, int64_t from, int64_t to) {
+  int64_t q = from;
+  if (dv == 1) {
+    for (; q + 7 <= to; q += 8) {
+      uint64_t word;
+      std::memcpy(&word, blocked + column + q, sizeof(word));
+      if (word != 0) return q + std::countr_zero(word) / 8;
+    }
+  } else if (dv == -1) {
+    for (; q + 7 <= to; q += 8) {
+      uint64_t word;  // cells q + 7 … q at increasing addresses
+      std::memcpy(&word, blocked + column - q - 7, sizeof(word));
+      if (word != 0) return q + std::countl_zero(word) / 8;
+    }
+  }
+  for (; q <= to; ++q) {
+    if (blocked[column + q * dv] != 0) return q;
+  }
+  return to + 1;
+}
+
+// Sinks take the visible cells of one octant column as stretches of
+// consecutive q: Stretch(index of the first, count, index step dv).
 class CellSink {
  public:
   explicit CellSink(std::vector<CellIndex>* out) : out_(out) {}
-  void StartOctant(int64_t /*dv*/) {}
-  void Add(int64_t index) { out_->push_back(static_cast<CellIndex>(index)); }
-  void Break() {}
+  void Stretch(int64_t first, int64_t length, int64_t dv) {
+    for (int64_t i = 0; i < length; ++i) out_->push_back(static_cast<CellIndex>(first + i * dv));
+  }
 
  private:
   std::vector<CellIndex>* out_;
 };
 
-// Stretches along q become CellRuns: along a grid row when the octant's q
-// step is ±1, along a column when it is ±width; normalised to start at the
-// smaller index.
+// Stretches become CellRuns: along a grid row when the octant's q step is
+// ±1, along a column when it is ±width; normalised to start at the smaller
+// index.
 class RunSink {
  public:
   explicit RunSink(std::vector<CellRun>* out) : out_(out) {}
-  void StartOctant(int64_t dv) {
-    dv_ = dv;
-    vertical_ = dv != 1 && dv != -1;
-  }
-  void Add(int64_t index) {
-    if (length_++ == 0) start_ = index;
-  }
-  void Break() {
-    if (length_ == 0) return;
-    const int64_t first = dv_ > 0 ? start_ : start_ + (length_ - 1) * dv_;
-    out_->push_back(CellRun{static_cast<CellIndex>(first), length_, vertical_});
-    length_ = 0;
+  void Stretch(int64_t first, int64_t length, int64_t dv) {
+    const int64_t lowest = dv > 0 ? first : first + (length - 1) * dv;
+    out_->push_back(CellRun{static_cast<CellIndex>(lowest), static_cast<int32_t>(length), dv != 1 && dv != -1});
   }
 
  private:
   std::vector<CellRun>* out_;
-  int64_t dv_ = 1;
-  bool vertical_ = false;
-  int64_t start_ = 0;
-  int32_t length_ = 0;
 };
 
 // `row_limit[p]`: the largest q with p² + q² in range (p <= radius).
@@ -142,7 +154,6 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
                  GapList& next_storage, Sink& sink) {
   const int last_column = std::min(radius, o.ucap);
   if (last_column < 1) return;
-  sink.StartOctant(o.dv);
   const auto row_cap = [&](int p) -> int64_t { return std::min<int64_t>({p, row_limit[p], o.vcap}); };
   // The visible intervals of this column and the next; swapped by pointer
   // (swapping inlined storage would copy it).
@@ -162,16 +173,17 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
     for (const Gap& g : *gaps) {
       const int64_t q_first = SmallestAbove(int64_t{g.lo.num} * u, g.lo.den, !g.lo.closed);
       const int64_t q_last = std::min(top, LargestBelow(int64_t{g.hi.num} * u, g.hi.den, !g.hi.closed));
-      for (int64_t q = q_first; q <= q_last; ++q) {
-        const int64_t index = column + q * o.dv;
-        if (blocked[index] != 0 || (q == 0 && !o.own_axis) ||
-            (q == u && (!o.own_diagonal || blocked[column + (u - 1) * o.dv] != 0))) {
-          sink.Break();
-          continue;
-        }
-        sink.Add(index);
+      // Free stretches between blocked cells; the axis belongs to one
+      // octant, and the diagonal target (u, u) also needs (u, u - 1) free.
+      for (int64_t q = q_first; q <= q_last;) {
+        const int64_t blocked_q = NextBlocked(blocked, column, o.dv, q, q_last);
+        int64_t lo = q;
+        int64_t hi = blocked_q - 1;
+        if (lo == 0 && !o.own_axis) lo = 1;
+        if (hi == u && (!o.own_diagonal || blocked[column + (u - 1) * o.dv] != 0)) hi = u - 1;
+        if (lo <= hi) sink.Stretch(column + lo * o.dv, hi - lo + 1, o.dv);
+        q = blocked_q + 1;
       }
-      sink.Break();
     }
     if (u == last_column) break;
 
@@ -191,8 +203,8 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
           std::min(v_cap, (LargestBelow(int64_t{g.hi.num} * cell_lo_den, g.hi.den, !g.hi.closed) + 1) / 2);
       Slope lo = g.lo;
       bool rest_visible = true;
-      for (int64_t v = v_first; v <= v_last; ++v) {
-        if (blocked[column + v * o.dv] == 0) continue;
+      for (int64_t v = NextBlocked(blocked, column, o.dv, v_first, v_last); v <= v_last;
+           v = NextBlocked(blocked, column, o.dv, v + 1, v_last)) {
         const Slope cell_lo{static_cast<int32_t>(2 * v - 1), cell_lo_den, false};
         if (NonEmpty(lo, cell_lo)) next->push_back(Gap{lo, cell_lo});
         lo = Slope{static_cast<int32_t>(2 * v + 1), cell_hi_den, false};

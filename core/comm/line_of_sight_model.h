@@ -32,8 +32,11 @@
 //     still-visible directions as intervals of rational slopes; it reads only
 //     the visible cells and the blocked cells bounding them, O(visible cells +
 //     r · visible intervals) time, no allocation beyond two small interval
-//     vectors (and `out`'s growth). About 10 µs (CPU) at r = 50 on the default
-//     map, against about 0.3-0.6 ms for one Linked() call per candidate cell.
+//     vectors (and `out`'s growth). Blocked cells are looked for eight at a
+//     time along the mask's rows (the four octants whose columns run along
+//     grid rows; the other four step by the width). About 10 µs (CPU) at
+//     r = 50 on the default map, against about 0.3-0.6 ms for one Linked()
+//     call per candidate cell.
 //
 // Thread safety: immutable; all const members are safe from several threads.
 #ifndef RELAYPLAN_CORE_COMM_LINE_OF_SIGHT_MODEL_H_
