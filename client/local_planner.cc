@@ -252,15 +252,17 @@ absl::StatusOr<v1::AllocateResponse> LocalPlanner::Allocate(const OccupancyGrid&
     PrunedTree pruned = PruneForTeam(grid, *tree, *robots);
     RELAYPLAN_RETURN_IF_ERROR(CheckTeamServes(pruned));
     ClusterCosts costs;
+    TravelTable table;
     {
       Stage stage("cluster_costs", *cache_, metrics, on_stage_);
-      RELAYPLAN_ASSIGN_OR_RETURN(costs, ComputeClusterCosts(grid, pruned.tree, *cache_, 2, stop));
+      RELAYPLAN_ASSIGN_OR_RETURN(table, ComputeTravelTable(grid, pruned.tree, *cache_, 2, stop));
+      RELAYPLAN_ASSIGN_OR_RETURN(costs, ClusterCostsFromTravelTable(pruned.tree, table));
     }
     Plan plan;
     {
       Stage stage("execute", *cache_, metrics, on_stage_);
       RELAYPLAN_ASSIGN_OR_RETURN(
-          plan, ExecuteMission(grid, pruned.tree, *robots, *order, costs.distance, mission, *cache_, stop));
+          plan, ExecuteMission(grid, pruned.tree, *robots, *order, costs.distance, mission, *cache_, stop, &table));
     }
     {
       Stage stage("validate_plan", *cache_, metrics, on_stage_);

@@ -71,8 +71,9 @@ absl::StatusOr<PrunedTree> Planner::PruneAndCost(const OccupancyGrid& grid, cons
         absl::StrCat("robots: the ", usable, " robots that reach the base station cannot serve any cluster"));
   }
   const StageClock clock("cluster_costs", *field_cache_);
-  RELAYPLAN_ASSIGN_OR_RETURN(pruned.costs, ComputeClusterCosts(grid, pruned.tree, *field_cache_,
-                                                               options_.threads_per_request, stop));
+  RELAYPLAN_ASSIGN_OR_RETURN(pruned.table, ComputeTravelTable(grid, pruned.tree, *field_cache_,
+                                                              options_.threads_per_request, stop));
+  RELAYPLAN_ASSIGN_OR_RETURN(pruned.costs, ClusterCostsFromTravelTable(pruned.tree, pruned.table));
   clock.Finish(pruned.timings);
   return pruned;
 }
@@ -105,7 +106,7 @@ absl::StatusOr<AllocateOutcome> Planner::Allocate(const OccupancyGrid& grid, con
     const StageClock clock("execute", *field_cache_);
     RELAYPLAN_ASSIGN_OR_RETURN(outcome.plan, ExecuteMission(grid, outcome.pruned.tree, robots, order,
                                                             outcome.pruned.costs.distance, mission, *field_cache_,
-                                                            stop));
+                                                            stop, &outcome.pruned.table));
     clock.Finish(outcome.pruned.timings);
   }
   const StageClock clock("validate_plan", *field_cache_);

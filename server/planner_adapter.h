@@ -37,6 +37,7 @@
 #include "core/common/stop_condition.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/mission/plan.h"
+#include "core/mission/travel_table.h"
 #include "core/order/cluster_costs.h"
 #include "core/order/cluster_order.h"
 #include "core/order/strategy.h"
@@ -71,6 +72,7 @@ struct PrunedTree {
   std::vector<int> removed_clusters;  // indices into the tree given
   int usable_robots = 0;              // robots that reach the BS
   ClusterCosts costs;
+  TravelTable table;  // of `tree`; the costs are read from it
   std::vector<StageTiming> timings;
 };
 

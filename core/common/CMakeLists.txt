@@ -1,3 +1,3 @@
 relayplan_cc_library(NAME common
-  HDRS geometry.h status_macros.h stop_condition.h
-  DEPS absl::status absl::statusor absl::strings)
+  HDRS geometry.h parallel_for.h status_macros.h stop_condition.h
+  DEPS absl::status absl::statusor absl::strings Threads::Threads)

@@ -259,7 +259,7 @@ void FastMarcher::Finish() {
   slot_position_ = 0;
 }
 
-absl::Status FastMarcher::EnsureFrozen(absl::Span<const CellIndex> targets, const StopCondition& stop) {
+absl::StatusOr<std::vector<int64_t>> FastMarcher::PaddedTargets(absl::Span<const CellIndex> targets) const {
   const int64_t cells = int64_t{domain_->width()} * domain_->height();
   std::vector<int64_t> padded;
   padded.reserve(targets.size());
@@ -270,17 +270,30 @@ absl::Status FastMarcher::EnsureFrozen(absl::Span<const CellIndex> targets, cons
     }
     padded.push_back(domain_->Padded(t));
   }
-  if (complete_ || padded.empty()) return absl::OkStatus();
-  return domain_->uniform() ? March<true>(padded, stop) : March<false>(padded, stop);
+  return padded;
+}
+
+absl::Status FastMarcher::EnsureFrozen(absl::Span<const CellIndex> targets, const StopCondition& stop) {
+  absl::StatusOr<std::vector<int64_t>> padded = PaddedTargets(targets);
+  if (!padded.ok()) return padded.status();
+  if (complete_ || padded->empty()) return absl::OkStatus();
+  return domain_->uniform() ? March<true, false>(*padded, stop) : March<false, false>(*padded, stop);
+}
+
+absl::Status FastMarcher::EnsureAnyFrozen(absl::Span<const CellIndex> targets, const StopCondition& stop) {
+  absl::StatusOr<std::vector<int64_t>> padded = PaddedTargets(targets);
+  if (!padded.ok()) return padded.status();
+  if (complete_ || padded->empty()) return absl::OkStatus();
+  return domain_->uniform() ? March<true, true>(*padded, stop) : March<false, true>(*padded, stop);
 }
 
 absl::Status FastMarcher::Complete(const StopCondition& stop) {
   if (complete_) return absl::OkStatus();
   GrowRows(0, padded_height_);
-  return domain_->uniform() ? March<true>({}, stop) : March<false>({}, stop);
+  return domain_->uniform() ? March<true, false>({}, stop) : March<false, false>({}, stop);
 }
 
-template <bool kUniform>
+template <bool kUniform, bool kAny>
 absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCondition& stop) {
   const int64_t w = padded_width_;
   const int64_t total = int64_t{padded_height_} * w;
@@ -293,6 +306,9 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
 
   size_t cursor = 0;
   const auto targets_frozen = [&] {
+    if constexpr (kAny) {
+      return std::any_of(targets.begin(), targets.end(), [&](int64_t p) { return IsFrozenPadded(p); });
+    }
     while (cursor < targets.size() && IsFrozenPadded(targets[cursor])) ++cursor;
     return cursor == targets.size();
   };

@@ -162,6 +162,13 @@ class FastMarcher {
   // a resumable state. Checks `stop` every 4096 pops.
   [[nodiscard]] absl::Status EnsureFrozen(absl::Span<const CellIndex> targets,
                                           const StopCondition& stop = StopCondition());
+  // Marches until at least one target cell is frozen (or the whole field is
+  // done). Then every target whose final value is the smallest among the
+  // targets' is frozen, and every target not frozen has a larger final value:
+  // the nearest targets are known without marching out to the farthest.
+  // Same status codes as EnsureFrozen.
+  [[nodiscard]] absl::Status EnsureAnyFrozen(absl::Span<const CellIndex> targets,
+                                             const StopCondition& stop = StopCondition());
   // Marches to the end. Same status codes as EnsureFrozen.
   [[nodiscard]] absl::Status Complete(const StopCondition& stop = StopCondition());
 
@@ -195,8 +202,12 @@ class FastMarcher {
   int64_t BucketOf(float value) const { return static_cast<int64_t>(value * inverse_bucket_width_); }
   void GrowRows(int want_begin, int want_end);
   void Finish();
-  template <bool kUniform>
+  // Marches until every target (kAny: one target) is frozen; no targets:
+  // to the end.
+  template <bool kUniform, bool kAny>
   absl::Status March(absl::Span<const int64_t> targets, const StopCondition& stop);
+  // Padded targets, InvalidArgument for one outside the map.
+  absl::StatusOr<std::vector<int64_t>> PaddedTargets(absl::Span<const CellIndex> targets) const;
 
   std::shared_ptr<const SpeedGrid> domain_;
   int padded_width_ = 0;

@@ -217,6 +217,20 @@ class CacheCore : public std::enable_shared_from_this<CacheCore> {
 // ---------------------------------------------------------------------------
 // Field
 
+namespace {
+
+absl::Status CheckCells(absl::Span<const CellIndex> cells, int width, int height) {
+  for (const CellIndex cell : cells) {
+    if (cell < 0 || cell >= width * height) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("cell index ", cell, " is outside the ", width, " x ", height, " map"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
 Field::Field(FieldKey key, FastMarcher marcher, std::weak_ptr<fmm_internal::CacheCore> owner)
     : key_(std::move(key)),
       width_(marcher.domain().width()),
@@ -276,13 +290,13 @@ std::optional<float> Field::FrozenDistance(CellIndex cell) const {
 }
 
 absl::Status Field::EnsureFrozen(absl::Span<const CellIndex> cells, const StopCondition& stop) {
-  for (const CellIndex cell : cells) {
-    if (cell < 0 || cell >= width_ * height_) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("cell index ", cell, " is outside the ", width_, " x ", height_, " map"));
-    }
-  }
+  if (absl::Status status = CheckCells(cells, width_, height_); !status.ok()) return status;
   return Advance([&](FastMarcher& m) { return m.EnsureFrozen(cells, stop); });
+}
+
+absl::Status Field::EnsureAnyFrozen(absl::Span<const CellIndex> cells, const StopCondition& stop) {
+  if (absl::Status status = CheckCells(cells, width_, height_); !status.ok()) return status;
+  return Advance([&](FastMarcher& m) { return m.EnsureAnyFrozen(cells, stop); });
 }
 
 absl::Status Field::Complete(const StopCondition& stop) {

@@ -98,6 +98,12 @@ class Field {
   // Marches until every cell in `cells` is frozen. Same codes as Distance.
   [[nodiscard]] absl::Status EnsureFrozen(absl::Span<const CellIndex> cells,
                                           const StopCondition& stop = StopCondition());
+  // Marches until at least one of `cells` is frozen: then the nearest of
+  // them (every one at the smallest final value) are frozen and read with
+  // FrozenDistance; the others are farther (FastMarcher::EnsureAnyFrozen).
+  // Same codes as Distance.
+  [[nodiscard]] absl::Status EnsureAnyFrozen(absl::Span<const CellIndex> cells,
+                                             const StopCondition& stop = StopCondition());
   // Marches to the end. DeadlineExceeded/Cancelled from `stop`.
   [[nodiscard]] absl::Status Complete(const StopCondition& stop = StopCondition());
   // Lock-free read. Precondition: complete() and 0 <= cell < width*height.

@@ -1,8 +1,8 @@
 # relayplan::mission: event-driven execution of a cluster order, the plan
 # validator and the mission-time lower bound (paper Sect. 5.1 and 6).
 relayplan_cc_library(NAME mission
-  HDRS plan.h executor.h lower_bound.h plan_validator.h
-  SRCS executor.cc lower_bound.cc plan_validator.cc
+  HDRS plan.h executor.h lower_bound.h plan_validator.h travel_table.h
+  SRCS executor.cc lower_bound.cc plan_validator.cc travel_table.cc
   DEPS relayplan::relay relayplan::order relayplan::allocate relayplan::fmm relayplan::comm relayplan::grid
-       relayplan::common Eigen3::Eigen absl::status absl::statusor absl::span
+       relayplan::common Eigen3::Eigen absl::status absl::statusor absl::span absl::flat_hash_map
   PRIVATE_DEPS absl::strings)

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <queue>
 #include <string>
 #include <unordered_map>
-#include <unordered_set>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -17,6 +17,7 @@
 #include "core/fmm/path_descent.h"
 #include "core/grid/scenarios.h"
 #include "core/mission/lower_bound.h"
+#include "core/mission/travel_table.h"
 
 namespace relayplan {
 namespace {
@@ -24,26 +25,29 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kStopCheckInterval = 64;
 
-// Travel costs and paths between cells, from the uniform-speed fields of the
-// cache (metres).
+// Travel costs and paths between cells (metres), from the travel table
+// (travel_table.h) and the uniform-speed fields of the cache.
 //
-// Anchors are the BS and the clusters' x_mc: their fields are completed once
-// and shared by every trip (the cluster costs computed most of them). A
-// target's hub is the anchor nearest to it (ties: smaller cell index). Each (robot, target)
-// pair is costed and routed by the first rule that applies, and its leg
-// descends the same fields as its cost:
+// A target's hub is the anchor nearest to it by the table (ties: smaller cell
+// index). Each (robot, target) pair is costed and routed by the first rule
+// that applies, and its leg descends the same fields as its cost:
 // - nearby trips (a robot picking its next goal inside its cluster): the
-//   robot's field, marched only until the cluster's goals are frozen (exact);
-// - the robot stands on an anchor: the anchor's field (exact);
-// - the target is an anchor: the anchor's field (exact);
-// - otherwise the target's hub h: the cost is D_h(r) + D_h(t),
-//   an upper bound of the distance, and the path follows the hub field's
-//   descent from r until it enters the ball D_t < D_t(h) around t (frozen
-//   once h is), then descends t's field.
+//   robot's field, marched only until the nearest of the cluster's
+//   unassigned goals is frozen (exact; only the cheapest is asked for);
+// - the robot stands on an anchor: the table's row of that anchor (exact);
+// - the robot stands where no tree point is (its start position): its own
+//   field, marched until every target is frozen (exact);
+// - the target is an anchor: the table's row of the target (exact);
+// - otherwise the target's hub h: the cost is D_h(r) + D_h(t), an upper
+//   bound of the distance, and the path follows the hub field's descent from
+//   r until it enters the ball D_t < D_t(h) around t (frozen once h is), then
+//   descends t's field.
 // The rules depend only on the cells, never on what the cache holds, and a
 // partial field's frozen values equal a complete one's, so a plan does not
-// depend on the cache's history. No field is completed for a single trip: a
-// cold plan marches the anchors' fields plus partial fields around targets.
+// depend on the cache's history. Fields are fetched from the cache for each
+// use and never held, so the cache's byte bound also bounds what a mission
+// keeps (an evicted field is marched again as far as a path needs, to the
+// same values).
 class Travel {
  public:
   struct Target {
@@ -51,52 +55,28 @@ class Travel {
     CellIndex hub;  // the x_mc of the target's cluster (an anchor)
   };
 
-  Travel(const OccupancyGrid& grid, FieldCache& cache, const StopCondition& stop,
-         std::unordered_set<CellIndex> anchors)
-      : grid_(grid),
-        cache_(cache),
-        stop_(stop),
-        anchors_(std::move(anchors)),
-        sorted_anchors_(anchors_.begin(), anchors_.end()) {
-    std::sort(sorted_anchors_.begin(), sorted_anchors_.end());
-  }
+  Travel(const OccupancyGrid& grid, FieldCache& cache, const StopCondition& stop, const TravelTable& table)
+      : grid_(grid), cache_(cache), stop_(stop), table_(table) {}
 
-  // Metres from each `from` cell (rows) to each target (columns).
+  // Metres from each `from` cell (rows) to each target (columns); with
+  // `nearby`, +infinity for every target farther than the cheapest ones.
   absl::StatusOr<Eigen::MatrixXd> Costs(absl::Span<const CellIndex> from, absl::Span<const Target> to, bool nearby) {
     Eigen::MatrixXd costs(from.size(), to.size());
-    if (nearby) {
-      std::vector<CellIndex> targets;
-      for (const Target& t : to) targets.push_back(t.cell);
-      for (size_t i = 0; i < from.size(); ++i) {
-        RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(from[i]));
-        RELAYPLAN_RETURN_IF_ERROR(field->EnsureFrozen(targets, stop_));
-        for (size_t j = 0; j < to.size(); ++j) {
-          RELAYPLAN_ASSIGN_OR_RETURN(const float value, field->Distance(to[j].cell, stop_));
-          costs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
-        }
-      }
-      return costs;
-    }
+    std::vector<CellIndex> targets;
+    for (const Target& t : to) targets.push_back(t.cell);
     for (size_t i = 0; i < from.size(); ++i) {
-      std::shared_ptr<Field> robot;
-      if (anchors_.count(from[i])) {
-        RELAYPLAN_ASSIGN_OR_RETURN(robot, CompleteFieldAt(from[i]));
+      const auto row = static_cast<Eigen::Index>(i);
+      if (nearby || !table_.IsPoint(from[i])) {
+        RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(from[i]));
+        RELAYPLAN_RETURN_IF_ERROR(nearby ? field->EnsureAnyFrozen(targets, stop_)
+                                         : field->EnsureFrozen(targets, stop_));
+        for (size_t j = 0; j < to.size(); ++j) {
+          costs(row, static_cast<Eigen::Index>(j)) = field->FrozenDistance(to[j].cell).value_or(kInfinity);
+        }
+        continue;
       }
       for (size_t j = 0; j < to.size(); ++j) {
-        double value;
-        if (robot) {
-          value = robot->CompleteDistance(to[j].cell);
-        } else {
-          if (anchors_.count(to[j].cell)) {
-            RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, CompleteFieldAt(to[j].cell));
-            value = target->CompleteDistance(from[i]);
-          } else {
-            RELAYPLAN_ASSIGN_OR_RETURN(const CellIndex h, HubOf(to[j]));
-            RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(h));
-            value = static_cast<double>(hub->CompleteDistance(from[i])) + hub->CompleteDistance(to[j].cell);
-          }
-        }
-        costs(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
+        RELAYPLAN_ASSIGN_OR_RETURN(costs(row, static_cast<Eigen::Index>(j)), TableCost(from[i], to[j]));
       }
     }
     return costs;
@@ -104,7 +84,7 @@ class Travel {
 
   // The path from `from` to `to` (cells and centres), by the rules above.
   absl::StatusOr<GridPath> Path(CellIndex from, const Target& to, bool nearby) {
-    if (nearby || anchors_.count(from)) {
+    if (nearby || table_.IsAnchor(from) || !table_.IsPoint(from)) {
       RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> robot, FieldAt(from));
       RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, robot->DescendFrom(grid_, to.cell, stop_));
       std::reverse(path.cells.begin(), path.cells.end());
@@ -112,9 +92,9 @@ class Travel {
       return path;
     }
     RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, FieldAt(to.cell));
-    if (anchors_.count(to.cell)) return target->DescendFrom(grid_, from, stop_);
+    if (table_.IsAnchor(to.cell)) return target->DescendFrom(grid_, from, stop_);
     RELAYPLAN_ASSIGN_OR_RETURN(const CellIndex h, HubOf(to));
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, CompleteFieldAt(h));
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, FieldAt(h));
     RELAYPLAN_ASSIGN_OR_RETURN(GridPath approach, hub->DescendFrom(grid_, from, stop_));
     if (h == to.cell) return approach;
     RELAYPLAN_ASSIGN_OR_RETURN(const float radius, target->Distance(h, stop_));
@@ -134,17 +114,27 @@ class Travel {
   }
 
  private:
+  // The cost of a trip from a tree point by the table rules above.
+  absl::StatusOr<double> TableCost(CellIndex from, const Target& to) {
+    if (!table_.IsPoint(to.cell)) return absl::InternalError("a trip's target is not a point of the tree");
+    if (table_.IsAnchor(from)) return table_.Distance(from, to.cell);
+    if (table_.IsAnchor(to.cell)) return table_.Distance(to.cell, from);
+    RELAYPLAN_ASSIGN_OR_RETURN(const CellIndex h, HubOf(to));
+    return static_cast<double>(table_.Distance(h, from)) + table_.Distance(h, to.cell);
+  }
+
   // The anchor nearest to the target (its own cluster's x_mc is one), so the
   // target's field is marched over the smallest ball.
   absl::StatusOr<CellIndex> HubOf(const Target& target) {
     auto it = hub_of_.find(target.cell);
     if (it != hub_of_.end()) return it->second;
+    if (!table_.IsAnchor(target.hub) || !table_.IsPoint(target.cell)) {
+      return absl::InternalError("a trip's hub or target is not in the travel table");
+    }
     CellIndex best = target.hub;
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> own, CompleteFieldAt(target.hub));
-    float best_distance = own->CompleteDistance(target.cell);
-    for (CellIndex anchor : sorted_anchors_) {
-      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, CompleteFieldAt(anchor));
-      const float d = field->CompleteDistance(target.cell);
+    float best_distance = table_.Distance(target.hub, target.cell);
+    for (const CellIndex anchor : table_.anchors()) {
+      const float d = table_.Distance(anchor, target.cell);
       if (d < best_distance || (d == best_distance && anchor < best)) {
         best = anchor;
         best_distance = d;
@@ -154,31 +144,15 @@ class Travel {
     return best;
   }
 
-  absl::StatusOr<std::shared_ptr<Field>> CompleteFieldAt(CellIndex source) {
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, FieldAt(source));
-    RELAYPLAN_RETURN_IF_ERROR(field->Complete(stop_));
-    return field;
-  }
-
-  // Anchors' fields are held for the whole mission; every other field is
-  // fetched from the cache each time, so the cache's byte bound also bounds
-  // what a mission keeps (an evicted field is marched again if needed, to
-  // the same values).
   absl::StatusOr<std::shared_ptr<Field>> FieldAt(CellIndex source) {
-    auto it = held_.find(source);
-    if (it != held_.end()) return it->second;
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, cache_.GetField(grid_, source, SpeedKind::kUniform));
-    if (anchors_.count(source)) held_.emplace(source, field);
-    return field;
+    return cache_.GetField(grid_, source, SpeedKind::kUniform);
   }
 
   const OccupancyGrid& grid_;
   FieldCache& cache_;
   const StopCondition& stop_;
-  const std::unordered_set<CellIndex> anchors_;
-  std::vector<CellIndex> sorted_anchors_;
+  const TravelTable& table_;
   std::unordered_map<CellIndex, CellIndex> hub_of_;
-  std::unordered_map<CellIndex, std::shared_ptr<Field>> held_;  // anchors' fields
 };
 
 enum class RobotState : uint8_t { kStranded, kFree, kToRelay, kAtRelay, kToGoal, kWaiting, kServing };
@@ -225,21 +199,15 @@ class Mission {
  public:
   Mission(const OccupancyGrid& grid, const RelayTree& tree, absl::Span<const Robot> robots,
           const ClusterOrder& order, const Eigen::MatrixXd& cluster_distance, const MissionOptions& options,
-          FieldCache& cache, const StopCondition& stop)
+          FieldCache& cache, const StopCondition& stop, const TravelTable& table)
       : grid_(grid),
         tree_(tree),
         robots_(robots),
         order_(order),
         options_(options),
         stop_(stop),
-        travel_(grid, cache, stop, Anchors(tree)) {
+        travel_(grid, cache, stop, table) {
     if (order.graph) graph_order_ = GraphOrder(*order.graph, cluster_distance);
-  }
-
-  static std::unordered_set<CellIndex> Anchors(const RelayTree& tree) {
-    std::unordered_set<CellIndex> anchors{tree.base_station_cell.index};
-    for (const Cluster& cluster : tree.clusters) anchors.insert(cluster.x_mc.index);
-    return anchors;
   }
 
   absl::StatusOr<Plan> Run() {
@@ -841,7 +809,7 @@ RelayTree PruneClustersForTeam(const RelayTree& tree, int usable_robots) {
 absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
                                     absl::Span<const Robot> robots, const ClusterOrder& order,
                                     const Eigen::MatrixXd& cluster_distance, const MissionOptions& options,
-                                    FieldCache& cache, const StopCondition& stop) {
+                                    FieldCache& cache, const StopCondition& stop, const TravelTable* table) {
   RELAYPLAN_RETURN_IF_ERROR(ValidateMissionInput(grid, robots, options));
   if (tree.map_digest != grid.digest()) return absl::InvalidArgumentError("tree: it was made for another map");
   RELAYPLAN_RETURN_IF_ERROR(ValidateOrderForTree(tree, order, cluster_distance));
@@ -854,7 +822,14 @@ absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& 
                                                      usable, " reach the BS (prune it first)"));
     }
   }
-  Mission mission(grid, tree, robots, order, cluster_distance, options, cache, stop);
+  std::optional<TravelTable> own_table;
+  if (table == nullptr) {
+    RELAYPLAN_ASSIGN_OR_RETURN(own_table, ComputeTravelTable(grid, tree, cache, /*threads=*/1, stop));
+    table = &*own_table;
+  } else if (!table->Fits(tree)) {
+    return absl::InvalidArgumentError("travel table: it was made for another tree");
+  }
+  Mission mission(grid, tree, robots, order, cluster_distance, options, cache, stop, *table);
   return mission.Run();
 }
 

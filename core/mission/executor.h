@@ -29,9 +29,10 @@
 //   without a goal is free; free robots wait where they stand.
 // - A visitor serves a goal from max(its arrival, the cluster ready time) for
 //   service_time_s, with the cluster's relays (BS outward) as its chain.
-// Costs are FMM distances (first-order, 4-neighbour, metres) from the
-// uniform-speed fields of the cache; paths are descents of the same fields;
-// a leg lasts its polyline length / speed.
+// Costs are FMM distances (first-order, 4-neighbour, metres) from the travel
+// table and the uniform-speed fields of the cache; paths are descents of the
+// same fields; a leg lasts its polyline length / speed (the rules: the Travel
+// class in executor.cc).
 //
 // Termination: whenever no cluster is open, every usable robot is free and a
 // servable cluster fits the whole team, so something opens; each event
@@ -58,6 +59,7 @@
 #include "core/fmm/field_cache.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/mission/plan.h"
+#include "core/mission/travel_table.h"
 #include "core/order/cluster_order.h"
 #include "core/relay/relay_tree.h"
 
@@ -79,12 +81,16 @@ namespace relayplan {
 [[nodiscard]] RelayTree PruneClustersForTeam(const RelayTree& tree, int usable_robots);
 
 // Runs the mission. `cluster_distance` is the (K+1)×(K+1) CD matrix the order
-// was made from (vertex 0 the BS), used for graph-order ties.
+// was made from (vertex 0 the BS), used for graph-order ties. `table` is the
+// tree's travel table (travel_table.h); when null it is computed here on one
+// thread (pass it when several missions share a tree). InvalidArgument
+// ("travel table") when it was made for another tree.
 [[nodiscard]] absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
                                                   absl::Span<const Robot> robots, const ClusterOrder& order,
                                                   const Eigen::MatrixXd& cluster_distance,
                                                   const MissionOptions& options, FieldCache& cache,
-                                                  const StopCondition& stop = StopCondition());
+                                                  const StopCondition& stop = StopCondition(),
+                                                  const TravelTable* table = nullptr);
 
 }  // namespace relayplan
 

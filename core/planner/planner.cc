@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
-#include <mutex>
-#include <thread>
+#include <optional>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "core/comm/line_of_sight_model.h"
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/mission/executor.h"
 #include "core/mission/plan_validator.h"
@@ -38,31 +38,6 @@ class StageTimer {
   FieldCacheStats before_;
 };
 
-// Runs `work(i)` for i in [0, count) on up to `threads` threads; returns the
-// first error.
-template <typename Work>
-absl::Status ParallelFor(int count, int threads, Work work) {
-  threads = std::max(1, std::min(threads, count));
-  std::atomic<int> next{0};
-  std::mutex mutex;
-  absl::Status first = absl::OkStatus();
-  auto run = [&] {
-    for (int i = next++; i < count; i = next++) {
-      absl::Status status = work(i);
-      if (!status.ok()) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (first.ok()) first = std::move(status);
-        next = count;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
-  run();
-  for (std::thread& thread : pool) thread.join();
-  return first;
-}
-
 struct StrategyRun {
   absl::Status status = absl::UnknownError("not run");
   ClusterOrder order;
@@ -70,8 +45,8 @@ struct StrategyRun {
 };
 
 StrategyRun RunStrategy(const OccupancyGrid& grid, const CommunicationModel& model, const RelayTree& tree,
-                        const ClusterCosts& costs, const PlanRequest& request, Strategy strategy, int usable,
-                        FieldCache& cache, const StopCondition& stop) {
+                        const ClusterCosts& costs, const TravelTable& table, const PlanRequest& request,
+                        Strategy strategy, int usable, FieldCache& cache, const StopCondition& stop) {
   StrategyRun run;
   OrderOptions options;
   options.strategy = strategy;
@@ -85,7 +60,8 @@ StrategyRun RunStrategy(const OccupancyGrid& grid, const CommunicationModel& mod
     return run;
   }
   run.order = *std::move(order);
-  auto plan = ExecuteMission(grid, tree, request.robots, run.order, costs.distance, request.mission, cache, stop);
+  auto plan =
+      ExecuteMission(grid, tree, request.robots, run.order, costs.distance, request.mission, cache, stop, &table);
   if (!plan.ok()) {
     run.status = plan.status();
     return run;
@@ -100,38 +76,36 @@ StrategyRun RunStrategy(const OccupancyGrid& grid, const CommunicationModel& mod
 
 }  // namespace
 
-absl::StatusOr<ClusterCosts> ComputeClusterCosts(const OccupancyGrid& grid, const RelayTree& tree,
-                                                 FieldCache& cache, int threads, const StopCondition& stop) {
+absl::StatusOr<ClusterCosts> ClusterCostsFromTravelTable(const RelayTree& tree, const TravelTable& table) {
+  if (!table.Fits(tree)) return absl::InvalidArgumentError("travel table: it was made for another tree");
   const int k = static_cast<int>(tree.clusters.size());
   std::vector<CellIndex> vertices{tree.base_station_cell.index};
   for (const Cluster& cluster : tree.clusters) vertices.push_back(cluster.x_mc.index);
   Eigen::MatrixXd distance = Eigen::MatrixXd::Zero(k + 1, k + 1);
-  std::vector<std::vector<double>> goal_distances(k);
-  RELAYPLAN_RETURN_IF_ERROR(ParallelFor(k + 1, threads, [&](int v) -> absl::Status {
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field, cache.GetField(grid, vertices[v], SpeedKind::kUniform));
-    std::vector<CellIndex> targets(vertices.begin() + v, vertices.end());
-    if (v > 0) {
-      for (int g : tree.clusters[v - 1].goals) targets.push_back(tree.goal_cells[g]);
-    }
-    RELAYPLAN_RETURN_IF_ERROR(field->EnsureFrozen(targets, stop));
+  for (int v = 0; v <= k; ++v) {
     for (int w = v + 1; w <= k; ++w) {
-      RELAYPLAN_ASSIGN_OR_RETURN(const float d, field->Distance(vertices[w], stop));
-      distance(v, w) = d;
-      distance(w, v) = d;
+      distance(v, w) = table.Distance(vertices[v], vertices[w]);
+      distance(w, v) = distance(v, w);
     }
-    if (v > 0) {
-      for (int g : tree.clusters[v - 1].goals) {
-        RELAYPLAN_ASSIGN_OR_RETURN(const float d, field->Distance(tree.goal_cells[g], stop));
-        goal_distances[v - 1].push_back(d);
-      }
+  }
+  std::vector<std::vector<double>> goal_distances(k);
+  for (int c = 0; c < k; ++c) {
+    for (const int g : tree.clusters[c].goals) {
+      goal_distances[c].push_back(table.Distance(vertices[c + 1], tree.goal_cells[g]));
     }
-    return absl::OkStatus();
-  }));
+  }
   return MakeClusterCosts(std::move(distance), goal_distances);
 }
 
+absl::StatusOr<ClusterCosts> ComputeClusterCosts(const OccupancyGrid& grid, const RelayTree& tree,
+                                                 FieldCache& cache, int threads, const StopCondition& stop) {
+  RELAYPLAN_ASSIGN_OR_RETURN(const TravelTable table, ComputeTravelTable(grid, tree, cache, threads, stop));
+  return ClusterCostsFromTravelTable(tree, table);
+}
+
 absl::StatusOr<PlanResult> PlanFromTree(const OccupancyGrid& grid, RelayTree tree, ClusterCosts costs,
-                                        const PlanRequest& request, FieldCache& cache, const StopCondition& stop) {
+                                        const PlanRequest& request, FieldCache& cache, const StopCondition& stop,
+                                        const TravelTable* table) {
   RELAYPLAN_RETURN_IF_ERROR(ValidateMissionInput(grid, request.robots, request.mission));
   RELAYPLAN_ASSIGN_OR_RETURN(const LineOfSightModel model, LineOfSightModel::Create(request.range_m));
   if (request.tour_budget <= std::chrono::nanoseconds::zero()) {
@@ -157,11 +131,18 @@ absl::StatusOr<PlanResult> PlanFromTree(const OccupancyGrid& grid, RelayTree tre
     return result;
   }
 
+  std::optional<TravelTable> own_table;
+  if (table == nullptr) {
+    StageTimer timer("travel_table", cache, &result.timings);
+    RELAYPLAN_ASSIGN_OR_RETURN(own_table, ComputeTravelTable(grid, result.tree, cache, request.threads, stop));
+    table = &*own_table;
+  }
   if (request.strategy) {
     StrategyRun run;
     {
       StageTimer timer("order_and_execute", cache, &result.timings);
-      run = RunStrategy(grid, model, result.tree, result.costs, request, *request.strategy, usable, cache, stop);
+      run = RunStrategy(grid, model, result.tree, result.costs, *table, request, *request.strategy, usable, cache,
+                        stop);
     }
     RELAYPLAN_RETURN_IF_ERROR(run.status);
     result.strategy = *request.strategy;
@@ -175,7 +156,8 @@ absl::StatusOr<PlanResult> PlanFromTree(const OccupancyGrid& grid, RelayTree tre
   {
     StageTimer timer("auto", cache, &result.timings);
     (void)ParallelFor(static_cast<int>(strategies.size()), request.threads, [&](int i) -> absl::Status {
-      runs[i] = RunStrategy(grid, model, result.tree, result.costs, request, strategies[i], usable, cache, stop);
+      runs[i] =
+          RunStrategy(grid, model, result.tree, result.costs, *table, request, strategies[i], usable, cache, stop);
       return absl::OkStatus();
     });
   }
@@ -225,12 +207,14 @@ absl::StatusOr<PlanResult> PlanDeployment(const OccupancyGrid& grid, const PlanR
   const int usable = static_cast<int>(std::count(reaching.begin(), reaching.end(), true));
   tree = PruneClustersForTeam(tree, usable);
   ClusterCosts costs;
+  TravelTable table;
   {
     StageTimer timer("cluster_costs", cache, &timings);
-    RELAYPLAN_ASSIGN_OR_RETURN(costs, ComputeClusterCosts(grid, tree, cache, request.threads, stop));
+    RELAYPLAN_ASSIGN_OR_RETURN(table, ComputeTravelTable(grid, tree, cache, request.threads, stop));
+    RELAYPLAN_ASSIGN_OR_RETURN(costs, ClusterCostsFromTravelTable(tree, table));
   }
   RELAYPLAN_ASSIGN_OR_RETURN(PlanResult result,
-                             PlanFromTree(grid, std::move(tree), std::move(costs), request, cache, stop));
+                             PlanFromTree(grid, std::move(tree), std::move(costs), request, cache, stop, &table));
   timings.insert(timings.end(), result.timings.begin(), result.timings.end());
   result.timings = std::move(timings);
   return result;

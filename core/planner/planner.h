@@ -35,6 +35,7 @@
 #include "core/fmm/field_cache.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/mission/plan.h"
+#include "core/mission/travel_table.h"
 #include "core/order/cluster_costs.h"
 #include "core/order/cluster_order.h"
 #include "core/order/strategy.h"
@@ -84,9 +85,15 @@ struct PlanResult {
   std::vector<StageTiming> timings;
 };
 
-// The CD matrix and CMD/CWD inputs from one uniform field per cluster x_mc
-// (vertex 0 the BS). Fields are computed on `threads` threads.
-// DeadlineExceeded / Cancelled from `stop`.
+// The CD matrix and CMD/CWD inputs, read from the tree's travel table
+// (vertex 0 the BS; CD(v, w) for v < w is vertex v's field at w, mirrored).
+// InvalidArgument ("travel table") when the table is another tree's.
+[[nodiscard]] absl::StatusOr<ClusterCosts> ClusterCostsFromTravelTable(const RelayTree& tree,
+                                                                       const TravelTable& table);
+
+// The same from the fields of `cache`: ComputeTravelTable on `threads`
+// threads, then ClusterCostsFromTravelTable. DeadlineExceeded / Cancelled
+// from `stop`.
 [[nodiscard]] absl::StatusOr<ClusterCosts> ComputeClusterCosts(const OccupancyGrid& grid, const RelayTree& tree,
                                                                FieldCache& cache, int threads,
                                                                const StopCondition& stop = StopCondition());
@@ -98,9 +105,12 @@ struct PlanResult {
 // Steps 4–5 for a tree already built and pruned, and its costs: the
 // allocation and execution of one strategy (or AUTO). Used by the service's
 // Allocate RPC and by PlanDeployment.
+// `table`: the tree's travel table when the caller has it (it is computed
+// once here otherwise and shared by AUTO's strategies).
 [[nodiscard]] absl::StatusOr<PlanResult> PlanFromTree(const OccupancyGrid& grid, RelayTree tree,
                                                       ClusterCosts costs, const PlanRequest& request,
-                                                      FieldCache& cache, const StopCondition& stop = StopCondition());
+                                                      FieldCache& cache, const StopCondition& stop = StopCondition(),
+                                                      const TravelTable* table = nullptr);
 
 }  // namespace relayplan
 

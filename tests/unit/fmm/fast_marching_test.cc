@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -278,6 +279,48 @@ TEST(FastMarchingTest, EarlyStopThenResumeEqualsFullSolveExactly) {
   EXPECT_EQ(m.FrozenValues(), full);
   EXPECT_GT(m.bytes_held(), partial_bytes / 4);
   ExpectMatchesReference(m.FrozenValues(), ref);
+}
+
+TEST(FastMarchingTest, EnsureAnyFrozenKnowsTheNearestTargetsAndMarchesLess) {
+  const OccupancyGrid grid = testing::RandomObstacleGrid(300, 400, 0.05, 11, 0.2, 12);
+  CellIndex source = grid.Index(150, 200);
+  while (grid.IsBlocked(source)) ++source;
+  ASSERT_OK_AND_ASSIGN(const std::vector<float> full, SolveFastMarching(grid, {source}));
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<CellIndex> any_cell(0, grid.cell_count() - 1);
+  for (int round = 0; round < 20; ++round) {
+    std::vector<CellIndex> targets;
+    while (targets.size() < 12) {
+      const CellIndex t = any_cell(rng);
+      if (!grid.IsBlocked(t) && std::isfinite(full[t])) targets.push_back(t);
+    }
+    // Two targets at the same final value: both must come out frozen.
+    targets.push_back(targets[round % targets.size()]);
+    float nearest = kInfiniteDistance;
+    for (const CellIndex t : targets) nearest = std::min(nearest, full[t]);
+    ASSERT_OK_AND_ASSIGN(FastMarcher any, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
+    ASSERT_OK(any.EnsureAnyFrozen(targets));
+    ASSERT_OK_AND_ASSIGN(FastMarcher all, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
+    ASSERT_OK(all.EnsureFrozen(targets));
+    EXPECT_LE(any.pops(), all.pops());
+    for (const CellIndex t : targets) {
+      if (full[t] == nearest) {
+        ASSERT_TRUE(any.IsFrozen(t)) << "a nearest target is not frozen";
+        EXPECT_EQ(any.Value(t), full[t]);
+      } else if (!any.IsFrozen(t)) {
+        EXPECT_GT(full[t], nearest);
+      } else {
+        EXPECT_EQ(any.Value(t), full[t]);
+      }
+    }
+  }
+  // Resuming to the end after an any-stop gives the full solve exactly.
+  ASSERT_OK_AND_ASSIGN(FastMarcher m, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
+  ASSERT_OK(m.EnsureAnyFrozen({grid.Index(10, 10), source}));
+  EXPECT_LT(m.pops(), 200);  // the source freezes with the first bucket
+  ASSERT_OK(m.Complete());
+  EXPECT_EQ(m.FrozenValues(), full);
+  EXPECT_THAT(m.EnsureAnyFrozen({grid.cell_count()}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("outside")));
 }
 
 TEST(FastMarchingTest, UnreachableTargetCompletesTheField) {

@@ -1,0 +1,123 @@
+#include "core/mission/travel_table.h"
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "core/comm/line_of_sight_model.h"
+#include "core/fmm/field_cache.h"
+#include "core/grid/scenarios.h"
+#include "core/mission/executor.h"
+#include "core/planner/planner.h"
+#include "core/relay/relay_tree_builder.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/status_matchers.h"
+
+namespace relayplan {
+namespace {
+
+using ::relayplan::testing::StatusIs;
+using ::testing::HasSubstr;
+
+RelayTree DefaultTree(int goals, FieldCache& cache) {
+  const OccupancyGrid& grid = DefaultMap();
+  const Point2 bs = DefaultBaseStation("centre").value();
+  RelayTreeRequest request{bs, {}};
+  const std::vector<Point2> positions = RandomReachableGoals(grid, bs, goals, 3);
+  for (size_t i = 0; i < positions.size(); ++i) request.goals.push_back({absl::StrCat("g", i), positions[i]});
+  return BuildRelayTree(grid, request, LineOfSightModel::Create(10.0).value(), cache).value();
+}
+
+TEST(TravelTableTest, EntriesAreTheAnchorsCompleteFieldsAtThePoints) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  const RelayTree tree = DefaultTree(200, cache);
+  FieldCache fresh;  // the table must not depend on what a cache held before
+  ASSERT_OK_AND_ASSIGN(const TravelTable table, ComputeTravelTable(grid, tree, fresh, 2));
+  EXPECT_TRUE(table.Fits(tree));
+  EXPECT_EQ(table.map_digest(), grid.digest());
+  ASSERT_EQ(table.anchors().size(), TravelTable::AnchorsOf(tree).size());
+  EXPECT_TRUE(table.IsAnchor(tree.base_station_cell.index));
+  EXPECT_TRUE(table.IsPoint(tree.base_station_cell.index));
+  size_t expected_points = 0;
+  for (const Cluster& cluster : tree.clusters) {
+    EXPECT_TRUE(table.IsAnchor(cluster.x_mc.index));
+    for (const GridPosition& relay : cluster.chain) EXPECT_TRUE(table.IsPoint(relay.index));
+    for (const int g : cluster.goals) EXPECT_TRUE(table.IsPoint(tree.goal_cells[g]));
+    expected_points += cluster.chain.size() + cluster.goals.size() + 1;
+  }
+  EXPECT_LE(table.points().size(), expected_points + 1);
+  EXPECT_TRUE(std::is_sorted(table.points().begin(), table.points().end()));
+  for (const CellIndex anchor : table.anchors()) {
+    ASSERT_OK_AND_ASSIGN(const std::vector<float> full, SolveFastMarching(grid, {anchor}));
+    for (const CellIndex point : table.points()) ASSERT_EQ(table.Distance(anchor, point), full[point]);
+  }
+  EXPECT_GT(table.bytes(), static_cast<int64_t>(table.anchors().size() * table.points().size() * sizeof(float)));
+}
+
+TEST(TravelTableTest, ClusterCostsReadFromTheTable) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  const RelayTree tree = DefaultTree(150, cache);
+  ASSERT_OK_AND_ASSIGN(const TravelTable table, ComputeTravelTable(grid, tree, cache, 1));
+  ASSERT_OK_AND_ASSIGN(const ClusterCosts costs, ClusterCostsFromTravelTable(tree, table));
+  const int k = static_cast<int>(tree.clusters.size());
+  ASSERT_EQ(costs.distance.rows(), k + 1);
+  for (int c = 0; c < k; ++c) {
+    const Cluster& cluster = tree.clusters[c];
+    ASSERT_OK_AND_ASSIGN(const std::vector<float> from_x_mc, SolveFastMarching(grid, {cluster.x_mc.index}));
+    double worst = 0.0;
+    double sum = 0.0;
+    for (const int g : cluster.goals) {
+      worst = std::max(worst, static_cast<double>(from_x_mc[tree.goal_cells[g]]));
+      sum += from_x_mc[tree.goal_cells[g]];
+    }
+    EXPECT_DOUBLE_EQ(costs.worst_goal_distance[c], worst);
+    EXPECT_NEAR(costs.mean_goal_distance[c], sum / static_cast<double>(cluster.goals.size()), 1e-9);
+    for (int w = c + 2; w <= k; ++w) {
+      EXPECT_EQ(costs.distance(c + 1, w), from_x_mc[tree.clusters[w - 1].x_mc.index]);
+      EXPECT_EQ(costs.distance(w, c + 1), costs.distance(c + 1, w));
+    }
+  }
+  // ComputeClusterCosts is the same computation.
+  ASSERT_OK_AND_ASSIGN(const ClusterCosts again, ComputeClusterCosts(grid, tree, cache, 2));
+  EXPECT_EQ(again.distance, costs.distance);
+}
+
+TEST(TravelTableTest, AnotherTreesTableIsRefused) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  const RelayTree tree = DefaultTree(100, cache);
+  const RelayTree other = DefaultTree(60, cache);
+  ASSERT_OK_AND_ASSIGN(const TravelTable table, ComputeTravelTable(grid, other, cache, 1));
+  EXPECT_FALSE(table.Fits(tree));
+  EXPECT_THAT(ClusterCostsFromTravelTable(tree, table),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("travel table")));
+  PlanRequest request;
+  request.base_station = DefaultBaseStation("centre").value();
+  for (int r = 0; r < 20; ++r) request.robots.push_back({absl::StrCat("r", r), request.base_station});
+  request.strategy = Strategy::kC1RelayLevelLowestChains;
+  ASSERT_OK_AND_ASSIGN(const ClusterCosts costs, ComputeClusterCosts(grid, tree, cache, 1));
+  EXPECT_THAT(PlanFromTree(grid, tree, costs, request, cache, StopCondition(), &table),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("travel table")));
+
+  RelayTree moved = tree;
+  moved.map_digest = "ff";
+  EXPECT_THAT(ComputeTravelTable(grid, moved, cache, 1),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("another map")));
+}
+
+TEST(TravelTableTest, DeadlineIsReported) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  const RelayTree tree = DefaultTree(100, cache);
+  FieldCache fresh;
+  const StopCondition past(StopCondition::Clock::now() - std::chrono::seconds(1));
+  EXPECT_THAT(ComputeTravelTable(grid, tree, fresh, 2, past), StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
+}
+
+}  // namespace
+}  // namespace relayplan
