@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <deque>
 #include <string>
 #include <tuple>
 #include <unordered_map>
@@ -57,13 +58,16 @@ bool AnyReachable(const OccupancyGrid& grid, absl::Span<const CellRun> runs, abs
 }
 
 // The greedy's priority structure: reachable cells bucketed by their coverage
-// count, each bucket ordered by (distance from the BS, cell index) once the
-// greedy reaches it. Counts only decrease, so a bucket receives entries only
-// while the greedy is above it: an entry met with a smaller count than its
-// bucket's (stale) is moved down to its current count's bucket (dropped at
-// 0), and the first current entry of the top bucket is the greedy's pick.
-// A bucket's stale entries are moved down before it is sorted, so only
-// current entries are sorted.
+// count. Counts only decrease, so a bucket receives entries only while the
+// greedy is above it. When the greedy reaches a bucket, its entries whose
+// count is still the bucket's are sorted by (distance from the BS, cell
+// index) and the others (stale) are moved down to their current count's
+// bucket (dropped at 0); the same happens to entries that go stale while the
+// greedy walks the sorted ones. The first current entry is the greedy's pick.
+//
+// Buckets are lists of fixed-size chunks from one pool, and the chunks of a
+// bucket the greedy has taken are reused for the entries it moves down, so
+// moving does not reallocate and memory stays at the live entries.
 class CoverageBuckets {
  public:
   // `count` is read at every call and may decrease between calls; cells with
@@ -71,71 +75,99 @@ class CoverageBuckets {
   CoverageBuckets(const std::vector<int32_t>& count, absl::Span<const float> distance,
                   absl::Span<const uint8_t> reachable)
       : count_(count), distance_(distance) {
-    std::vector<size_t> sizes;
-    for (size_t c = 0; c < count.size(); ++c) {
-      if (count[c] <= 0 || reachable[c] == 0) continue;
-      if (static_cast<size_t>(count[c]) >= sizes.size()) sizes.resize(count[c] + 1, 0);
-      ++sizes[count[c]];
+    const int32_t* c = count.data();
+    for (size_t cell = 0; cell < count.size(); ++cell) {
+      if (c[cell] > 0 && reachable[cell] != 0) Append(c[cell], static_cast<CellIndex>(cell));
     }
-    buckets_.resize(sizes.size());
-    for (size_t k = 0; k < sizes.size(); ++k) buckets_[k].reserve(sizes[k]);
-    for (size_t c = 0; c < count.size(); ++c) {
-      if (count[c] > 0 && reachable[c] != 0) buckets_[count[c]].push_back(Key(static_cast<CellIndex>(c)));
-    }
+    top_ = static_cast<int32_t>(heads_.size());
   }
 
   // The cell with the largest current count (ties: smaller distance, then
   // smaller index), or -1 when every count is 0.
   CellIndex Top() {
-    while (top_ > 0 || !buckets_.empty()) {
-      if (top_ == 0) {
-        top_ = static_cast<int32_t>(buckets_.size()) - 1;
-        if (top_ <= 0) return -1;
-        MoveStaleDownAndSort();
-      }
-      std::vector<uint64_t>& bucket = buckets_[top_];
-      while (cursor_ < bucket.size()) {
-        const CellIndex cell = CellOf(bucket[cursor_]);
+    while (true) {
+      for (; cursor_ < sorted_.size(); ++cursor_) {
+        const CellIndex cell = CellOf(sorted_[cursor_]);
         const int32_t c = count_[cell];
         if (c == top_) return cell;
-        ++cursor_;
-        if (c > 0) buckets_[c].push_back(bucket[cursor_ - 1]);
+        if (c > 0) Append(c, cell);
       }
-      buckets_.pop_back();
-      top_ = 0;
+      if (!TakeNextBucket()) return -1;
     }
-    return -1;
   }
 
  private:
+  static constexpr int32_t kChunkCells = 1024;
+  struct Chunk {
+    int32_t size = 0;
+    int32_t next = -1;  // the bucket's next chunk, -1 at its end
+    CellIndex cells[kChunkCells];
+  };
+
   static CellIndex CellOf(uint64_t key) { return static_cast<CellIndex>(key & 0xffffffffu); }
   uint64_t Key(CellIndex cell) const {
     // Non-negative finite floats order like their bit patterns.
     return (uint64_t{std::bit_cast<uint32_t>(distance_[cell])} << 32) | static_cast<uint32_t>(cell);
   }
-  // Keeps the top bucket's current entries (moving the others down) and
-  // sorts them.
-  void MoveStaleDownAndSort() {
-    std::vector<uint64_t>& bucket = buckets_[top_];
-    size_t kept = 0;
-    for (size_t i = 0; i < bucket.size(); ++i) {
-      const uint64_t key = bucket[i];
-      const int32_t c = count_[CellOf(key)];
-      if (c == top_) {
-        bucket[kept++] = key;
-      } else if (c > 0) {
-        buckets_[c].push_back(key);
-      }
+
+  void Append(int32_t bucket, CellIndex cell) {
+    if (static_cast<size_t>(bucket) >= heads_.size()) heads_.resize(bucket + 1, -1);
+    int32_t head = heads_[bucket];
+    if (head < 0 || pool_[head].size == kChunkCells) {
+      const int32_t chunk = NewChunk();
+      pool_[chunk].next = head;
+      heads_[bucket] = head = chunk;
     }
-    bucket.resize(kept);
-    std::sort(bucket.begin(), bucket.end());
+    Chunk& chunk = pool_[head];
+    chunk.cells[chunk.size++] = cell;
+  }
+
+  int32_t NewChunk() {
+    if (!free_.empty()) {
+      const int32_t chunk = free_.back();
+      free_.pop_back();
+      pool_[chunk].size = 0;
+      return chunk;
+    }
+    pool_.emplace_back();
+    return static_cast<int32_t>(pool_.size()) - 1;
+  }
+
+  // Moves to the highest non-empty bucket below the current one: sorts its
+  // current entries into sorted_, moves its stale ones down and frees its
+  // chunks. False when no bucket is left.
+  bool TakeNextBucket() {
+    sorted_.clear();
     cursor_ = 0;
+    do {
+      if (--top_ <= 0) return false;
+    } while (heads_[top_] < 0);
+    for (int32_t chunk = heads_[top_]; chunk >= 0;) {
+      const Chunk& entries = pool_[chunk];
+      for (int32_t i = 0; i < entries.size; ++i) {
+        const CellIndex cell = entries.cells[i];
+        const int32_t c = count_[cell];
+        if (c == top_) {
+          sorted_.push_back(Key(cell));
+        } else if (c > 0) {
+          Append(c, cell);
+        }
+      }
+      free_.push_back(chunk);
+      chunk = entries.next;
+    }
+    heads_[top_] = -1;
+    std::sort(sorted_.begin(), sorted_.end());
+    return true;
   }
 
   const std::vector<int32_t>& count_;
   absl::Span<const float> distance_;
-  std::vector<std::vector<uint64_t>> buckets_;  // by count; the last one is the top
-  int32_t top_ = 0;                             // 0: not positioned on a bucket
+  std::deque<Chunk> pool_;      // chunks never move
+  std::vector<int32_t> free_;   // pool chunks no bucket holds
+  std::vector<int32_t> heads_;  // by count: the bucket's newest chunk, -1 when empty
+  int32_t top_ = 0;             // the bucket sorted_ came from
+  std::vector<uint64_t> sorted_;
   size_t cursor_ = 0;
 };
 
