@@ -9,7 +9,9 @@
 // metres) from an obstacle. Blocked cells have distance 0; every free cell has
 // at least `resolution`. Separable: a vertical pass, then a lower envelope of
 // parabolas per row; O(width * height) time, exact up to float32 rounding of
-// the final sqrt(integer) * resolution.
+// the final sqrt(integer) * resolution. The vertical pass works in the
+// output buffer (cell counts are exact in float up to 2^24 rows), so the
+// only width * height allocation is the result.
 //
 // The Fast-Marching-Square speed (Garrido et al.; DESIGN.md "Relay tree": the
 // Voronoi path is the descent of the field computed with F = distance to
