@@ -4,4 +4,4 @@ relayplan_cc_library(NAME relay
   HDRS relay_tree.h relay_tree_builder.h relay_tree_validator.h
   SRCS relay_tree_builder.cc relay_tree_validator.cc
   DEPS relayplan::grid relayplan::comm relayplan::fmm relayplan::common absl::status absl::statusor absl::span
-  PRIVATE_DEPS absl::strings absl::str_format)
+  PRIVATE_DEPS absl::strings absl::str_format absl::flat_hash_map)

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/common/status_macros.h"
@@ -44,14 +45,18 @@ void AddOverRuns(const OccupancyGrid& grid, absl::Span<const CellRun> runs, int3
   }
 }
 
+// Per-cell flags of the construction.
+constexpr uint8_t kReachableCell = 1;  // free and connected to the BS
+constexpr uint8_t kGoalCell = 2;       // holds goals that need an x_mc
+
 // True when some cell of the runs is reachable (the coverage area, linked
 // and reachable cells, is not empty). Under line of sight the first run is
 // the goal's own reachable cell, so this returns at once.
-bool AnyReachable(const OccupancyGrid& grid, absl::Span<const CellRun> runs, absl::Span<const uint8_t> reachable) {
+bool AnyReachable(const OccupancyGrid& grid, absl::Span<const CellRun> runs, absl::Span<const uint8_t> flags) {
   for (const CellRun& run : runs) {
     const CellIndex step = RunStep(grid, run);
     for (int32_t i = 0; i < run.length; ++i) {
-      if (reachable[run.first + static_cast<CellIndex>(i) * step] != 0) return true;
+      if ((flags[run.first + static_cast<CellIndex>(i) * step] & kReachableCell) != 0) return true;
     }
   }
   return false;
@@ -71,13 +76,13 @@ bool AnyReachable(const OccupancyGrid& grid, absl::Span<const CellRun> runs, abs
 class CoverageBuckets {
  public:
   // `count` is read at every call and may decrease between calls; cells with
-  // a non-zero `reachable` entry and a positive count take part.
+  // kReachableCell in `flags` and a positive count take part.
   CoverageBuckets(const std::vector<int32_t>& count, absl::Span<const float> distance,
-                  absl::Span<const uint8_t> reachable)
+                  absl::Span<const uint8_t> flags)
       : count_(count), distance_(distance) {
     const int32_t* c = count.data();
     for (size_t cell = 0; cell < count.size(); ++cell) {
-      if (c[cell] > 0 && reachable[cell] != 0) Append(c[cell], static_cast<CellIndex>(cell));
+      if (c[cell] > 0 && (flags[cell] & kReachableCell) != 0) Append(c[cell], static_cast<CellIndex>(cell));
     }
     top_ = static_cast<int32_t>(heads_.size());
   }
@@ -285,7 +290,9 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
 
   // Goals needing relays, grouped by cell (random goals repeat cells).
   std::vector<GoalCell> goal_cells;
-  std::vector<int32_t> goal_cell_at(grid.cell_count(), -1);  // index into goal_cells
+  std::vector<uint8_t> flags(grid.cell_count());
+  for (int c = 0; c < grid.cell_count(); ++c) flags[c] = std::isfinite(distance[c]) ? kReachableCell : 0;
+  absl::flat_hash_map<CellIndex, int32_t> goal_cell_of;  // cells with kGoalCell -> index into goal_cells
   for (size_t i = 0; i < request.goals.size(); ++i) {
     const std::optional<Cell> cell = grid.WorldToCell(request.goals[i].position);
     const int goal = static_cast<int>(i);
@@ -302,16 +309,15 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     } else if (model.Linked(grid, index, bs)) {
       base_cluster.goals.push_back(goal);
     } else {
-      if (goal_cell_at[index] < 0) {
-        goal_cell_at[index] = static_cast<int32_t>(goal_cells.size());
+      auto [it, inserted] = goal_cell_of.try_emplace(index, static_cast<int32_t>(goal_cells.size()));
+      if (inserted) {
         goal_cells.push_back(GoalCell{index, {}, {}, false});
+        flags[index] |= kGoalCell;
       }
-      goal_cells[goal_cell_at[index]].goals.push_back(goal);
+      goal_cells[it->second].goals.push_back(goal);
     }
   }
 
-  std::vector<uint8_t> reachable(grid.cell_count());
-  for (int c = 0; c < grid.cell_count(); ++c) reachable[c] = std::isfinite(distance[c]) ? 1 : 0;
 
   // Coverage counts: the number of not-yet-connected goals linked to a cell
   // (meaningful on reachable cells; the runs also hold linked unreachable
@@ -324,7 +330,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     if (g % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
     GoalCell& goal_cell = goal_cells[g];
     model.LinkedRuns(grid, goal_cell.cell, &runs);
-    if (!AnyReachable(grid, runs, reachable)) {
+    if (!AnyReachable(grid, runs, flags)) {
       for (int goal : goal_cell.goals) tree.unserved.push_back({goal, UnservedReason::kNotCoverable});
       goal_cell.connected = true;
       continue;
@@ -336,7 +342,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
       goal_cell.runs = runs;
     }
   }
-  CoverageBuckets buckets(count, distance, reachable);
+  CoverageBuckets buckets(count, distance, flags);
 
   if (!base_cluster.goals.empty()) tree.clusters.push_back(std::move(base_cluster));
   std::vector<CellIndex> linked;
@@ -354,8 +360,8 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     model.LinkedCells(grid, pick, &linked);
     int32_t taken = 0;
     for (CellIndex c : linked) {
-      if (goal_cell_at[c] < 0) continue;
-      GoalCell& goal_cell = goal_cells[goal_cell_at[c]];
+      if ((flags[c] & kGoalCell) == 0) continue;
+      GoalCell& goal_cell = goal_cells[goal_cell_of.find(c)->second];
       if (goal_cell.connected) continue;
       goal_cell.connected = true;
       --unconnected;
