@@ -27,8 +27,11 @@ GridPosition PositionOf(const OccupancyGrid& grid, CellIndex index) {
 // A cell holding goals that still need an x_mc.
 struct GoalCell {
   CellIndex cell = 0;
-  std::vector<int> goals;     // request indices, ascending
-  std::vector<CellRun> runs;  // the linked cells, when stored (empty otherwise)
+  std::vector<int> goals;  // request indices, ascending
+  // The linked cells, runs [runs_begin, runs_end) of the stored runs, when
+  // stored (runs_begin < 0 otherwise).
+  int64_t runs_begin = -1;
+  int64_t runs_end = -1;
   bool connected = false;
 };
 
@@ -311,7 +314,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     } else {
       auto [it, inserted] = goal_cell_of.try_emplace(index, static_cast<int32_t>(goal_cells.size()));
       if (inserted) {
-        goal_cells.push_back(GoalCell{index, {}, {}, false});
+        goal_cells.push_back(GoalCell{index, {}, -1, -1, false});
         flags[index] |= kGoalCell;
       }
       goal_cells[it->second].goals.push_back(goal);
@@ -324,7 +327,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
   // cells, whose counts the greedy never reads).
   std::vector<int32_t> count(grid.cell_count(), 0);
   std::vector<CellRun> runs;
-  int64_t stored = 0;
+  std::vector<CellRun> stored_runs;  // every stored goal cell's runs, one after another
   size_t unconnected = 0;
   for (size_t g = 0; g < goal_cells.size(); ++g) {
     if (g % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
@@ -337,15 +340,21 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     }
     ++unconnected;
     AddOverRuns(grid, runs, static_cast<int32_t>(goal_cell.goals.size()), count.data());
-    if (stored + static_cast<int64_t>(runs.size()) <= fields.stored_run_budget) {
-      stored += static_cast<int64_t>(runs.size());
-      goal_cell.runs = runs;
+    if (stored_runs.empty()) {
+      // Areas of one map and range are alike: size the store from the first.
+      stored_runs.reserve(static_cast<size_t>(std::min<int64_t>(
+          fields.stored_run_budget, static_cast<int64_t>(runs.size() * (goal_cells.size() - g) * 5 / 4))));
+    }
+    if (static_cast<int64_t>(stored_runs.size() + runs.size()) <= fields.stored_run_budget) {
+      goal_cell.runs_begin = static_cast<int64_t>(stored_runs.size());
+      stored_runs.insert(stored_runs.end(), runs.begin(), runs.end());
+      goal_cell.runs_end = static_cast<int64_t>(stored_runs.size());
     }
   }
   CoverageBuckets buckets(count, distance, flags);
 
   if (!base_cluster.goals.empty()) tree.clusters.push_back(std::move(base_cluster));
-  std::vector<CellIndex> linked;
+  std::vector<CellRun> linked;
   int picks = 0;
   while (unconnected > 0) {
     const CellIndex pick = buckets.Top();
@@ -357,24 +366,30 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     Cluster cluster;
     cluster.id = static_cast<int>(tree.clusters.size());
     cluster.x_mc = PositionOf(grid, pick);
-    model.LinkedCells(grid, pick, &linked);
+    model.LinkedRuns(grid, pick, &linked);
     int32_t taken = 0;
-    for (CellIndex c : linked) {
-      if ((flags[c] & kGoalCell) == 0) continue;
-      GoalCell& goal_cell = goal_cells[goal_cell_of.find(c)->second];
-      if (goal_cell.connected) continue;
-      goal_cell.connected = true;
-      --unconnected;
-      cluster.goals.insert(cluster.goals.end(), goal_cell.goals.begin(), goal_cell.goals.end());
-      const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
-      taken += weight;
-      if (goal_cell.runs.empty()) {
-        model.LinkedRuns(grid, goal_cell.cell, &runs);
-      } else {
-        runs.swap(goal_cell.runs);
+    for (const CellRun& run : linked) {
+      const CellIndex step = RunStep(grid, run);
+      for (int32_t i = 0; i < run.length; ++i) {
+        const CellIndex c = run.first + static_cast<CellIndex>(i) * step;
+        if ((flags[c] & kGoalCell) == 0) continue;
+        GoalCell& goal_cell = goal_cells[goal_cell_of.find(c)->second];
+        if (goal_cell.connected) continue;
+        goal_cell.connected = true;
+        --unconnected;
+        cluster.goals.insert(cluster.goals.end(), goal_cell.goals.begin(), goal_cell.goals.end());
+        const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
+        taken += weight;
+        absl::Span<const CellRun> area;
+        if (goal_cell.runs_begin >= 0) {
+          area = absl::MakeConstSpan(stored_runs).subspan(goal_cell.runs_begin,
+                                                           goal_cell.runs_end - goal_cell.runs_begin);
+        } else {
+          model.LinkedRuns(grid, goal_cell.cell, &runs);
+          area = runs;
+        }
+        AddOverRuns(grid, area, -weight, count.data());
       }
-      AddOverRuns(grid, runs, -weight, count.data());
-      std::vector<CellRun>().swap(goal_cell.runs);
     }
     if (taken != current || count[pick] != 0) {
       return absl::InternalError(absl::StrCat("coverage count of cell ", pick, " was ", current, " but ",
