@@ -6,6 +6,8 @@
 //   - BM_LinkedCellsByPairs: one Linked() call per candidate cell, for scale.
 //   - BM_Linked: one Linked() call per pair, pairs of free cells within 10 m.
 //   - BM_LinkedCellsLarge: the large scenario (2000 x 2000 at 0.05 m; 10 m = 200 cells).
+//   - BM_LinkedRuns{Default,Large}: the same areas as runs (LinkedRuns, what
+//     the relay stage counts with).
 // Run with --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 // for medians.
 #include <cstdint>
@@ -132,6 +134,31 @@ void BM_LinkedCellsLarge(benchmark::State& state) {
   state.counters["linked_cells"] = benchmark::Counter(static_cast<double>(linked) / state.iterations());
 }
 BENCHMARK(BM_LinkedCellsLarge)->Unit(benchmark::kMicrosecond);
+
+void RunLinkedRuns(benchmark::State& state, const OccupancyGrid& grid, const std::vector<CellIndex>& goals) {
+  const LineOfSightModel model = *LineOfSightModel::Create(10.0);
+  std::vector<CellRun> runs;
+  size_t next = 0;
+  int64_t count = 0;
+  for (auto _ : state) {
+    model.LinkedRuns(grid, goals[next], &runs);
+    benchmark::DoNotOptimize(runs.data());
+    count += static_cast<int64_t>(runs.size());
+    next = next + 1 == goals.size() ? 0 : next + 1;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["runs"] = benchmark::Counter(static_cast<double>(count) / state.iterations());
+}
+
+void BM_LinkedRunsDefault(benchmark::State& state) { RunLinkedRuns(state, DefaultMap(), DefaultGoals()); }
+BENCHMARK(BM_LinkedRunsDefault)->Unit(benchmark::kMicrosecond);
+
+void BM_LinkedRunsLarge(benchmark::State& state) {
+  static const OccupancyGrid grid = MakeLargeScenarioGrid(1);
+  static const std::vector<CellIndex> goals = GoalCells(grid, NearestFreeToCentre(grid), 1);
+  RunLinkedRuns(state, grid, goals);
+}
+BENCHMARK(BM_LinkedRunsLarge)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace relayplan
