@@ -52,6 +52,79 @@ void AddOverRuns(const OccupancyGrid& grid, absl::Span<const CellRun> runs, int3
 constexpr uint8_t kReachableCell = 1;  // free and connected to the BS
 constexpr uint8_t kGoalCell = 2;       // holds goals that need an x_mc
 
+// The initial coverage counts. When the areas hold far more cells than the
+// grid (long range, many goals: the large scenario), each run adds its weight
+// at its two ends in a difference array - row-major for horizontal runs,
+// transposed (x * height + y) for vertical ones, so neither strides through
+// memory - and one prefix-sum pass per array plus a transposing add make the
+// counts. Otherwise runs are added cell by cell.
+class InitialCounts {
+ public:
+  // `count`: grid.cell_count() zeros, filled by Finish().
+  InitialCounts(const OccupancyGrid& grid, std::vector<int32_t>* count) : grid_(grid), count_(*count) {}
+
+  // Adds `weight` over the runs. `areas_left`, this one included, sizes the
+  // choice made on the first call.
+  void Add(absl::Span<const CellRun> runs, int32_t weight, size_t areas_left) {
+    if (!decided_) Decide(runs, areas_left);
+    if (!by_run_ends_) {
+      AddOverRuns(grid_, runs, weight, count_.data());
+      return;
+    }
+    const int64_t n = static_cast<int64_t>(count_.size());
+    const int64_t width = grid_.width();
+    const int64_t height = grid_.height();
+    for (const CellRun& run : runs) {
+      int32_t* diff = count_.data();
+      int64_t start = run.first;
+      if (run.vertical) {
+        diff = transposed_.data();
+        start = (run.first % width) * height + run.first / width;
+      }
+      diff[start] += weight;
+      if (start + run.length < n) diff[start + run.length] -= weight;
+    }
+  }
+
+  void Finish() {
+    if (!by_run_ends_) return;
+    PrefixSum(count_);
+    PrefixSum(transposed_);
+    const int w = grid_.width();
+    const int h = grid_.height();
+    constexpr int kTile = 64;
+    for (int y0 = 0; y0 < h; y0 += kTile) {
+      for (int x0 = 0; x0 < w; x0 += kTile) {
+        for (int y = y0; y < std::min(h, y0 + kTile); ++y) {
+          for (int x = x0; x < std::min(w, x0 + kTile); ++x) {
+            count_[static_cast<size_t>(y) * w + x] += transposed_[static_cast<size_t>(x) * h + y];
+          }
+        }
+      }
+    }
+    std::vector<int32_t>().swap(transposed_);
+  }
+
+ private:
+  void Decide(absl::Span<const CellRun> runs, size_t areas_left) {
+    decided_ = true;
+    int64_t cells = 0;
+    for (const CellRun& run : runs) cells += run.length;
+    by_run_ends_ = cells * static_cast<int64_t>(areas_left) > 4 * static_cast<int64_t>(count_.size());
+    if (by_run_ends_) transposed_.assign(count_.size(), 0);
+  }
+  static void PrefixSum(std::vector<int32_t>& values) {
+    int32_t sum = 0;
+    for (int32_t& v : values) v = sum += v;
+  }
+
+  const OccupancyGrid& grid_;
+  std::vector<int32_t>& count_;
+  bool decided_ = false;
+  bool by_run_ends_ = false;
+  std::vector<int32_t> transposed_;  // vertical runs' difference array, x * height + y
+};
+
 // True when some cell of the runs is reachable (the coverage area, linked
 // and reachable cells, is not empty). Under line of sight the first run is
 // the goal's own reachable cell, so this returns at once.
@@ -328,6 +401,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
   std::vector<int32_t> count(grid.cell_count(), 0);
   std::vector<CellRun> runs;
   std::vector<CellRun> stored_runs;  // every stored goal cell's runs, one after another
+  InitialCounts initial_counts(grid, &count);
   size_t unconnected = 0;
   for (size_t g = 0; g < goal_cells.size(); ++g) {
     if (g % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
@@ -339,7 +413,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
       continue;
     }
     ++unconnected;
-    AddOverRuns(grid, runs, static_cast<int32_t>(goal_cell.goals.size()), count.data());
+    initial_counts.Add(runs, static_cast<int32_t>(goal_cell.goals.size()), goal_cells.size() - g);
     if (stored_runs.empty()) {
       // Areas of one map and range are alike: size the store from the first.
       stored_runs.reserve(static_cast<size_t>(std::min<int64_t>(
@@ -351,6 +425,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
       goal_cell.runs_end = static_cast<int64_t>(stored_runs.size());
     }
   }
+  initial_counts.Finish();
   CoverageBuckets buckets(count, distance, flags);
 
   if (!base_cluster.goals.empty()) tree.clusters.push_back(std::move(base_cluster));
