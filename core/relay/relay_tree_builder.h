@@ -32,8 +32,10 @@
 //
 // Complexity: three fields (BS speed-1, obstacle distance, BS clearance), one
 // coverage area per goal needing relays (O(range²) each) taken as runs of
-// cells (CommunicationModel::LinkedRuns), so counting adds and later
-// subtracts each goal's weight run by run; runs are kept up to
+// cells (CommunicationModel::LinkedRuns): the initial counts come from the
+// runs' ends (difference arrays) when the areas hold more than four times
+// the grid's cells, cell by cell otherwise, and a connected goal's weight is
+// subtracted run by run; runs are kept up to
 // RelayTreeFields::stored_run_budget and swept again beyond it. The greedy
 // is O(C log C) over the C covered cells (a bucket is sorted when the greedy
 // reaches it, its stale entries moved down first), and per cluster a path
