@@ -138,6 +138,42 @@ bool AnyReachable(const OccupancyGrid& grid, absl::Span<const CellRun> runs, abs
   return false;
 }
 
+// Sorts `keys` ascending: least-significant-digit radix sort over bytes,
+// skipping the bytes every key shares (cell indices and nearby distances
+// leave about 7 of 8 varying); std::sort for short inputs. `scratch` is
+// reused between calls.
+void SortKeys(std::vector<uint64_t>& keys, std::vector<uint64_t>& scratch) {
+  const size_t n = keys.size();
+  if (n < 1024) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  uint64_t all_and = ~uint64_t{0};
+  uint64_t all_or = 0;
+  for (const uint64_t key : keys) {
+    all_and &= key;
+    all_or |= key;
+  }
+  const uint64_t varying = all_and ^ all_or;
+  scratch.resize(n);
+  uint64_t* from = keys.data();
+  uint64_t* to = scratch.data();
+  for (int shift = 0; shift < 64; shift += 8) {
+    if (((varying >> shift) & 0xff) == 0) continue;
+    size_t offsets[256] = {};
+    for (size_t i = 0; i < n; ++i) ++offsets[(from[i] >> shift) & 0xff];
+    size_t total = 0;
+    for (size_t& offset : offsets) {
+      const size_t count = offset;
+      offset = total;
+      total += count;
+    }
+    for (size_t i = 0; i < n; ++i) to[offsets[(from[i] >> shift) & 0xff]++] = from[i];
+    std::swap(from, to);
+  }
+  if (from != keys.data()) std::copy(from, from + n, keys.data());
+}
+
 // The greedy's priority structure: reachable cells bucketed by their coverage
 // count. Counts only decrease, so a bucket receives entries only while the
 // greedy is above it. When the greedy reaches a bucket, its entries whose
@@ -238,7 +274,7 @@ class CoverageBuckets {
       chunk = entries.next;
     }
     heads_[top_] = -1;
-    std::sort(sorted_.begin(), sorted_.end());
+    SortKeys(sorted_, scratch_);
     return true;
   }
 
@@ -249,6 +285,7 @@ class CoverageBuckets {
   std::vector<int32_t> heads_;  // by count: the bucket's newest chunk, -1 when empty
   int32_t top_ = 0;             // the bucket sorted_ came from
   std::vector<uint64_t> sorted_;
+  std::vector<uint64_t> scratch_;  // for SortKeys
   size_t cursor_ = 0;
 };
 
