@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/fmm/path_descent.h"
 
 namespace relayplan {
 namespace {
@@ -17,12 +18,16 @@ namespace {
 // large maps.
 constexpr float kBucketWidthFactor = 4.0f;
 constexpr int64_t kMaxBuckets = int64_t{1} << 16;
-// Extra rows allocated beyond what the front needs when the band grows.
-constexpr int kMinGrowthRows = 16;
+// Extra rows (and columns) allocated beyond what the front needs when the
+// window grows, at least; growth also adds half the current extent.
+constexpr int kMinGrowth = 16;
 // Stored values: +infinity for a free cell not reached yet, kImpassableValue
 // for an impassable cell (it acts as infinite in every min and is never
-// updated), and the sign bit set (-T) while a cell is queued.
+// updated), the sign bit set (-T) while a cell is queued, and kWindowEdge in
+// the window's outermost cells where the window does not reach the grid's
+// edge (its magnitude is kImpassableValue, so it too acts as infinite).
 constexpr float kImpassableValue = std::numeric_limits<float>::max();
+constexpr float kWindowEdge = -kImpassableValue;
 
 // The Godunov update from the smaller horizontal (a) and vertical (b)
 // neighbour values with step cost h.
@@ -165,55 +170,124 @@ absl::StatusOr<FastMarcher> FastMarcher::Create(std::shared_ptr<const SpeedGrid>
 
   int lo_row = m.padded_height_;
   int hi_row = 0;
+  int lo_col = m.padded_width_;
+  int hi_col = 0;
   for (const CellIndex s : sources) {
     const int row = s / m.domain_->width() + 1;
+    const int col = s % m.domain_->width() + 1;
     lo_row = std::min(lo_row, row);
-    hi_row = std::max(hi_row, row);
+    hi_row = std::max(hi_row, row + 1);
+    lo_col = std::min(lo_col, col);
+    hi_col = std::max(hi_col, col + 1);
   }
-  m.GrowRows(lo_row - 2 - kMinGrowthRows, hi_row + 3 + kMinGrowthRows);
+  m.GrowWindow(lo_row - 1 - kMinGrowth, hi_row + 1 + kMinGrowth, lo_col - 1 - kMinGrowth, hi_col + 1 + kMinGrowth);
   for (const CellIndex s : sources) {
-    const int64_t p = m.domain_->Padded(s);
-    const size_t local = static_cast<size_t>(p - m.base_);
-    if (std::signbit(m.values_[local])) continue;
-    m.values_[local] = -0.0f;
-    m.buckets_[0].push_back(static_cast<int32_t>(p));
+    const int64_t local = m.LocalIndex(m.domain_->Padded(s));
+    if (std::signbit(m.values_[static_cast<size_t>(local)])) continue;
+    m.values_[static_cast<size_t>(local)] = -0.0f;
+    m.buckets_[0].push_back(static_cast<int32_t>(local));
     ++m.entries_;
   }
   return m;
 }
 
-void FastMarcher::GrowRows(int want_begin, int want_end) {
-  want_begin = std::max(0, want_begin);
-  want_end = std::min(padded_height_, want_end);
-  int new_begin = row_begin_;
-  int new_end = row_end_;
-  if (values_.empty()) {
-    new_begin = want_begin;
-    new_end = want_end;
-  } else {
-    const int extra = std::max(kMinGrowthRows, (row_end_ - row_begin_) / 2);
-    if (want_begin < row_begin_) new_begin = std::max(0, want_begin - extra);
-    if (want_end > row_end_) new_end = std::min(padded_height_, want_end + extra);
-    if (new_begin == row_begin_ && new_end == row_end_) return;
+void FastMarcher::GrowWindow(int row_lo, int row_hi, int col_lo, int col_hi) {
+  // The interior must hold the wanted cells; the storage adds the edge ring.
+  row_lo = std::max(0, row_lo - 1);
+  row_hi = std::min(padded_height_, row_hi + 1);
+  col_lo = std::max(0, col_lo - 1);
+  col_hi = std::min(padded_width_, col_hi + 1);
+  if (!domain_->uniform()) {  // step costs are read by padded index: whole rows
+    col_lo = 0;
+    col_hi = padded_width_;
   }
-  const int64_t w = padded_width_;
-  std::vector<float> values(static_cast<size_t>((new_end - new_begin) * w));
-  const uint8_t* blocked = domain_->padded_blocked().data() + new_begin * w;
-  for (size_t i = 0; i < values.size(); ++i) values[i] = blocked[i] ? kImpassableValue : kInfiniteDistance;
+  int new_row_begin = row_lo;
+  int new_row_end = row_hi;
+  int new_col_begin = col_lo;
+  int new_col_end = col_hi;
   if (!values_.empty()) {
-    const size_t offset = static_cast<size_t>((row_begin_ - new_begin) * w);
-    std::copy(values_.begin(), values_.end(), values.begin() + static_cast<std::ptrdiff_t>(offset));
+    const int row_extra = std::max(kMinGrowth, (row_end_ - row_begin_) / 2);
+    const int col_extra = std::max(kMinGrowth, (col_end_ - col_begin_) / 2);
+    new_row_begin = row_lo < row_begin_ ? std::max(0, row_lo - row_extra) : row_begin_;
+    new_row_end = row_hi > row_end_ ? std::min(padded_height_, row_hi + row_extra) : row_end_;
+    new_col_begin = col_lo < col_begin_ ? std::max(0, col_lo - col_extra) : col_begin_;
+    new_col_end = col_hi > col_end_ ? std::min(padded_width_, col_hi + col_extra) : col_end_;
+    if (new_row_begin == row_begin_ && new_row_end == row_end_ && new_col_begin == col_begin_ &&
+        new_col_end == col_end_) {
+      return;
+    }
+  }
+  const int64_t pw = padded_width_;
+  const int64_t width = new_col_end - new_col_begin;
+  std::vector<float> values(static_cast<size_t>((new_row_end - new_row_begin) * width));
+  const uint8_t* blocked = domain_->padded_blocked().data();
+  for (int r = new_row_begin; r < new_row_end; ++r) {
+    const uint8_t* in = blocked + r * pw + new_col_begin;
+    float* out = values.data() + (r - new_row_begin) * width;
+    for (int64_t x = 0; x < width; ++x) out[x] = in[x] ? kImpassableValue : kInfiniteDistance;
+  }
+  // The old interior's values (its edge ring held markers, not values).
+  if (!values_.empty()) {
+    const int r0 = row_begin_ + (row_begin_ > 0);
+    const int r1 = row_end_ - (row_end_ < padded_height_);
+    const int c0 = col_begin_ + (col_begin_ > 0);
+    const int c1 = col_end_ - (col_end_ < padded_width_);
+    for (int r = r0; r < r1; ++r) {
+      const float* in = values_.data() + (r - row_begin_) * window_width_ + (c0 - col_begin_);
+      std::copy(in, in + (c1 - c0), values.data() + (r - new_row_begin) * width + (c0 - new_col_begin));
+    }
+    // Queued cells move to their new local index.
+    for (std::vector<int32_t>& bucket : buckets_) {
+      for (int32_t& entry : bucket) {
+        const int64_t r = entry / window_width_ + row_begin_;
+        const int64_t c = entry % window_width_ + col_begin_;
+        entry = static_cast<int32_t>((r - new_row_begin) * width + (c - new_col_begin));
+      }
+    }
+  }
+  const int64_t rows = new_row_end - new_row_begin;
+  if (new_row_begin > 0) std::fill(values.begin(), values.begin() + width, kWindowEdge);
+  if (new_row_end < padded_height_) std::fill(values.end() - width, values.end(), kWindowEdge);
+  for (int64_t r = 0; r < rows; ++r) {
+    if (new_col_begin > 0) values[static_cast<size_t>(r * width)] = kWindowEdge;
+    if (new_col_end < padded_width_) values[static_cast<size_t>(r * width + width - 1)] = kWindowEdge;
   }
   values_ = std::move(values);
-  row_begin_ = new_begin;
-  row_end_ = new_end;
-  base_ = int64_t{row_begin_} * w;
-  end_ = int64_t{row_end_} * w;
+  row_begin_ = new_row_begin;
+  row_end_ = new_row_end;
+  col_begin_ = new_col_begin;
+  col_end_ = new_col_end;
+  window_width_ = width;
+}
+
+int64_t FastMarcher::GrowAround(int64_t local) {
+  const int64_t p = (local / window_width_ + row_begin_) * padded_width_ + local % window_width_ + col_begin_;
+  const int row = static_cast<int>(p / padded_width_);
+  const int col = static_cast<int>(p % padded_width_);
+  // A pop reads its neighbours' neighbours: two cells each way.
+  GrowWindow(row - 2, row + 3, col - 2, col + 3);
+  return LocalIndex(p);
+}
+
+int64_t FastMarcher::LocalIndex(int64_t p) const {
+  if (window_width_ == padded_width_) {  // whole rows (complete fields among them): no division
+    const int64_t first = int64_t{row_begin_ + (row_begin_ > 0)} * padded_width_;
+    const int64_t end = int64_t{row_end_ - (row_end_ < padded_height_)} * padded_width_;
+    return p >= first && p < end ? p - int64_t{row_begin_} * padded_width_ : -1;
+  }
+  const int64_t row = p / padded_width_;
+  const int64_t col = p % padded_width_;
+  if (row < row_begin_ + (row_begin_ > 0) || row >= row_end_ - (row_end_ < padded_height_) ||
+      col < col_begin_ + (col_begin_ > 0) || col >= col_end_ - (col_end_ < padded_width_)) {
+    return -1;
+  }
+  return (row - row_begin_) * window_width_ + (col - col_begin_);
 }
 
 float FastMarcher::ValuePadded(int64_t p) const {
-  if (p < base_ || p >= end_) return kInfiniteDistance;
-  const float v = std::fabs(values_[static_cast<size_t>(p - base_)]);
+  const int64_t local = LocalIndex(p);
+  if (local < 0) return kInfiniteDistance;
+  const float v = std::fabs(values_[static_cast<size_t>(local)]);
   return v == kImpassableValue ? kInfiniteDistance : v;
 }
 
@@ -235,10 +309,8 @@ std::vector<float> FastMarcher::FrozenValues() const {
   const int h = domain_->height();
   std::vector<float> out(static_cast<size_t>(w) * h, kInfiniteDistance);
   for (int y = 0; y < h; ++y) {
-    const int64_t row = int64_t{y + 1} * padded_width_ + 1;
-    if (row < base_ || row + w > end_) continue;
     for (int x = 0; x < w; ++x) {
-      const int64_t p = row + x;
+      const int64_t p = int64_t{y + 1} * padded_width_ + x + 1;
       if (IsFrozenPadded(p)) out[static_cast<size_t>(y) * w + x] = ValuePadded(p);
     }
   }
@@ -289,20 +361,26 @@ absl::Status FastMarcher::EnsureAnyFrozen(absl::Span<const CellIndex> targets, c
 
 absl::Status FastMarcher::Complete(const StopCondition& stop) {
   if (complete_) return absl::OkStatus();
-  GrowRows(0, padded_height_);
+  GrowWindow(0, padded_height_, 0, padded_width_);
   return domain_->uniform() ? March<true, false>({}, stop) : March<false, false>({}, stop);
 }
 
 template <bool kUniform, bool kAny>
 absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCondition& stop) {
-  const int64_t w = padded_width_;
-  const int64_t total = int64_t{padded_height_} * w;
-  const float* cost = kUniform ? nullptr : domain_->padded_step_cost().data();
   const float uniform_cost = static_cast<float>(domain_->resolution());
   const int64_t bucket_mask = static_cast<int64_t>(buckets_.size()) - 1;
   const float inverse_width = inverse_bucket_width_;
-  float* t = values_.data();
-  int64_t base = base_;
+  // Refreshed whenever the window grows. Non-uniform windows are whole rows,
+  // so a local index plus the window's first padded cell is a padded index.
+  float* t = nullptr;
+  int64_t w = 0;
+  const float* cost = nullptr;
+  const auto refresh = [&] {
+    t = values_.data();
+    w = window_width_;
+    if constexpr (!kUniform) cost = domain_->padded_step_cost().data() + int64_t{row_begin_} * padded_width_;
+  };
+  refresh();
 
   size_t cursor = 0;
   const auto targets_frozen = [&] {
@@ -321,49 +399,43 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     t[n] = -candidate;
     const int64_t kb = static_cast<int64_t>(candidate * inverse_width);
     if (!std::signbit(raw) || kb != static_cast<int64_t>(old * inverse_width)) {
-      buckets_[static_cast<size_t>(kb & bucket_mask)].push_back(static_cast<int32_t>(n + base));
+      buckets_[static_cast<size_t>(kb & bucket_mask)].push_back(static_cast<int32_t>(n));
       ++entries_;
     }
+  };
+  // Updates the neighbours of the popped local cell `lc` (final value v).
+  // A neighbour's update uses v on the popped cell's axis and the current
+  // smaller value on the other axis (exact: see the header). A neighbour at
+  // or below v cannot improve, and candidates never fall below v. Returns
+  // false, having changed nothing that a repeat would not, when a neighbour
+  // is the window's edge: the caller grows the window and repeats.
+  const auto update_neighbours = [&](int64_t lc, float v) {
+    // `across`: the stride of the axis perpendicular to the step.
+    const auto update = [&](int64_t n, int64_t across) {
+      const float raw = t[n];
+      const float tn = std::fabs(raw);
+      if (tn <= v || tn == kImpassableValue) return raw != kWindowEdge;
+      const float h = kUniform ? uniform_cost : cost[n];
+      const float other = std::min(std::fabs(t[n - across]), std::fabs(t[n + across]));
+      relax(n, raw, tn, std::max(SolveQuadratic(v, other, h), v));  // symmetric in its first two
+      return true;
+    };
+    return update(lc - 1, w) && update(lc + 1, w) && update(lc - w, 1) && update(lc + w, 1);
   };
 
   while (entries_ > 0) {
     std::vector<int32_t>& slot = buckets_[static_cast<size_t>(current_bucket_ & bucket_mask)];
     while (slot_position_ < slot.size()) {
-      const int64_t c = slot[slot_position_++];
-      // The pop reads and writes rows r-1 .. r+1 only.
-      if ((c - w - 1 < base_ && base_ > 0) || (c + w + 2 > end_ && end_ < total)) {
-        const int row = static_cast<int>(c / w);
-        GrowRows(row - 1, row + 2);
-        t = values_.data();
-        base = base_;
-      }
-      const int64_t lc = c - base;
+      int64_t lc = slot[slot_position_++];
       const float raw_c = t[lc];
       if (!std::signbit(raw_c)) continue;  // not queued: a stale entry
       const float v = -raw_c;
       if (static_cast<int64_t>(v * inverse_width) != current_bucket_) continue;  // stale
       t[lc] = v;
       ++pops_;
-      // A neighbour's update uses v on the popped cell's axis and the current
-      // smaller value on the other axis (exact: see the header). A neighbour
-      // at or below v cannot improve, and candidates never fall below v.
-      for (const int64_t off : {int64_t{-1}, int64_t{1}}) {
-        const int64_t n = lc + off;
-        const float raw = t[n];
-        const float tn = std::fabs(raw);
-        if (tn <= v || tn == kImpassableValue) continue;
-        const float h = kUniform ? uniform_cost : cost[c + off];
-        const float other = std::min(std::fabs(t[n - w]), std::fabs(t[n + w]));
-        relax(n, raw, tn, std::max(SolveQuadratic(v, other, h), v));
-      }
-      for (const int64_t off : {-w, w}) {
-        const int64_t n = lc + off;
-        const float raw = t[n];
-        const float tn = std::fabs(raw);
-        if (tn <= v || tn == kImpassableValue) continue;
-        const float h = kUniform ? uniform_cost : cost[c + off];
-        const float other = std::min(std::fabs(t[n - 1]), std::fabs(t[n + 1]));
-        relax(n, raw, tn, std::max(SolveQuadratic(other, v, h), v));
+      while (!update_neighbours(lc, v)) {
+        lc = GrowAround(lc);
+        refresh();
       }
       if ((pops_ & 4095) == 0 && stop.ShouldStop()) return stop.Status();
     }
@@ -375,6 +447,62 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
   }
   Finish();
   return absl::OkStatus();
+}
+
+// ---------------------------------------------------------------------------
+// DescentMap (path_descent.h): here, because it reads the window directly.
+
+DescentMap DescentMap::Build(const FastMarcher& field) {
+  using namespace descent_internal;
+  const SpeedGrid& domain = field.domain();
+  DescentMap map;
+  map.width_ = domain.width();
+  map.height_ = domain.height();
+  map.codes_.assign(static_cast<size_t>((int64_t{map.width_} * map.height_ + 1) / 2), 0xff);
+  const int64_t pw = field.padded_width_;
+  const int64_t ww = field.window_width_;
+  const uint8_t* blocked = domain.padded_blocked().data();
+  const float* t = field.values_.data();
+  const auto value = [&](int64_t local) {
+    const float v = std::fabs(t[local]);
+    return v == kImpassableValue ? kInfiniteDistance : v;
+  };
+  // In-map cells of the window's interior (their 8 neighbours are stored).
+  const int r0 = std::max(1, field.row_begin_ + (field.row_begin_ > 0));
+  const int r1 = std::min(field.padded_height_ - 1, field.row_end_ - (field.row_end_ < field.padded_height_));
+  const int c0 = std::max(1, field.col_begin_ + (field.col_begin_ > 0));
+  const int c1 = std::min(field.padded_width_ - 1, field.col_end_ - (field.col_end_ < field.padded_width_));
+  for (int r = r0; r < r1; ++r) {
+    for (int c = c0; c < c1; ++c) {
+      const int64_t p = r * pw + c;
+      if (blocked[p]) continue;
+      const int64_t local = (r - field.row_begin_) * ww + (c - field.col_begin_);
+      const float v = value(local);
+      if (!(v < kInfiniteDistance) || !(field.complete_ || field.BucketOf(v) < field.current_bucket_)) continue;
+      uint8_t code = kSourceCode;
+      if (v > 0.0f) {  // DescendPath's step rule, on the same values
+        code = kStuckCode;
+        float best_slope = 0.0f;
+        for (int k = 0; k < 8; ++k) {
+          const Step& s = kSteps[k];
+          if (blocked[p + s.dy * pw + s.dx]) continue;
+          if (s.dx != 0 && s.dy != 0 && (blocked[p + s.dx] || blocked[p + s.dy * pw])) continue;
+          const float n = value(local + s.dy * ww + s.dx);
+          if (!(n < v)) continue;
+          const float slope = (v - n) / s.length;
+          if (slope > best_slope) {
+            best_slope = slope;
+            code = static_cast<uint8_t>(k + 1);
+          }
+        }
+      }
+      const int64_t cell = int64_t{r - 1} * map.width_ + (c - 1);
+      uint8_t& byte = map.codes_[static_cast<size_t>(cell >> 1)];
+      const int shift = static_cast<int>(cell & 1) * 4;
+      byte = static_cast<uint8_t>((byte & ~(0xf << shift)) | (code << shift));
+    }
+  }
+  return map;
 }
 
 // ---------------------------------------------------------------------------

@@ -31,9 +31,13 @@
 // neighbours to pop sees the earlier one at its final value, so at the end
 // every cell satisfies the discrete equation, whose solution is unique.
 // Storage is float, on a grid padded with one ring of blocked cells so that no
-// neighbour access needs a bounds check; the value array is allocated as a
-// band of rows that grows with the front (a partial field holds only the rows
-// it has reached).
+// neighbour access needs a bounds check. The value array is a window that
+// grows with the front: a rectangle of the padded grid for the uniform speed
+// (a partial field holds about the square around the ball it has reached),
+// a band of whole rows for other speeds (whose step costs are read by padded
+// index). Where the window does not reach the map's edge its outermost cells
+// hold a marker; a pop next to a marker grows the window first, so the hot
+// loop needs no bounds check either.
 //
 // ERROR BOUND versus an exact heap-ordered FMM evaluated in double precision
 // (ReferenceFastMarching below): both compute the unique solution of the same
@@ -54,7 +58,7 @@
 //
 // Complexity: O(N) pushes and pops for N reached cells (re-pops are rare:
 // about 1 % on the default map, 0.3 % on the large one), plus O(T_max / δ) bucket scans;
-// memory 4 bytes per cell of the band (a queued cell keeps its value with the
+// memory 4 bytes per cell of the window (a queued cell keeps its value with the
 // sign bit set) plus the queue.
 //
 // Early stop and resume: `EnsureFrozen(targets)` marches only until every
@@ -150,6 +154,8 @@ class FastMarcher {
   [[nodiscard]] static absl::StatusOr<FastMarcher> Create(std::shared_ptr<const SpeedGrid> domain,
                                                           absl::Span<const CellIndex> sources);
 
+  friend class DescentMap;  // reads the window directly (path_descent.h)
+
   FastMarcher(FastMarcher&&) noexcept = default;
   FastMarcher& operator=(FastMarcher&&) noexcept = default;
   FastMarcher(const FastMarcher&) = delete;
@@ -192,15 +198,24 @@ class FastMarcher {
   int64_t bytes_held() const;
   // Number of pops so far (re-pops included), for tests and metrics.
   int64_t pops() const { return pops_; }
-  // Rows of the padded grid currently allocated.
+  // Rows and columns of the padded grid currently allocated (the window).
   int allocated_rows() const { return row_end_ - row_begin_; }
+  int allocated_columns() const { return col_end_ - col_begin_; }
 
  private:
   FastMarcher() = default;
   float ValuePadded(int64_t p) const;
   bool IsFrozenPadded(int64_t p) const;
+  // Index into values_ of padded cell p, or -1 when p is outside the window's
+  // interior (not reached yet).
+  int64_t LocalIndex(int64_t p) const;
   int64_t BucketOf(float value) const { return static_cast<int64_t>(value * inverse_bucket_width_); }
-  void GrowRows(int want_begin, int want_end);
+  // Grows the window so that its interior holds padded rows [row_lo, row_hi)
+  // and columns [col_lo, col_hi) (clamped to the grid), with slack.
+  void GrowWindow(int row_lo, int row_hi, int col_lo, int col_hi);
+  // Grows the window around the padded cell at local index `local`, which
+  // has a window-edge marker for a neighbour; returns its new local index.
+  int64_t GrowAround(int64_t local);
   void Finish();
   // Marches until every target (kAny: one target) is frozen; no targets:
   // to the end.
@@ -212,10 +227,14 @@ class FastMarcher {
   std::shared_ptr<const SpeedGrid> domain_;
   int padded_width_ = 0;
   int padded_height_ = 0;
-  int row_begin_ = 0;  // allocated padded rows [row_begin_, row_end_)
+  // The window: padded rows [row_begin_, row_end_) x columns [col_begin_,
+  // col_end_), row-major with window_width_ values a row. Its outermost rows
+  // and columns hold the edge marker unless they are the padded grid's.
+  int row_begin_ = 0;
   int row_end_ = 0;
-  int64_t base_ = 0;  // row_begin_ * padded_width_
-  int64_t end_ = 0;   // row_end_ * padded_width_
+  int col_begin_ = 0;
+  int col_end_ = 0;
+  int64_t window_width_ = 0;
   std::vector<float> values_;
   std::vector<std::vector<int32_t>> buckets_;
   float bucket_width_ = 1.0f;

@@ -308,6 +308,12 @@ absl::StatusOr<std::vector<float>> Field::Values(const StopCondition& stop) {
   return marcher_.FrozenValues();
 }
 
+std::shared_ptr<const DescentMap> Field::MakeDescentMap() const {
+  if (complete()) return std::make_shared<const DescentMap>(DescentMap::Build(marcher_));
+  std::lock_guard<std::mutex> lock(mutex_);
+  return std::make_shared<const DescentMap>(DescentMap::Build(marcher_));
+}
+
 absl::StatusOr<GridPath> Field::DescendFrom(const OccupancyGrid& grid, CellIndex start, const StopCondition& stop) {
   if (grid.digest() != key_.map_digest || grid.blocking_rule() != key_.blocking_rule) {
     return absl::InvalidArgumentError("the grid is not the map this field was computed on (digest or blocking rule)");

@@ -118,6 +118,10 @@ class Field {
   [[nodiscard]] absl::StatusOr<GridPath> DescendFrom(const OccupancyGrid& grid, CellIndex start,
                                                      const StopCondition& stop = StopCondition());
 
+  // The steps of DescendFrom from every cell frozen now (DescentMap,
+  // path_descent.h), for callers that keep the descent but not the field.
+  [[nodiscard]] std::shared_ptr<const DescentMap> MakeDescentMap() const;
+
   // Heap bytes held now (values, front and queue; not the shared domain).
   int64_t bytes_held() const { return bytes_.load(std::memory_order_relaxed); }
   // Number of calls that advanced the march (for tests and metrics).

@@ -6,6 +6,17 @@
 
 namespace relayplan {
 
+namespace {
+
+// Fills the centres and the length of a path's cells.
+void FinishPath(const OccupancyGrid& grid, GridPath& path) {
+  path.points.reserve(path.cells.size());
+  for (const CellIndex i : path.cells) path.points.push_back(grid.CellCentre(i));
+  path.length_m = PathLength(path.points);
+}
+
+}  // namespace
+
 double PathLength(absl::Span<const Point2> points) {
   double length = 0.0;
   for (size_t i = 1; i < points.size(); ++i) length += Distance(points[i - 1], points[i]);
@@ -34,14 +45,8 @@ absl::StatusOr<GridPath> DescendPath(const OccupancyGrid& grid, const FastMarche
   }
 
   const auto passable = [&](int x, int y) { return grid.InBounds(x, y) && domain.IsPassable(grid.Index(x, y)); };
-  struct Step {
-    int dx, dy;
-    float length;
-  };
-  static constexpr float kDiagonal = 1.41421356f;
-  static constexpr Step kSteps[8] = {{-1, 0, 1.0f},       {1, 0, 1.0f},       {0, -1, 1.0f},
-                                     {0, 1, 1.0f},        {-1, -1, kDiagonal}, {1, -1, kDiagonal},
-                                     {-1, 1, kDiagonal},  {1, 1, kDiagonal}};
+  using descent_internal::kSteps;
+  using descent_internal::Step;
 
   GridPath path;
   Cell c = start_cell;
@@ -73,9 +78,40 @@ absl::StatusOr<GridPath> DescendPath(const OccupancyGrid& grid, const FastMarche
     value = best_value;
     path.cells.push_back(grid.Index(c));
   }
-  path.points.reserve(path.cells.size());
-  for (const CellIndex i : path.cells) path.points.push_back(grid.CellCentre(i));
-  path.length_m = PathLength(path.points);
+  FinishPath(grid, path);
+  return path;
+}
+
+absl::StatusOr<GridPath> DescentMap::DescendFrom(const OccupancyGrid& grid, CellIndex start) const {
+  using namespace descent_internal;
+  if (grid.width() != width_ || grid.height() != height_) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the descent map is ", width_, " x ", height_, ", the map ", grid.width(), " x ", grid.height()));
+  }
+  if (start < 0 || start >= grid.cell_count()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("start cell index ", start, " is outside the ", grid.width(), " x ", grid.height(), " map"));
+  }
+  uint8_t code = Code(start);
+  Cell c = grid.CellOf(start);
+  if (code == kUncoveredCode) {
+    return absl::NotFoundError(absl::StrCat("start cell (", c.x, ", ", c.y,
+                                            ") is blocked, not connected to the source or not covered"));
+  }
+  GridPath path;
+  path.cells.push_back(start);
+  const int64_t max_steps = int64_t{grid.cell_count()} + 1;
+  while (code != kSourceCode) {
+    if (code > 8 || static_cast<int64_t>(path.cells.size()) > max_steps) {
+      return absl::InternalError("the descent map's steps do not reach the source");
+    }
+    const Step& step = kSteps[code - 1];
+    c = Cell{c.x + step.dx, c.y + step.dy};
+    const CellIndex next = grid.Index(c);
+    path.cells.push_back(next);
+    code = Code(next);
+  }
+  FinishPath(grid, path);
   return path;
 }
 

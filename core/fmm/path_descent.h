@@ -20,6 +20,7 @@
 #ifndef RELAYPLAN_CORE_FMM_PATH_DESCENT_H_
 #define RELAYPLAN_CORE_FMM_PATH_DESCENT_H_
 
+#include <cstdint>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -29,6 +30,22 @@
 #include "core/grid/occupancy_grid.h"
 
 namespace relayplan {
+
+namespace descent_internal {
+// The descent's steps in tie order (see the file comment).
+struct Step {
+  int dx, dy;
+  float length;  // cells
+};
+inline constexpr float kDiagonal = 1.41421356f;
+inline constexpr Step kSteps[8] = {{-1, 0, 1.0f},      {1, 0, 1.0f},       {0, -1, 1.0f},
+                                   {0, 1, 1.0f},       {-1, -1, kDiagonal}, {1, -1, kDiagonal},
+                                   {-1, 1, kDiagonal}, {1, 1, kDiagonal}};
+// DescentMap codes: 1 + the step's index, or these.
+inline constexpr uint8_t kSourceCode = 0;      // value 0: the descent ends here
+inline constexpr uint8_t kStuckCode = 14;      // no lower neighbour (a broken invariant)
+inline constexpr uint8_t kUncoveredCode = 15;  // blocked, unreachable or not frozen
+}  // namespace descent_internal
 
 struct GridPath {
   std::vector<CellIndex> cells;  // start first, the source last
@@ -47,6 +64,36 @@ struct GridPath {
 // - Internal: the descent did not reach the source (a broken invariant).
 [[nodiscard]] absl::StatusOr<GridPath> DescendPath(const OccupancyGrid& grid, const FastMarcher& field,
                                                    CellIndex start);
+
+// The descent of one field, precomputed: per cell, the step DescendPath takes
+// from it (4 bits a cell: width * height / 2 bytes, an eighth of the field's
+// values). Descending it gives exactly DescendPath's path, so a caller can
+// keep this instead of the field once the field is marched (the travel table
+// keeps one per anchor). Cells not frozen when it was made are not covered;
+// a descent from a covered cell only visits covered cells (values decrease).
+// Immutable and thread-safe.
+class DescentMap {
+ public:
+  // The steps of every frozen cell of `field`. Thread safety: as DescendPath.
+  [[nodiscard]] static DescentMap Build(const FastMarcher& field);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int64_t bytes() const { return static_cast<int64_t>(codes_.capacity()); }
+
+  // DescendPath's path from `start`. InvalidArgument when the map has another
+  // size or `start` is outside it; NotFound when `start` is blocked,
+  // unreachable or was not frozen when the map was made; Internal when the
+  // steps do not reach the source (a broken invariant).
+  [[nodiscard]] absl::StatusOr<GridPath> DescendFrom(const OccupancyGrid& grid, CellIndex start) const;
+
+ private:
+  DescentMap() = default;
+  uint8_t Code(CellIndex cell) const { return (codes_[static_cast<size_t>(cell) >> 1] >> ((cell & 1) * 4)) & 0xf; }
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<uint8_t> codes_;
+};
 
 // Length of a polyline, metres (0 for fewer than two points).
 [[nodiscard]] double PathLength(absl::Span<const Point2> points);

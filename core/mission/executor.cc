@@ -83,20 +83,28 @@ class Travel {
   }
 
   // The path from `from` to `to` (cells and centres), by the rules above.
+  // Anchors' fields are descended through the table's descent maps (the same
+  // paths), so no anchor field is marched again.
   absl::StatusOr<GridPath> Path(CellIndex from, const Target& to, bool nearby) {
-    if (nearby || table_.IsAnchor(from) || !table_.IsPoint(from)) {
-      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> robot, FieldAt(from));
-      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, robot->DescendFrom(grid_, to.cell, stop_));
+    const auto reversed = [](GridPath path) {
       std::reverse(path.cells.begin(), path.cells.end());
       std::reverse(path.points.begin(), path.points.end());
       return path;
+    };
+    if (nearby || !table_.IsPoint(from)) {
+      RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> robot, FieldAt(from));
+      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, robot->DescendFrom(grid_, to.cell, stop_));
+      return reversed(std::move(path));
     }
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, FieldAt(to.cell));
-    if (table_.IsAnchor(to.cell)) return target->DescendFrom(grid_, from, stop_);
+    if (table_.IsAnchor(from)) {
+      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, table_.Descent(from).DescendFrom(grid_, to.cell));
+      return reversed(std::move(path));
+    }
+    if (table_.IsAnchor(to.cell)) return table_.Descent(to.cell).DescendFrom(grid_, from);
     RELAYPLAN_ASSIGN_OR_RETURN(const CellIndex h, HubOf(to));
-    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> hub, FieldAt(h));
-    RELAYPLAN_ASSIGN_OR_RETURN(GridPath approach, hub->DescendFrom(grid_, from, stop_));
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath approach, table_.Descent(h).DescendFrom(grid_, from));
     if (h == to.cell) return approach;
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> target, FieldAt(to.cell));
     RELAYPLAN_ASSIGN_OR_RETURN(const float radius, target->Distance(h, stop_));
     size_t junction = 0;
     auto inside = [&](CellIndex c) {

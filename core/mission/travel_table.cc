@@ -48,9 +48,11 @@ int64_t TravelTable::bytes() const {
   const auto map_bytes = [](const absl::flat_hash_map<CellIndex, int>& m) {
     return static_cast<int64_t>(m.capacity() * (sizeof(CellIndex) + sizeof(int) + 1));
   };
+  int64_t descent_bytes = 0;
+  for (const auto& descent : descents_) descent_bytes += descent->bytes();
   return static_cast<int64_t>((anchors_.capacity() + points_.capacity()) * sizeof(CellIndex) +
                               distance_.capacity() * sizeof(float)) +
-         map_bytes(anchor_row_) + map_bytes(point_column_);
+         map_bytes(anchor_row_) + map_bytes(point_column_) + descent_bytes;
 }
 
 absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const RelayTree& tree, FieldCache& cache,
@@ -64,6 +66,7 @@ absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const 
   table.point_column_ = IndexOf(table.points_);
   const size_t columns = table.points_.size();
   table.distance_.resize(table.anchors_.size() * columns);
+  table.descents_.resize(table.anchors_.size());
   RELAYPLAN_RETURN_IF_ERROR(
       ParallelFor(static_cast<int>(table.anchors_.size()), threads, [&](int row) -> absl::Status {
         RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> field,
@@ -75,6 +78,7 @@ absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const 
           if (!d) return absl::InternalError("a travel-table point is not frozen after its march");
           out[j] = *d;
         }
+        table.descents_[row] = field->MakeDescentMap();
         return absl::OkStatus();
       }));
   return table;

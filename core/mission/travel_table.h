@@ -9,8 +9,11 @@
 // from this table, and the cluster costs (CD, CMD, CWD) are entries of it.
 // Each anchor's uniform-speed field (fast_marching.h; values in metres) is
 // marched once until every point is frozen and may then leave the cache: the
-// table holds anchors × points floats, not anchors × map cells (the large
-// scenario: 165 × 5 700 floats, 4 MB, instead of 165 complete 16 MB fields).
+// table keeps anchors × points floats and, per anchor, the field's descent
+// map (path_descent.h, 4 bits a cell), which gives the path from any point
+// to the anchor exactly as the field would. The large scenario: 165 × 5 700
+// floats (4 MB) and 165 × 2 MB of descents, instead of 165 complete 16 MB
+// fields.
 //
 // Distance(a, p) is the anchor's field at the point: the first-order FMM
 // distance from a to p (+infinity when p is not reachable from a), exactly
@@ -22,6 +25,7 @@
 #ifndef RELAYPLAN_CORE_MISSION_TRAVEL_TABLE_H_
 #define RELAYPLAN_CORE_MISSION_TRAVEL_TABLE_H_
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,6 +35,7 @@
 #include "core/common/geometry.h"
 #include "core/common/stop_condition.h"
 #include "core/fmm/field_cache.h"
+#include "core/fmm/path_descent.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/relay/relay_tree.h"
 
@@ -58,7 +63,11 @@ class TravelTable {
     return distance_[static_cast<size_t>(anchor_row_.at(anchor)) * points_.size() + point_column_.at(point)];
   }
 
-  // Heap bytes held (the matrix and the two indices).
+  // The descent of `anchor`'s field: DescendFrom(grid, point) is the path
+  // from a point to the anchor. Precondition: IsAnchor(anchor).
+  const DescentMap& Descent(CellIndex anchor) const { return *descents_[anchor_row_.at(anchor)]; }
+
+  // Heap bytes held (the matrix, the descents and the two indices).
   int64_t bytes() const;
 
  private:
@@ -70,6 +79,7 @@ class TravelTable {
   absl::flat_hash_map<CellIndex, int> anchor_row_;
   absl::flat_hash_map<CellIndex, int> point_column_;
   std::vector<float> distance_;  // anchors × points, row-major
+  std::vector<std::shared_ptr<const DescentMap>> descents_;  // per anchor row
 };
 
 // Builds the table of `tree` from the uniform fields of `cache` (each

@@ -8,6 +8,7 @@
 
 #include "benchmark/benchmark.h"
 #include "core/fmm/fast_marching.h"
+#include "core/fmm/path_descent.h"
 #include "core/fmm/field_cache.h"
 #include "core/fmm/obstacle_distance.h"
 #include "core/grid/scenarios.h"
@@ -90,6 +91,20 @@ void BM_FastMarching_LargeScenario(benchmark::State& state) {
   SetCells(state, grid);
 }
 BENCHMARK(BM_FastMarching_LargeScenario)->Unit(benchmark::kMillisecond);
+
+// The descent map of one complete field (what the travel table keeps per
+// anchor instead of the field).
+void BM_DescentMap_LargeScenario(benchmark::State& state) {
+  const OccupancyGrid& grid = LargeGrid();
+  auto m = FastMarcher::Create(SpeedGrid::Uniform(grid), {LargeSource()});
+  if (!m.ok() || !m->Complete().ok()) {
+    state.SkipWithError("march failed");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(DescentMap::Build(*m));
+  SetCells(state, grid);
+}
+BENCHMARK(BM_DescentMap_LargeScenario)->Unit(benchmark::kMillisecond);
 
 void BM_ReferenceHeapFastMarching_LargeScenario(benchmark::State& state) {
   const OccupancyGrid& grid = LargeGrid();

@@ -118,7 +118,7 @@ void BM_LargeScenario(benchmark::State& state) {
   request.strategy = Strategy::kC1RelayLevelLowestChains;
   PlanResult result;
   for (auto _ : state) {
-    FieldCache cache(FieldCacheOptions{int64_t{1} << 30});
+    FieldCache cache;  // the default bound, as the server uses
     Plan(state, grid, request, cache, &result);
   }
   Report(state, result);

@@ -1,6 +1,8 @@
 #include "core/fmm/path_descent.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "core/fmm/fast_marching.h"
@@ -69,6 +71,48 @@ TEST(PathDescentTest, PathsObeyTheRuleOnRandomMaps) {
     }
     EXPECT_GT(checked, 100);
   }
+}
+
+TEST(DescentMapTest, GivesDescendPathsPathsOnCompleteAndPartialFields) {
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    const OccupancyGrid grid = testing::RandomObstacleGrid(150, 110, 0.1, seed, 0.25, 6);
+    CellIndex source = 7000 + static_cast<CellIndex>(seed) * 900;
+    while (grid.IsBlocked(source)) ++source;
+    const FastMarcher complete = Solved(grid, source);
+    ASSERT_OK_AND_ASSIGN(FastMarcher partial, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
+    // Half-way out: a target at the median finite distance.
+    std::vector<std::pair<float, CellIndex>> reached;
+    for (CellIndex c = 0; c < grid.cell_count(); ++c) {
+      if (std::isfinite(complete.Value(c))) reached.push_back({complete.Value(c), c});
+    }
+    std::nth_element(reached.begin(), reached.begin() + reached.size() / 2, reached.end());
+    ASSERT_OK(partial.EnsureFrozen({reached[reached.size() / 2].second}));
+    ASSERT_FALSE(partial.complete());
+    EXPECT_LT(partial.allocated_columns(), grid.width() + 2);  // a window, not whole rows
+    for (const FastMarcher* field : {&complete, static_cast<const FastMarcher*>(&partial)}) {
+      const DescentMap map = DescentMap::Build(*field);
+      EXPECT_EQ(map.bytes(), (grid.cell_count() + 1) / 2);
+      int covered = 0;
+      for (CellIndex start = 0; start < grid.cell_count(); start += 13) {
+        absl::StatusOr<GridPath> from_map = map.DescendFrom(grid, start);
+        if (grid.IsBlocked(start) || !field->IsFrozen(start) || std::isinf(field->Value(start))) {
+          EXPECT_THAT(from_map, StatusIs(absl::StatusCode::kNotFound, HasSubstr("not covered")));
+          continue;
+        }
+        ASSERT_OK_AND_ASSIGN(const GridPath expected, DescendPath(grid, *field, start));
+        ASSERT_OK(from_map);
+        ASSERT_EQ(from_map->cells, expected.cells) << "seed " << seed << " start " << start;
+        EXPECT_EQ(from_map->length_m, expected.length_m);
+        ++covered;
+      }
+      EXPECT_GT(covered, 50);
+    }
+  }
+  const OccupancyGrid grid = testing::EmptyGrid(10, 10, 0.2);
+  const DescentMap map = DescentMap::Build(Solved(grid, 0));
+  EXPECT_THAT(map.DescendFrom(grid, 100), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("outside")));
+  EXPECT_THAT(map.DescendFrom(testing::EmptyGrid(11, 10, 0.2), 5),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("10 x 10")));
 }
 
 TEST(PathDescentTest, NoCornerCuttingPastADiagonalGap) {
