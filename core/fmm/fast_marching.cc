@@ -452,6 +452,45 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
 // ---------------------------------------------------------------------------
 // DescentMap (path_descent.h): here, because it reads the window directly.
 
+namespace {
+
+// DescendPath's step from a cell of value v > 0 (descent_internal codes),
+// given its neighbours' values n[k] in kSteps order (+infinity when the step
+// is not allowed). The steepest slope (v - n) / length wins, ties to the
+// first step. Axis slopes are v - n exactly; among diagonals the largest
+// v - n gives the largest slope (division by a constant is monotonic), so
+// one division decides, and more only where rounding could tie.
+uint8_t DescentStep(float v, const float (&n)[8]) {
+  using descent_internal::kDiagonal;
+  float best_axis = 0.0f;
+  int axis = -1;
+  for (int k = 0; k < 4; ++k) {
+    if (!(n[k] < v)) continue;
+    const float slope = v - n[k];
+    if (slope > best_axis) {
+      best_axis = slope;
+      axis = k;
+    }
+  }
+  float largest = 0.0f;
+  for (int k = 4; k < 8; ++k) {
+    if (n[k] < v) largest = std::max(largest, v - n[k]);
+  }
+  if (largest > 0.0f) {
+    const float best_diagonal = largest / kDiagonal;
+    if (best_diagonal > best_axis) {
+      for (int k = 4; k < 8; ++k) {
+        if (n[k] < v && (v - n[k] == largest || (v - n[k]) / kDiagonal == best_diagonal)) {
+          return static_cast<uint8_t>(k + 1);
+        }
+      }
+    }
+  }
+  return axis >= 0 ? static_cast<uint8_t>(axis + 1) : descent_internal::kStuckCode;
+}
+
+}  // namespace
+
 DescentMap DescentMap::Build(const FastMarcher& field) {
   using namespace descent_internal;
   const SpeedGrid& domain = field.domain();
@@ -467,6 +506,12 @@ DescentMap DescentMap::Build(const FastMarcher& field) {
     const float v = std::fabs(t[local]);
     return v == kImpassableValue ? kInfiniteDistance : v;
   };
+  int64_t step_local[8];
+  int64_t step_padded[8];
+  for (int k = 0; k < 8; ++k) {
+    step_local[k] = kSteps[k].dy * ww + kSteps[k].dx;
+    step_padded[k] = kSteps[k].dy * pw + kSteps[k].dx;
+  }
   // In-map cells of the window's interior (their 8 neighbours are stored).
   const int r0 = std::max(1, field.row_begin_ + (field.row_begin_ > 0));
   const int r1 = std::min(field.padded_height_ - 1, field.row_end_ - (field.row_end_ < field.padded_height_));
@@ -480,21 +525,13 @@ DescentMap DescentMap::Build(const FastMarcher& field) {
       const float v = value(local);
       if (!(v < kInfiniteDistance) || !(field.complete_ || field.BucketOf(v) < field.current_bucket_)) continue;
       uint8_t code = kSourceCode;
-      if (v > 0.0f) {  // DescendPath's step rule, on the same values
-        code = kStuckCode;
-        float best_slope = 0.0f;
-        for (int k = 0; k < 8; ++k) {
-          const Step& s = kSteps[k];
-          if (blocked[p + s.dy * pw + s.dx]) continue;
-          if (s.dx != 0 && s.dy != 0 && (blocked[p + s.dx] || blocked[p + s.dy * pw])) continue;
-          const float n = value(local + s.dy * ww + s.dx);
-          if (!(n < v)) continue;
-          const float slope = (v - n) / s.length;
-          if (slope > best_slope) {
-            best_slope = slope;
-            code = static_cast<uint8_t>(k + 1);
-          }
+      if (v > 0.0f) {
+        float n[8];
+        for (int k = 0; k < 8; ++k) n[k] = blocked[p + step_padded[k]] ? kInfiniteDistance : value(local + step_local[k]);
+        for (int k = 4; k < 8; ++k) {  // no corner cutting
+          if (blocked[p + kSteps[k].dx] || blocked[p + kSteps[k].dy * pw]) n[k] = kInfiniteDistance;
         }
+        code = DescentStep(v, n);
       }
       const int64_t cell = int64_t{r - 1} * map.width_ + (c - 1);
       uint8_t& byte = map.codes_[static_cast<size_t>(cell >> 1)];
