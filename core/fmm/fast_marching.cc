@@ -219,7 +219,7 @@ void FastMarcher::GrowWindow(int row_lo, int row_hi, int col_lo, int col_hi) {
   }
   const int64_t pw = padded_width_;
   const int64_t width = new_col_end - new_col_begin;
-  std::vector<float> values(static_cast<size_t>((new_row_end - new_row_begin) * width));
+  decltype(values_) values(static_cast<size_t>((new_row_end - new_row_begin) * width));
   const uint8_t* blocked = domain_->padded_blocked().data();
   for (int r = new_row_begin; r < new_row_end; ++r) {
     const uint8_t* in = blocked + r * pw + new_col_begin;

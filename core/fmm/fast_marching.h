@@ -76,6 +76,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -235,7 +236,23 @@ class FastMarcher {
   int col_begin_ = 0;
   int col_end_ = 0;
   int64_t window_width_ = 0;
-  std::vector<float> values_;
+  // Allocates without zeroing: GrowWindow writes every value it allocates.
+  template <typename T>
+  struct UninitialisedAllocator : std::allocator<T> {
+    template <typename U>
+    struct rebind {
+      using other = UninitialisedAllocator<U>;
+    };
+    template <typename U>
+    void construct(U* p) noexcept {
+      ::new (static_cast<void*>(p)) U;
+    }
+    template <typename U, typename... Args>
+    void construct(U* p, Args&&... args) {
+      ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+  };
+  std::vector<float, UninitialisedAllocator<float>> values_;
   std::vector<std::vector<int32_t>> buckets_;
   float bucket_width_ = 1.0f;
   float inverse_bucket_width_ = 1.0f;
