@@ -98,9 +98,10 @@ class CacheCore : public std::enable_shared_from_this<CacheCore> {
           entry->domain = SpeedGrid::Uniform(grid);
         } else {
           auto edt = std::make_shared<const std::vector<float>>(ObstacleDistance(grid));
-          // Distances are finite and non-negative, saturation infinite: cannot fail.
-          absl::StatusOr<std::vector<float>> f = ClearanceSpeed(*edt);
-          absl::StatusOr<std::shared_ptr<const SpeedGrid>> d = SpeedGrid::WithSpeed(grid, *f);
+          // The unsaturated clearance speed is the obstacle distance itself
+          // (ClearanceSpeed would copy it unchanged); its values are finite
+          // and non-negative, so this cannot fail.
+          absl::StatusOr<std::shared_ptr<const SpeedGrid>> d = SpeedGrid::WithSpeed(grid, *edt);
           entry->domain = *std::move(d);
           entry->obstacle_distance = std::move(edt);
         }
