@@ -128,6 +128,7 @@ void BM_LargeScenario(benchmark::State& state) {
 }
 BENCHMARK(BM_LargeScenario)
     ->Args({1000, 50})
+    ->Args({2000, 100})
     ->Args({5000, 200})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
