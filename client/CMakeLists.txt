@@ -29,7 +29,7 @@ relayplan_cc_library(NAME relayctl_lib
                relayplan::fmm absl::str_format Threads::Threads)
 
 add_executable(relayctl relayctl.cc)
-target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::client relayplan::picture relayplan::api
+target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::api
                       relayplan::fmm relayplan::grid absl::str_format absl::strings Threads::Threads)
 relayplan_warnings(relayctl)
 

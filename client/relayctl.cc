@@ -31,6 +31,7 @@
 #include "client/picture.h"
 #include "client/progress.h"
 #include "client/status_text.h"
+#include "core/common/allocator_tuning.h"
 #include "core/fmm/fast_marching.h"
 #include "core/fmm/obstacle_distance.h"
 #include "core/grid/map_loader.h"
@@ -736,4 +737,7 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace relayplan::client
 
-int main(int argc, char** argv) { return relayplan::client::Main(argc, argv); }
+int main(int argc, char** argv) {
+  relayplan::KeepFreedMemoryForReuse();
+  return relayplan::client::Main(argc, argv);
+}

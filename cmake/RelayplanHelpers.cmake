@@ -45,7 +45,7 @@ endfunction()
 function(relayplan_cc_benchmark)
   cmake_parse_arguments(ARG "" "NAME" "SRCS;DEPS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SRCS})
-  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} relayplan_benchmark_main benchmark::benchmark)
   relayplan_warnings(${ARG_NAME})
   add_test(NAME ${ARG_NAME}_smoke COMMAND ${ARG_NAME} --benchmark_min_time=0.0001 --benchmark_repetitions=1
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -16,6 +16,6 @@ relayplan_cc_library(NAME server_runtime
   DEPS relayplan::server_components gRPC::grpc++ gRPC::grpc++_reflection)
 
 add_executable(relayplan-server main.cc)
-target_link_libraries(relayplan-server PRIVATE relayplan::server_runtime absl::flags absl::flags_parse
+target_link_libraries(relayplan-server PRIVATE relayplan::server_runtime relayplan::allocator_tuning absl::flags absl::flags_parse
                       absl::flags_usage absl::flags_config Threads::Threads)
 relayplan_warnings(relayplan-server)

@@ -14,6 +14,7 @@
 #include "absl/flags/usage_config.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/allocator_tuning.h"
 #include "server/json_log.h"
 #include "server/server_runner.h"
 
@@ -69,6 +70,7 @@ std::chrono::milliseconds Seconds(double seconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  relayplan::KeepFreedMemoryForReuse();
   absl::SetProgramUsageMessage(
       "the stateless gRPC planning service for robot relay-chain deployment\n"
       "(relayplan.v1.DeploymentPlanner, grpc.health.v1, optional reflection and Prometheus metrics).\n"

@@ -1,3 +1,7 @@
 relayplan_cc_library(NAME common
   HDRS geometry.h parallel_for.h status_macros.h stop_condition.h
   DEPS absl::status absl::statusor absl::strings Threads::Threads)
+
+relayplan_cc_library(NAME allocator_tuning
+  HDRS allocator_tuning.h
+  SRCS allocator_tuning.cc)

@@ -80,4 +80,3 @@ BENCHMARK(BM_AssignWithRelayPriority)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace relayplan
 
-BENCHMARK_MAIN();

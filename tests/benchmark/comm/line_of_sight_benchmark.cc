@@ -163,4 +163,3 @@ BENCHMARK(BM_LinkedRunsLarge)->Unit(benchmark::kMicrosecond);
 }  // namespace
 }  // namespace relayplan
 
-BENCHMARK_MAIN();

@@ -151,4 +151,3 @@ BENCHMARK(BM_VoronoiPath_DefaultMapCached)->Unit(benchmark::kMicrosecond);
 }  // namespace
 }  // namespace relayplan
 
-BENCHMARK_MAIN();

@@ -74,4 +74,3 @@ BENCHMARK(BM_ReachableFreeCells)->Unit(benchmark::kMicrosecond);
 }  // namespace
 }  // namespace relayplan
 
-BENCHMARK_MAIN();

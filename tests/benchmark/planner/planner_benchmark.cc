@@ -137,4 +137,3 @@ BENCHMARK(BM_LargeScenario)
 }  // namespace
 }  // namespace relayplan
 
-BENCHMARK_MAIN();

@@ -94,4 +94,3 @@ BENCHMARK_CAPTURE(BM_RelayTreeSharedMap, room64, std::string("movingai/room-64-6
 }  // namespace
 }  // namespace relayplan
 
-BENCHMARK_MAIN();

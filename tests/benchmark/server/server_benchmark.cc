@@ -157,4 +157,3 @@ BENCHMARK(BM_EightClientLoad)->Arg(std::getenv("RELAYPLAN_BENCHMARK_SMOKE") != n
 }  // namespace
 }  // namespace relayplan
 
-BENCHMARK_MAIN();
