@@ -255,7 +255,7 @@ absl::Status Field::Advance(MarchFn&& march) {
     const int64_t pops = marcher_.pops();
     status = march(marcher_);
     if (marcher_.pops() != pops || marcher_.complete()) marches_.fetch_add(1, std::memory_order_relaxed);
-    after = marcher_.bytes_held();
+    after = marcher_.bytes_held() + descent_bytes_.load(std::memory_order_relaxed);
     bytes_.store(after, std::memory_order_relaxed);
     if (marcher_.complete()) complete_.store(true, std::memory_order_release);
   }
@@ -310,9 +310,23 @@ absl::StatusOr<std::vector<float>> Field::Values(const StopCondition& stop) {
 }
 
 std::shared_ptr<const DescentMap> Field::MakeDescentMap() const {
-  if (complete()) return std::make_shared<const DescentMap>(DescentMap::Build(marcher_));
-  std::lock_guard<std::mutex> lock(mutex_);
-  return std::make_shared<const DescentMap>(DescentMap::Build(marcher_));
+  std::unique_lock<std::mutex> march_lock(mutex_, std::defer_lock);
+  if (!complete()) march_lock.lock();  // the march may not advance while the map is built
+  std::shared_ptr<const DescentMap> map;
+  int64_t bytes = 0;
+  {
+    std::lock_guard<std::mutex> lock(descent_mutex_);
+    if (descent_ != nullptr && descent_pops_ == marcher_.pops()) return descent_;
+    descent_ = std::make_shared<const DescentMap>(DescentMap::Build(marcher_));
+    descent_pops_ = marcher_.pops();
+    map = descent_;
+    descent_bytes_.store(map->bytes(), std::memory_order_relaxed);
+    bytes = marcher_.bytes_held() + map->bytes();
+    bytes_.store(bytes, std::memory_order_relaxed);
+  }
+  if (march_lock.owns_lock()) march_lock.unlock();
+  if (std::shared_ptr<fmm_internal::CacheCore> owner = owner_.lock()) owner->AccountField(key_, this, bytes);
+  return map;
 }
 
 absl::StatusOr<GridPath> Field::DescendFrom(const OccupancyGrid& grid, CellIndex start, const StopCondition& stop) {

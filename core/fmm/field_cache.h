@@ -120,9 +120,12 @@ class Field {
 
   // The steps of DescendFrom from every cell frozen now (DescentMap,
   // path_descent.h), for callers that keep the descent but not the field.
+  // Built once per state of the march: calls between two advances share one
+  // map (the field keeps it, and counts its bytes as its own).
   [[nodiscard]] std::shared_ptr<const DescentMap> MakeDescentMap() const;
 
-  // Heap bytes held now (values, front and queue; not the shared domain).
+  // Heap bytes held now (values, front, queue and the kept descent map; not
+  // the shared domain).
   int64_t bytes_held() const { return bytes_.load(std::memory_order_relaxed); }
   // Number of calls that advanced the march (for tests and metrics).
   int64_t marches() const { return marches_.load(std::memory_order_relaxed); }
@@ -141,7 +144,13 @@ class Field {
   mutable std::mutex mutex_;
   FastMarcher marcher_;  // guarded by mutex_ until complete_ is true, then immutable
   std::atomic<bool> complete_{false};
-  std::atomic<int64_t> bytes_{0};
+  // The last MakeDescentMap and the marcher's pops it was built at (-1: none);
+  // guarded by descent_mutex_ (taken after mutex_ when both are held).
+  mutable std::mutex descent_mutex_;
+  mutable std::shared_ptr<const DescentMap> descent_;
+  mutable int64_t descent_pops_ = -1;
+  mutable std::atomic<int64_t> descent_bytes_{0};
+  mutable std::atomic<int64_t> bytes_{0};
   std::atomic<int64_t> marches_{0};
   const std::weak_ptr<fmm_internal::CacheCore> owner_;
 };

@@ -160,6 +160,34 @@ TEST(FieldCacheTest, PartialFieldsCountOnlyWhatTheyHoldAndGrowthIsAccounted) {
   EXPECT_EQ(cache.stats().bytes, domain_bytes + complete);
 }
 
+TEST(FieldCacheTest, DescentMapIsBuiltOncePerMarchStateAndCounted) {
+  const OccupancyGrid grid = testing::RandomObstacleGrid(300, 400, 0.05, 3, 0.2, 11);
+  const CellIndex s = FreeNear(grid, 150, 200);
+  FieldCache cache;
+  ASSERT_OK_AND_ASSIGN(auto field, cache.GetField(grid, s, SpeedKind::kUniform));
+  const int64_t domain_bytes = cache.stats().bytes - field->bytes_held();
+  const CellIndex near = FreeNear(grid, 160, 205);
+  const CellIndex far = FreeNear(grid, 20, 380);
+  ASSERT_OK(field->EnsureFrozen({near}));
+  const int64_t march_bytes = field->bytes_held();
+  const std::shared_ptr<const DescentMap> first = field->MakeDescentMap();
+  EXPECT_EQ(field->MakeDescentMap().get(), first.get());
+  EXPECT_EQ(field->bytes_held(), march_bytes + first->bytes());
+  EXPECT_EQ(cache.stats().bytes, domain_bytes + field->bytes_held());
+  EXPECT_THAT(first->DescendFrom(grid, far), StatusIs(absl::StatusCode::kNotFound, ::testing::_));
+
+  ASSERT_OK(field->EnsureFrozen({far}));
+  const std::shared_ptr<const DescentMap> second = field->MakeDescentMap();
+  EXPECT_NE(second.get(), first.get());
+  ASSERT_OK_AND_ASSIGN(const GridPath from_map, second->DescendFrom(grid, far));
+  ASSERT_OK_AND_ASSIGN(const GridPath from_field, field->DescendFrom(grid, far));
+  EXPECT_EQ(from_map.cells, from_field.cells);
+  EXPECT_EQ(cache.stats().bytes, domain_bytes + field->bytes_held());
+  ASSERT_OK(field->Complete());
+  const std::shared_ptr<const DescentMap> last = field->MakeDescentMap();
+  EXPECT_EQ(field->MakeDescentMap().get(), last.get());
+}
+
 TEST(FieldCacheTest, ByteBoundHoldsUnderManyKeys) {
   const OccupancyGrid grid = testing::RandomObstacleGrid(200, 200, 0.1, 4, 0.2, 8);
   const int64_t field_bytes = int64_t{202} * 202 * 4;
