@@ -349,6 +349,23 @@ absl::Status FastMarcher::EnsureFrozen(absl::Span<const CellIndex> targets, cons
   absl::StatusOr<std::vector<int64_t>> padded = PaddedTargets(targets);
   if (!padded.ok()) return padded.status();
   if (complete_ || padded->empty()) return absl::OkStatus();
+  // The march will pop every passable target, so the window will hold their
+  // bounding box (and the two cells a pop reads around it): allocating it
+  // now saves the copies of growing there step by step.
+  int row_lo = padded_height_;
+  int row_hi = 0;
+  int col_lo = padded_width_;
+  int col_hi = 0;
+  for (const int64_t p : *padded) {
+    if (domain_->padded_blocked()[static_cast<size_t>(p)] != 0) continue;
+    const int row = static_cast<int>(p / padded_width_);
+    const int col = static_cast<int>(p % padded_width_);
+    row_lo = std::min(row_lo, row);
+    row_hi = std::max(row_hi, row + 1);
+    col_lo = std::min(col_lo, col);
+    col_hi = std::max(col_hi, col + 1);
+  }
+  if (row_lo < row_hi) GrowWindow(row_lo - 2, row_hi + 2, col_lo - 2, col_hi + 2);
   return domain_->uniform() ? March<true, false>(*padded, stop) : March<false, false>(*padded, stop);
 }
 

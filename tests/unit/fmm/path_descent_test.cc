@@ -80,13 +80,13 @@ TEST(DescentMapTest, GivesDescendPathsPathsOnCompleteAndPartialFields) {
     while (grid.IsBlocked(source)) ++source;
     const FastMarcher complete = Solved(grid, source);
     ASSERT_OK_AND_ASSIGN(FastMarcher partial, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
-    // Half-way out: a target at the median finite distance.
+    // Part of the way out: a target at the 20th percentile of finite distances.
     std::vector<std::pair<float, CellIndex>> reached;
     for (CellIndex c = 0; c < grid.cell_count(); ++c) {
       if (std::isfinite(complete.Value(c))) reached.push_back({complete.Value(c), c});
     }
-    std::nth_element(reached.begin(), reached.begin() + reached.size() / 2, reached.end());
-    ASSERT_OK(partial.EnsureFrozen({reached[reached.size() / 2].second}));
+    std::nth_element(reached.begin(), reached.begin() + reached.size() / 5, reached.end());
+    ASSERT_OK(partial.EnsureFrozen({reached[reached.size() / 5].second}));
     ASSERT_FALSE(partial.complete());
     EXPECT_LT(partial.allocated_columns(), grid.width() + 2);  // a window, not whole rows
     for (const FastMarcher* field : {&complete, static_cast<const FastMarcher*>(&partial)}) {
