@@ -2,13 +2,15 @@
 // 20 robots, C1) planned in-process (core's PlanDeployment, warm cache) and
 // through a real relayplan-server on 127.0.0.1 (grid sent once, then the
 // digest; warm), and an 8-client load reporting plans/s and p50/p99 latency.
-// Targets (DESIGN.md / issue 6): loopback within 1.2x of in-process.
+// Targets (DESIGN.md / issue 6): loopback within 1.2x of in-process. The
+// plan message benchmarks show the wire share: building, serialising, parsing.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include "core/planner/planner.h"
 #include "proto/api/fleet_conversion.h"
 #include "proto/api/grid_conversion.h"
+#include "proto/api/plan_conversion.h"
 #include "tests/integration/planning_scenarios.h"
 #include "tests/integration/server_process.h"
 
@@ -56,6 +59,52 @@ void BM_InProcessWarm(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_InProcessWarm)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Where loopback time goes besides planning: the default plan's message
+// built (ToProto), serialised, and parsed on the heap and on an arena.
+const pb::Plan& DefaultPlanMessage() {
+  static const pb::Plan message = [] {
+    FieldCache cache;
+    const PlanResult result = PlanDeployment(DefaultMap(), InProcessRequest(), cache).value();
+    return api::ToProto(result.plan, result.tree, result.strategy);
+  }();
+  return message;
+}
+
+void BM_PlanToProto(benchmark::State& state) {
+  FieldCache cache;
+  const PlanResult result = PlanDeployment(DefaultMap(), InProcessRequest(), cache).value();
+  for (auto _ : state) benchmark::DoNotOptimize(api::ToProto(result.plan, result.tree, result.strategy));
+}
+BENCHMARK(BM_PlanToProto)->Unit(benchmark::kMillisecond);
+
+void BM_PlanSerialize(benchmark::State& state) {
+  const pb::Plan& message = DefaultPlanMessage();
+  std::string bytes;
+  for (auto _ : state) {
+    bytes.clear();
+    message.SerializeToString(&bytes);
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["bytes"] = static_cast<double>(bytes.size());
+}
+BENCHMARK(BM_PlanSerialize)->Unit(benchmark::kMillisecond);
+
+void BM_PlanParse(benchmark::State& state) {
+  const std::string bytes = DefaultPlanMessage().SerializeAsString();
+  const bool on_arena = state.range(0) != 0;
+  for (auto _ : state) {
+    if (on_arena) {
+      google::protobuf::Arena arena;
+      auto* message = google::protobuf::Arena::CreateMessage<pb::Plan>(&arena);
+      benchmark::DoNotOptimize(message->ParseFromString(bytes));
+    } else {
+      pb::Plan message;
+      benchmark::DoNotOptimize(message.ParseFromString(bytes));
+    }
+  }
+}
+BENCHMARK(BM_PlanParse)->ArgName("arena")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 class Server {
  public:
