@@ -349,15 +349,16 @@ absl::Status FastMarcher::EnsureFrozen(absl::Span<const CellIndex> targets, cons
   absl::StatusOr<std::vector<int64_t>> padded = PaddedTargets(targets);
   if (!padded.ok()) return padded.status();
   if (complete_ || padded->empty()) return absl::OkStatus();
-  // The march will pop every passable target, so the window will hold their
-  // bounding box (and the two cells a pop reads around it): allocating it
-  // now saves the copies of growing there step by step.
+  // The march pops every passable target not frozen yet, or completes the
+  // field (when one is unreachable), so the window will hold their bounding
+  // box and the two cells a pop reads around it: allocating it now saves the
+  // copies of growing there step by step.
   int row_lo = padded_height_;
   int row_hi = 0;
   int col_lo = padded_width_;
   int col_hi = 0;
   for (const int64_t p : *padded) {
-    if (domain_->padded_blocked()[static_cast<size_t>(p)] != 0) continue;
+    if (IsFrozenPadded(p)) continue;  // blocked cells among them
     const int row = static_cast<int>(p / padded_width_);
     const int col = static_cast<int>(p % padded_width_);
     row_lo = std::min(row_lo, row);

@@ -199,6 +199,9 @@ class FastMarcher {
   int64_t bytes_held() const;
   // Number of pops so far (re-pops included), for tests and metrics.
   int64_t pops() const { return pops_; }
+  // Changes whenever the set of frozen cells may have changed (a pop, the
+  // current bucket moving on, completion); never decreases.
+  int64_t progress() const { return pops_ + current_bucket_ + (complete_ ? 1 : 0); }
   // Rows and columns of the padded grid currently allocated (the window).
   int allocated_rows() const { return row_end_ - row_begin_; }
   int allocated_columns() const { return col_end_ - col_begin_; }

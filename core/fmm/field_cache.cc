@@ -120,11 +120,13 @@ class CacheCore : public std::enable_shared_from_this<CacheCore> {
   }
 
   // Re-counts a field's bytes after it grew (called by the field, outside its lock).
-  void AccountField(const FieldKey& key, const Field* field, int64_t bytes) {
+  // Reads the field's count under this lock, so that of concurrent callers
+  // the last one publishes the newest count.
+  void AccountField(const FieldKey& key, const Field* field) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = slots_.find(key);
     if (it == slots_.end() || it->second.identity != field) return;  // evicted (or replaced)
-    SetBytes(it->second, bytes);
+    SetBytes(it->second, field->bytes_held());
     EvictLocked();
   }
 
@@ -252,15 +254,20 @@ absl::Status Field::Advance(MarchFn&& march) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (marcher_.complete()) return absl::OkStatus();
     before = bytes_.load(std::memory_order_relaxed);
-    const int64_t pops = marcher_.pops();
+    const int64_t progress = marcher_.progress();
     status = march(marcher_);
-    if (marcher_.pops() != pops || marcher_.complete()) marches_.fetch_add(1, std::memory_order_relaxed);
+    if (marcher_.progress() != progress) {
+      marches_.fetch_add(1, std::memory_order_relaxed);
+      std::lock_guard<std::mutex> descent_lock(descent_mutex_);  // the kept map is out of date
+      descent_.reset();
+      descent_bytes_.store(0, std::memory_order_relaxed);
+    }
     after = marcher_.bytes_held() + descent_bytes_.load(std::memory_order_relaxed);
     bytes_.store(after, std::memory_order_relaxed);
     if (marcher_.complete()) complete_.store(true, std::memory_order_release);
   }
   if (after != before) {
-    if (std::shared_ptr<fmm_internal::CacheCore> owner = owner_.lock()) owner->AccountField(key_, this, after);
+    if (std::shared_ptr<fmm_internal::CacheCore> owner = owner_.lock()) owner->AccountField(key_, this);
   }
   return status;
 }
@@ -313,19 +320,17 @@ std::shared_ptr<const DescentMap> Field::MakeDescentMap() const {
   std::unique_lock<std::mutex> march_lock(mutex_, std::defer_lock);
   if (!complete()) march_lock.lock();  // the march may not advance while the map is built
   std::shared_ptr<const DescentMap> map;
-  int64_t bytes = 0;
   {
     std::lock_guard<std::mutex> lock(descent_mutex_);
-    if (descent_ != nullptr && descent_pops_ == marcher_.pops()) return descent_;
+    if (descent_ != nullptr && descent_progress_ == marcher_.progress()) return descent_;
     descent_ = std::make_shared<const DescentMap>(DescentMap::Build(marcher_));
-    descent_pops_ = marcher_.pops();
+    descent_progress_ = marcher_.progress();
     map = descent_;
     descent_bytes_.store(map->bytes(), std::memory_order_relaxed);
-    bytes = marcher_.bytes_held() + map->bytes();
-    bytes_.store(bytes, std::memory_order_relaxed);
+    bytes_.store(marcher_.bytes_held() + map->bytes(), std::memory_order_relaxed);
   }
   if (march_lock.owns_lock()) march_lock.unlock();
-  if (std::shared_ptr<fmm_internal::CacheCore> owner = owner_.lock()) owner->AccountField(key_, this, bytes);
+  if (std::shared_ptr<fmm_internal::CacheCore> owner = owner_.lock()) owner->AccountField(key_, this);
   return map;
 }
 

@@ -144,11 +144,12 @@ class Field {
   mutable std::mutex mutex_;
   FastMarcher marcher_;  // guarded by mutex_ until complete_ is true, then immutable
   std::atomic<bool> complete_{false};
-  // The last MakeDescentMap and the marcher's pops it was built at (-1: none);
-  // guarded by descent_mutex_ (taken after mutex_ when both are held).
+  // The last MakeDescentMap and the marcher's progress() it was built at;
+  // dropped when the march advances. Guarded by descent_mutex_ (taken after
+  // mutex_ when both are held).
   mutable std::mutex descent_mutex_;
   mutable std::shared_ptr<const DescentMap> descent_;
-  mutable int64_t descent_pops_ = -1;
+  mutable int64_t descent_progress_ = -1;
   mutable std::atomic<int64_t> descent_bytes_{0};
   mutable std::atomic<int64_t> bytes_{0};
   std::atomic<int64_t> marches_{0};

@@ -188,6 +188,36 @@ TEST(FieldCacheTest, DescentMapIsBuiltOncePerMarchStateAndCounted) {
   EXPECT_EQ(field->MakeDescentMap().get(), last.get());
 }
 
+// A march stopped on the last entry of a bucket resumes by freezing that
+// bucket without a pop: the kept descent map must not survive it.
+TEST(FieldCacheTest, DescentMapIsRebuiltWhenABucketFreezesWithoutAPop) {
+  constexpr int kWidth = 6000;
+  OccupancyMessage message;
+  message.width = kWidth;
+  message.height = 3;
+  message.resolution = 1.0;
+  message.data.assign(static_cast<size_t>(kWidth) * 3, 100);
+  for (int x = 0; x < kWidth; ++x) message.data[kWidth + x] = 0;  // a corridor one cell wide
+  ASSERT_OK_AND_ASSIGN(const OccupancyGrid grid, OccupancyGrid::Create(std::move(message)));
+  FieldCache cache;
+  ASSERT_OK_AND_ASSIGN(auto field, cache.GetField(grid, grid.Index(0, 1), SpeedKind::kUniform));
+  const int64_t domain_bytes = cache.stats().bytes - field->bytes_held();
+  const StopCondition expired(StopCondition::Clock::now());
+  EXPECT_THAT(field->EnsureFrozen({grid.Index(kWidth - 1, 1)}, expired),
+              StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
+  const CellIndex last_popped = grid.Index(4093, 1);  // the stop came at pop 4096
+  ASSERT_FALSE(field->FrozenDistance(last_popped).has_value());
+  const std::shared_ptr<const DescentMap> before = field->MakeDescentMap();
+  ASSERT_OK(field->EnsureFrozen({last_popped}));
+  ASSERT_TRUE(field->FrozenDistance(last_popped).has_value());
+  const std::shared_ptr<const DescentMap> after = field->MakeDescentMap();
+  EXPECT_NE(after.get(), before.get());
+  ASSERT_OK_AND_ASSIGN(const GridPath from_map, after->DescendFrom(grid, last_popped));
+  ASSERT_OK_AND_ASSIGN(const GridPath from_field, field->DescendFrom(grid, last_popped));
+  EXPECT_EQ(from_map.cells, from_field.cells);
+  EXPECT_EQ(cache.stats().bytes, domain_bytes + field->bytes_held());
+}
+
 TEST(FieldCacheTest, ByteBoundHoldsUnderManyKeys) {
   const OccupancyGrid grid = testing::RandomObstacleGrid(200, 200, 0.1, 4, 0.2, 8);
   const int64_t field_bytes = int64_t{202} * 202 * 4;
