@@ -5,9 +5,14 @@
 // glibc's defaults, freeing them returns the pages to the kernel (heap-top
 // trimming, and munmap above the mmap threshold), so the next request faults
 // every page in again: on these virtual machines that was ~30 % of a cold
-// relay tree on the default map. Keeping freed memory for reuse removes it;
-// the resident set then stays at its high-water mark (which is what peak
-// memory already measures).
+// relay tree on the default map. Keeping freed memory for reuse removes it.
+//
+// Limits: the main thread's arena benefits fully; a thread arena still
+// unmaps a sub-heap that empties completely, so worker threads (gRPC
+// handlers, ParallelFor) re-fault part of their large buffers. Each arena
+// may keep up to the trim threshold of freed memory, so the resident set can
+// exceed one request's peak. When the operator set GLIBC_TUNABLES or a
+// MALLOC_*_ variable, nothing is changed.
 //
 // Thread safety: call once at start-up, before other threads run.
 #ifndef RELAYPLAN_CORE_COMMON_ALLOCATOR_TUNING_H_
@@ -15,10 +20,11 @@
 
 namespace relayplan {
 
-// Sets glibc's trim threshold to 256 MiB and its mmap threshold to 32 MiB (the
-// largest it takes), so buffers up to 32 MiB come from, and go back to, the
-// heap. Returns false when the allocator refused a setting (for example under
-// a sanitizer's allocator, which ignores it); the program works either way.
+// Sets glibc's trim threshold to 256 MiB and its mmap threshold to 32 MiB
+// (glibc's own ceiling for the dynamic threshold), so buffers up to 32 MiB
+// come from, and go back to, the heap. Returns false when it changed nothing:
+// the operator's allocator settings are present, or the allocator refused
+// (a sanitizer's allocator does); the program works either way.
 bool KeepFreedMemoryForReuse();
 
 }  // namespace relayplan

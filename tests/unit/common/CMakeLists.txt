@@ -1,1 +1,3 @@
-# tests for common
+relayplan_cc_test(NAME common_test
+  SRCS allocator_tuning_test.cc
+  DEPS relayplan::allocator_tuning)

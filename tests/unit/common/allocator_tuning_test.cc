@@ -1,0 +1,40 @@
+#include "core/common/allocator_tuning.h"
+
+#include <cstdlib>
+#include <initializer_list>
+
+#include "gtest/gtest.h"
+
+namespace relayplan {
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitizerAllocator = true;  // its mallopt refuses every setting
+#else
+constexpr bool kSanitizerAllocator = false;
+#endif
+
+void ClearAllocatorEnvironment() {
+  for (const char* name : {"GLIBC_TUNABLES", "MALLOC_TRIM_THRESHOLD_", "MALLOC_MMAP_THRESHOLD_", "MALLOC_TOP_PAD_",
+                           "MALLOC_ARENA_MAX"}) {
+    unsetenv(name);
+  }
+}
+
+TEST(AllocatorTuningTest, AppliesGlibcSettings) {
+  ClearAllocatorEnvironment();
+  EXPECT_EQ(KeepFreedMemoryForReuse(), !kSanitizerAllocator);
+}
+
+TEST(AllocatorTuningTest, LeavesTheOperatorsSettingsAlone) {
+  ClearAllocatorEnvironment();
+  setenv("MALLOC_ARENA_MAX", "2", 1);
+  EXPECT_FALSE(KeepFreedMemoryForReuse());
+  ClearAllocatorEnvironment();
+  setenv("GLIBC_TUNABLES", "glibc.malloc.trim_threshold=1048576", 1);
+  EXPECT_FALSE(KeepFreedMemoryForReuse());
+  ClearAllocatorEnvironment();
+}
+
+}  // namespace
+}  // namespace relayplan
