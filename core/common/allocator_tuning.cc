@@ -3,13 +3,11 @@
 #include <malloc.h>
 
 #include <cstdlib>
-#include <initializer_list>
 
 namespace relayplan {
 
 bool KeepFreedMemoryForReuse() {
-  for (const char* name : {"GLIBC_TUNABLES", "MALLOC_TRIM_THRESHOLD_", "MALLOC_MMAP_THRESHOLD_", "MALLOC_TOP_PAD_",
-                           "MALLOC_ARENA_MAX"}) {
+  for (const char* name : kAllocatorEnvironmentVariables) {
     if (std::getenv(name) != nullptr) return false;
   }
   constexpr int kTrimThreshold = 256 << 20;

@@ -20,6 +20,11 @@
 
 namespace relayplan {
 
+// The environment variables by which an operator tunes glibc's allocator;
+// when any is set, KeepFreedMemoryForReuse changes nothing.
+inline constexpr const char* kAllocatorEnvironmentVariables[] = {
+    "GLIBC_TUNABLES", "MALLOC_TRIM_THRESHOLD_", "MALLOC_MMAP_THRESHOLD_", "MALLOC_TOP_PAD_", "MALLOC_ARENA_MAX"};
+
 // Sets glibc's trim threshold to 256 MiB and its mmap threshold to 32 MiB
 // (glibc's own ceiling for the dynamic threshold), so buffers up to 32 MiB
 // come from, and go back to, the heap. Returns false when it changed nothing:

@@ -29,6 +29,25 @@ constexpr int kMinGrowth = 16;
 constexpr float kImpassableValue = std::numeric_limits<float>::max();
 constexpr float kWindowEdge = -kImpassableValue;
 
+// The padded rows [row_lo, row_hi) x columns [col_lo, col_hi) spanning the
+// cells added; empty until one is.
+struct PaddedBox {
+  int row_lo = std::numeric_limits<int>::max();
+  int row_hi = std::numeric_limits<int>::min();
+  int col_lo = std::numeric_limits<int>::max();
+  int col_hi = std::numeric_limits<int>::min();
+
+  void Add(int64_t padded, int64_t padded_width) {
+    const int row = static_cast<int>(padded / padded_width);
+    const int col = static_cast<int>(padded % padded_width);
+    row_lo = std::min(row_lo, row);
+    row_hi = std::max(row_hi, row + 1);
+    col_lo = std::min(col_lo, col);
+    col_hi = std::max(col_hi, col + 1);
+  }
+  bool empty() const { return row_lo >= row_hi; }
+};
+
 // The Godunov update from the smaller horizontal (a) and vertical (b)
 // neighbour values with step cost h.
 template <typename Real>
@@ -168,19 +187,10 @@ absl::StatusOr<FastMarcher> FastMarcher::Create(std::shared_ptr<const SpeedGrid>
   const auto needed = static_cast<uint64_t>(std::floor(static_cast<double>(max_cost) / width)) + 3;
   m.buckets_.resize(std::bit_ceil(needed));
 
-  int lo_row = m.padded_height_;
-  int hi_row = 0;
-  int lo_col = m.padded_width_;
-  int hi_col = 0;
-  for (const CellIndex s : sources) {
-    const int row = s / m.domain_->width() + 1;
-    const int col = s % m.domain_->width() + 1;
-    lo_row = std::min(lo_row, row);
-    hi_row = std::max(hi_row, row + 1);
-    lo_col = std::min(lo_col, col);
-    hi_col = std::max(hi_col, col + 1);
-  }
-  m.GrowWindow(lo_row - 1 - kMinGrowth, hi_row + 1 + kMinGrowth, lo_col - 1 - kMinGrowth, hi_col + 1 + kMinGrowth);
+  PaddedBox box;
+  for (const CellIndex s : sources) box.Add(m.domain_->Padded(s), m.padded_width_);
+  m.GrowWindow(box.row_lo - 1 - kMinGrowth, box.row_hi + 1 + kMinGrowth, box.col_lo - 1 - kMinGrowth,
+               box.col_hi + 1 + kMinGrowth);
   for (const CellIndex s : sources) {
     const int64_t local = m.LocalIndex(m.domain_->Padded(s));
     if (std::signbit(m.values_[static_cast<size_t>(local)])) continue;
@@ -353,20 +363,11 @@ absl::Status FastMarcher::EnsureFrozen(absl::Span<const CellIndex> targets, cons
   // field (when one is unreachable), so the window will hold their bounding
   // box and the two cells a pop reads around it: allocating it now saves the
   // copies of growing there step by step.
-  int row_lo = padded_height_;
-  int row_hi = 0;
-  int col_lo = padded_width_;
-  int col_hi = 0;
+  PaddedBox box;
   for (const int64_t p : *padded) {
-    if (IsFrozenPadded(p)) continue;  // blocked cells among them
-    const int row = static_cast<int>(p / padded_width_);
-    const int col = static_cast<int>(p % padded_width_);
-    row_lo = std::min(row_lo, row);
-    row_hi = std::max(row_hi, row + 1);
-    col_lo = std::min(col_lo, col);
-    col_hi = std::max(col_hi, col + 1);
+    if (!IsFrozenPadded(p)) box.Add(p, padded_width_);  // blocked cells count as frozen
   }
-  if (row_lo < row_hi) GrowWindow(row_lo - 2, row_hi + 2, col_lo - 2, col_hi + 2);
+  if (!box.empty()) GrowWindow(box.row_lo - 2, box.row_hi + 2, box.col_lo - 2, box.col_hi + 2);
   return domain_->uniform() ? March<true, false>(*padded, stop) : March<false, false>(*padded, stop);
 }
 

@@ -256,13 +256,12 @@ absl::Status Field::Advance(MarchFn&& march) {
     before = bytes_.load(std::memory_order_relaxed);
     const int64_t progress = marcher_.progress();
     status = march(marcher_);
+    std::lock_guard<std::mutex> descent_lock(descent_mutex_);
     if (marcher_.progress() != progress) {
       marches_.fetch_add(1, std::memory_order_relaxed);
-      std::lock_guard<std::mutex> descent_lock(descent_mutex_);  // the kept map is out of date
-      descent_.reset();
-      descent_bytes_.store(0, std::memory_order_relaxed);
+      descent_.reset();  // out of date
     }
-    after = marcher_.bytes_held() + descent_bytes_.load(std::memory_order_relaxed);
+    after = marcher_.bytes_held() + (descent_ != nullptr ? descent_->bytes() : 0);
     bytes_.store(after, std::memory_order_relaxed);
     if (marcher_.complete()) complete_.store(true, std::memory_order_release);
   }
@@ -326,7 +325,6 @@ std::shared_ptr<const DescentMap> Field::MakeDescentMap() const {
     descent_ = std::make_shared<const DescentMap>(DescentMap::Build(marcher_));
     descent_progress_ = marcher_.progress();
     map = descent_;
-    descent_bytes_.store(map->bytes(), std::memory_order_relaxed);
     bytes_.store(marcher_.bytes_held() + map->bytes(), std::memory_order_relaxed);
   }
   if (march_lock.owns_lock()) march_lock.unlock();

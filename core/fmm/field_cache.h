@@ -150,7 +150,6 @@ class Field {
   mutable std::mutex descent_mutex_;
   mutable std::shared_ptr<const DescentMap> descent_;
   mutable int64_t descent_progress_ = -1;
-  mutable std::atomic<int64_t> descent_bytes_{0};
   mutable std::atomic<int64_t> bytes_{0};
   std::atomic<int64_t> marches_{0};
   const std::weak_ptr<fmm_internal::CacheCore> owner_;

@@ -1,9 +1,9 @@
 // Relay-tree construction (issue targets: default scenario, BS centre, range
 // 10 m, uniform random reachable goals; fields computed inside each iteration
 // with a cold cache). Counters: clusters, relays, relays per served goal.
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -98,9 +98,9 @@ void BM_RelayTreeGridSide(benchmark::State& state) {
 }
 BENCHMARK(BM_RelayTreeGridSide)->Arg(500)->Arg(1000)->Arg(1414)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// The free cell nearest the grid's centre (ties: smaller index) inside the
-// largest 4-connected free component: SLAM maps can have a small pocket at
-// their centre (uos_avz does), which would put every goal in BS range.
+// NearestFreeToCentre within the largest 4-connected free component: SLAM
+// maps can have a small pocket at their centre (uos_avz does), which would
+// put every goal in BS range.
 Point2 CentreOfLargestComponent(const OccupancyGrid& grid) {
   std::vector<uint8_t> seen(static_cast<size_t>(grid.cell_count()), 0);
   std::vector<CellIndex> largest;
@@ -110,20 +110,10 @@ Point2 CentreOfLargestComponent(const OccupancyGrid& grid) {
     for (const CellIndex i : component) seen[static_cast<size_t>(i)] = 1;
     if (component.size() > largest.size()) largest = std::move(component);
   }
-  if (largest.empty()) return NearestFreeToCentre(grid);
-  const double cx = (grid.width() - 1) / 2.0;
-  const double cy = (grid.height() - 1) / 2.0;
-  CellIndex best = largest.front();
-  double best_d2 = std::numeric_limits<double>::infinity();
-  for (const CellIndex i : largest) {  // ascending, so the first minimum has the smaller index
-    const double dx = i % grid.width() - cx;
-    const double dy = i / grid.width() - cy;
-    if (dx * dx + dy * dy < best_d2) {
-      best_d2 = dx * dx + dy * dy;
-      best = i;
-    }
-  }
-  return grid.CellCentre(best);
+  OccupancyMessage only_largest = grid.message();  // same geometry, the rest blocked
+  std::fill(only_largest.data.begin(), only_largest.data.end(), int8_t{100});
+  for (const CellIndex i : largest) only_largest.data[static_cast<size_t>(i)] = 0;
+  return NearestFreeToCentre(OccupancyGrid::Create(std::move(only_largest)).value());
 }
 
 void BM_RelayTreeSharedMap(benchmark::State& state, const std::string& relative) {

@@ -1,7 +1,6 @@
 #include "core/common/allocator_tuning.h"
 
 #include <cstdlib>
-#include <initializer_list>
 
 #include "gtest/gtest.h"
 
@@ -15,10 +14,7 @@ constexpr bool kSanitizerAllocator = false;
 #endif
 
 void ClearAllocatorEnvironment() {
-  for (const char* name : {"GLIBC_TUNABLES", "MALLOC_TRIM_THRESHOLD_", "MALLOC_MMAP_THRESHOLD_", "MALLOC_TOP_PAD_",
-                           "MALLOC_ARENA_MAX"}) {
-    unsetenv(name);
-  }
+  for (const char* name : kAllocatorEnvironmentVariables) unsetenv(name);
 }
 
 TEST(AllocatorTuningTest, AppliesGlibcSettings) {
