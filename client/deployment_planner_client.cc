@@ -138,6 +138,19 @@ absl::StatusOr<std::unique_ptr<DeploymentPlannerClient>> DeploymentPlannerClient
   return std::unique_ptr<DeploymentPlannerClient>(new DeploymentPlannerClient(std::move(options), std::move(impl)));
 }
 
+absl::StatusOr<std::unique_ptr<DeploymentPlannerClient>> DeploymentPlannerClient::CreateWithChannel(
+    std::shared_ptr<grpc::Channel> channel, ClientOptions options) {
+  if (channel == nullptr) return absl::InvalidArgumentError("channel: must not be null");
+  if (options.default_deadline <= std::chrono::milliseconds::zero()) {
+    return absl::InvalidArgumentError("default_deadline: must be positive");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->channel = std::move(channel);
+  impl->stub = v1::DeploymentPlanner::NewStub(impl->channel);
+  impl->health = grpc::health::v1::Health::NewStub(impl->channel);
+  return std::unique_ptr<DeploymentPlannerClient>(new DeploymentPlannerClient(std::move(options), std::move(impl)));
+}
+
 DeploymentPlannerClient::DeploymentPlannerClient(ClientOptions options, std::unique_ptr<Impl> impl)
     : options_(std::move(options)), impl_(std::move(impl)) {}
 

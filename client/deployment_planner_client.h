@@ -49,6 +49,10 @@
 #include "absl/status/statusor.h"
 #include "relayplan/v1/planner_service.pb.h"
 
+namespace grpc {
+class Channel;
+}  // namespace grpc
+
 namespace relayplan::client {
 
 struct TlsOptions {
@@ -106,6 +110,12 @@ class DeploymentPlannerClient {
  public:
   // Builds the channel (it connects lazily, on the first call).
   [[nodiscard]] static absl::StatusOr<std::unique_ptr<DeploymentPlannerClient>> Create(ClientOptions options);
+  // A client on a channel the caller made, e.g. grpc::Server::InProcessChannel
+  // of an in-process service (relayctl --local): options.target is only a
+  // label and the TLS, retry and message-size options are the channel's
+  // business. InvalidArgument for a null channel or a deadline <= 0.
+  [[nodiscard]] static absl::StatusOr<std::unique_ptr<DeploymentPlannerClient>> CreateWithChannel(
+      std::shared_ptr<grpc::Channel> channel, ClientOptions options);
   ~DeploymentPlannerClient();
   DeploymentPlannerClient(const DeploymentPlannerClient&) = delete;
   DeploymentPlannerClient& operator=(const DeploymentPlannerClient&) = delete;

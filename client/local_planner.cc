@@ -307,7 +307,6 @@ absl::StatusOr<v1::PlanDeploymentResponse> LocalPlanner::PlanDeployment(const Oc
   plan_request.base_station = *bs;
   plan_request.goals = *goals;
   plan_request.robots = *robots;
-  plan_request.threads = 2;
   {
     RELAYPLAN_ASSIGN_OR_RETURN(const LineOfSightModel model, LineOfSightModel::Create(plan_request.range_m));
     RELAYPLAN_RETURN_IF_ERROR(ValidateRelayTreeRequest(grid, RelayTreeRequest{*bs, *goals}, model));
@@ -325,9 +324,7 @@ absl::StatusOr<v1::PlanDeploymentResponse> LocalPlanner::PlanDeployment(const Oc
     }
     RELAYPLAN_ASSIGN_OR_RETURN(PlanResult result, relayplan::PlanDeployment(grid, plan_request, *cache_, stop));
     api::AppendTimings(result.timings, metrics);
-    // The facade prunes inside; it does not say which clusters it removed
-    // (their goals are unserved TEAM_TOO_SMALL in the tree).
-    const std::vector<int> removed;
+    const std::vector<int>& removed = result.removed_clusters;
     *response.mutable_tree() = api::ToProto(result.tree);
     *response.mutable_order() = api::ToProto(result.order, result.tree, result.costs.distance, removed);
     *response.mutable_plan() = api::ToProto(result.plan, result.tree, result.strategy);

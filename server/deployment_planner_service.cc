@@ -159,12 +159,11 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
     return Handle(context, request, response, scope,
                   [&](const ComputeRelayTreeCall& call, const StopCondition& stop,
                       relayplan::v1::Metrics& metrics) -> absl::Status {
-                    const Clock::time_point solve_start = Clock::now();
-                    RELAYPLAN_ASSIGN_OR_RETURN(RelayTree tree,
-                                               api::WithFieldViolation(deps_.planner->ComputeRelayTree(
-                                                   *call.map.grid, call.inputs, stop)));
-                    AddStage(metrics, "relay_tree", MillisecondsSince(solve_start));
-                    *response.mutable_tree() = api::ToProto(tree);
+                    RELAYPLAN_ASSIGN_OR_RETURN(TreeResult result,
+                                               api::WithFieldViolation(deps_.pipeline->ComputeRelayTree(
+                                                   *call.map.grid, call.request, stop)));
+                    api::AppendTimings(result.timings, metrics);
+                    *response.mutable_tree() = api::ToProto(result.tree);
                     return absl::OkStatus();
                   });
   }
@@ -175,15 +174,13 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
     return Handle(context, request, response, scope,
                   [&](const OrderClustersCall& call, const StopCondition& stop,
                       relayplan::v1::Metrics& metrics) -> absl::Status {
-                    RELAYPLAN_ASSIGN_OR_RETURN(
-                        OrderOutcome outcome,
-                        api::WithFieldViolation(deps_.planner->OrderClusters(
-                            *call.map.grid, call.tree, call.robots, call.strategy, stop)));
-                    api::AppendTimings(outcome.pruned.timings, metrics);
-                    *response.mutable_order() =
-                        api::ToProto(outcome.order, outcome.pruned.tree, outcome.pruned.costs.distance,
-                                     outcome.pruned.removed_clusters);
-                    *response.mutable_tree() = api::ToProto(outcome.pruned.tree);
+                    RELAYPLAN_ASSIGN_OR_RETURN(OrderResult result,
+                                               api::WithFieldViolation(deps_.pipeline->OrderClusters(
+                                                   *call.map.grid, call.request, stop)));
+                    api::AppendTimings(result.timings, metrics);
+                    *response.mutable_order() = api::ToProto(result.order, result.team.tree,
+                                                             result.team.costs.distance, result.team.removed_clusters);
+                    *response.mutable_tree() = api::ToProto(result.team.tree);
                     return absl::OkStatus();
                   });
   }
@@ -194,12 +191,11 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                   [&](const AllocateCall& call, const StopCondition& stop,
                       relayplan::v1::Metrics& metrics) -> absl::Status {
                     RELAYPLAN_ASSIGN_OR_RETURN(
-                        AllocateOutcome outcome,
-                        api::WithFieldViolation(deps_.planner->Allocate(*call.map.grid, call.tree, call.order,
-                                                                        call.robots, call.mission, stop)));
-                    api::AppendTimings(outcome.pruned.timings, metrics);
+                        AllocateResult result,
+                        api::WithFieldViolation(deps_.pipeline->Allocate(*call.map.grid, call.request, stop)));
+                    api::AppendTimings(result.timings, metrics);
                     *response.mutable_plan() =
-                        api::ToProto(outcome.plan, outcome.pruned.tree, call.order.strategy);
+                        api::ToProto(result.plan, result.team.tree, call.request.order.strategy);
                     return absl::OkStatus();
                   });
   }
@@ -210,14 +206,13 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
     return Handle(context, request, response, scope,
                   [&](const PlanDeploymentCall& call, const StopCondition& stop,
                       relayplan::v1::Metrics& metrics) -> absl::Status {
-                    RELAYPLAN_ASSIGN_OR_RETURN(
-                        PlanResult result,
-                        api::WithFieldViolation(deps_.planner->PlanDeployment(
-                            *call.map.grid, call.inputs, call.robots, call.strategy, call.mission, stop)));
+                    RELAYPLAN_ASSIGN_OR_RETURN(PlanResult result,
+                                               api::WithFieldViolation(deps_.pipeline->PlanDeployment(
+                                                   *call.map.grid, call.request, stop)));
                     api::AppendTimings(result.timings, metrics);
                     *response.mutable_tree() = api::ToProto(result.tree);
                     *response.mutable_order() =
-                        api::ToProto(result.order, result.tree, result.costs.distance);
+                        api::ToProto(result.order, result.tree, result.costs.distance, result.removed_clusters);
                     *response.mutable_plan() = api::ToProto(result.plan, result.tree, result.strategy);
                     response.set_chosen_strategy(api::ToProto(result.strategy));
                     response.set_automatic(result.automatic);

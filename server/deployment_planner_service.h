@@ -1,5 +1,5 @@
 // The relayplan.v1.DeploymentPlanner service: thin handlers (validate ->
-// FromProto -> Planner -> ToProto -> ToGrpcStatus), per-call budget, solve
+// FromProto -> Pipeline -> ToProto -> ToGrpcStatus), per-call budget, solve
 // slots, metrics and one log line per call.
 //
 // Each call gets a request id: the client's `x-request-id` metadata when it is
@@ -15,7 +15,7 @@
 
 #include "server/concurrency_limiter.h"
 #include "server/map_cache.h"
-#include "server/planner_adapter.h"
+#include "core/planner/pipeline.h"
 #include "server/request_limits.h"
 #include "server/server_metrics.h"
 
@@ -31,7 +31,7 @@ struct ServiceDependencies {
   RequestLimits limits;
   MapCache* map_cache = nullptr;
   ConcurrencyLimiter* limiter = nullptr;
-  const Planner* planner = nullptr;
+  const Pipeline* pipeline = nullptr;
   ServerMetrics* metrics = nullptr;
 };
 

@@ -158,18 +158,18 @@ absl::StatusOr<ComputeRelayTreeCall> ValidateRequest(const relayplan::v1::Comput
   ComputeRelayTreeCall call;
   const PendingMap pending = ResolveMap(request.map(), request.has_map(), cache, violations);
   if (auto bs = api::FromProto(request.base_station(), request.has_base_station(), "base_station", violations)) {
-    call.inputs.base_station = *bs;
+    call.request.base_station = *bs;
   }
   if (request.goals_size() == 0) violations.Add("goals", "at least one goal is required");
-  if (auto goals = api::FromProto(request.goals(), "goals", violations)) call.inputs.goals = std::move(*goals);
-  call.inputs.comm_range_m =
+  if (auto goals = api::FromProto(request.goals(), "goals", violations)) call.request.goals = std::move(*goals);
+  call.request.range_m =
       NonNegativeOrDefault(request.comm_range_m(), kDefaultCommRangeM, "comm_range_m", "metres", violations);
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
 
   RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));
-  CheckBaseStation(call.inputs.base_station, *call.map.grid, violations);
+  CheckBaseStation(call.request.base_station, *call.map.grid, violations);
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
   return call;
 }
@@ -185,17 +185,17 @@ absl::StatusOr<OrderClustersCall> ValidateRequest(const relayplan::v1::OrderClus
   const PendingMap pending = ResolveMap(request.map(), request.has_map(), cache, violations);
   std::optional<RelayTree> tree = CheckTree(request.tree(), request.has_tree(), violations);
   if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
-  if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.robots = std::move(*robots);
+  if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.request.robots = std::move(*robots);
   if (auto strategy = CheckStrategy(request.strategy(), /*auto_allowed=*/false, violations)) {
-    call.strategy = *strategy;
+    call.request.strategy = *strategy;
   }
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
 
   RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));
-  call.tree = std::move(*tree);
-  api::CheckTreeFitsGrid(call.tree, *call.map.grid, "tree", violations);
+  call.request.tree = std::move(*tree);
+  api::CheckTreeFitsGrid(call.request.tree, *call.map.grid, "tree", violations);
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
   return call;
 }
@@ -212,10 +212,10 @@ absl::StatusOr<AllocateCall> ValidateRequest(const relayplan::v1::AllocateReques
   std::optional<RelayTree> tree = CheckTree(request.tree(), request.has_tree(), violations);
   if (!request.has_order()) violations.Add("order", "is required: the order OrderClusters returned for this tree");
   if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
-  if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.robots = std::move(*robots);
-  call.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
+  if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.request.robots = std::move(*robots);
+  call.request.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
                                                 "metres per second", violations);
-  call.mission.service_time_s =
+  call.request.mission.service_time_s =
       NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
@@ -225,9 +225,9 @@ absl::StatusOr<AllocateCall> ValidateRequest(const relayplan::v1::AllocateReques
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
 
   RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));
-  call.tree = std::move(*tree);
-  call.order = *std::move(order);
-  api::CheckTreeFitsGrid(call.tree, *call.map.grid, "tree", violations);
+  call.request.tree = std::move(*tree);
+  call.request.order = *std::move(order);
+  api::CheckTreeFitsGrid(call.request.tree, *call.map.grid, "tree", violations);
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
   return call;
 }
@@ -242,25 +242,25 @@ absl::StatusOr<PlanDeploymentCall> ValidateRequest(const relayplan::v1::PlanDepl
   PlanDeploymentCall call;
   const PendingMap pending = ResolveMap(request.map(), request.has_map(), cache, violations);
   if (auto bs = api::FromProto(request.base_station(), request.has_base_station(), "base_station", violations)) {
-    call.inputs.base_station = *bs;
+    call.request.base_station = *bs;
   }
   if (request.goals_size() == 0) violations.Add("goals", "at least one goal is required");
-  if (auto goals = api::FromProto(request.goals(), "goals", violations)) call.inputs.goals = std::move(*goals);
+  if (auto goals = api::FromProto(request.goals(), "goals", violations)) call.request.goals = std::move(*goals);
   if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
-  if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.robots = std::move(*robots);
-  call.strategy = CheckStrategy(request.strategy(), /*auto_allowed=*/true, violations);
-  call.inputs.comm_range_m =
+  if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.request.robots = std::move(*robots);
+  call.request.strategy = CheckStrategy(request.strategy(), /*auto_allowed=*/true, violations);
+  call.request.range_m =
       NonNegativeOrDefault(request.comm_range_m(), kDefaultCommRangeM, "comm_range_m", "metres", violations);
-  call.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
+  call.request.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
                                                 "metres per second", violations);
-  call.mission.service_time_s =
+  call.request.mission.service_time_s =
       NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
 
   RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));
-  CheckBaseStation(call.inputs.base_station, *call.map.grid, violations);
+  CheckBaseStation(call.request.base_station, *call.map.grid, violations);
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
   return call;
 }

@@ -30,7 +30,7 @@
 #include "proto/api/fleet_conversion.h"
 #include "relayplan/v1/planner_service.pb.h"
 #include "server/map_cache.h"
-#include "server/planner_adapter.h"
+#include "core/planner/pipeline.h"
 #include "server/request_limits.h"
 
 namespace relayplan::server {
@@ -47,38 +47,33 @@ struct ResolvedMap {
 
 struct ComputeRelayTreeCall {
   ResolvedMap map;
-  RelayTreeInputs inputs;  // comm_range_m defaulted
+  TreeRequest request;  // range_m defaulted
   std::optional<std::chrono::nanoseconds> timeout;
   bool validate_only = false;
 };
 
 struct OrderClustersCall {
   ResolvedMap map;
-  RelayTree tree;
-  std::vector<Robot> robots;
-  Strategy strategy = Strategy::kS1ClusterDistance;
+  // The tree as the client sent it (the Pipeline runs the tree validator).
+  OrderRequest request;
   std::optional<std::chrono::nanoseconds> timeout;
   bool validate_only = false;
 };
 
 struct AllocateCall {
   ResolvedMap map;
-  RelayTree tree;
-  // Structurally checked, and made for the tree (digest, BS, range); whether
-  // it covers the (pruned) tree's clusters is the executor's check.
-  ClusterOrder order;
-  std::vector<Robot> robots;
-  MissionOptions mission;  // speed defaulted
+  // request.order is structurally checked, and made for the tree (digest, BS,
+  // range); whether it covers the (pruned) tree's clusters is the executor's
+  // check. mission.speed_mps defaulted.
+  AllocateRequest request;
   std::optional<std::chrono::nanoseconds> timeout;
   bool validate_only = false;
 };
 
 struct PlanDeploymentCall {
   ResolvedMap map;
-  RelayTreeInputs inputs;
-  std::vector<Robot> robots;
-  std::optional<Strategy> strategy;  // nullopt: AUTO (also for UNSPECIFIED)
-  MissionOptions mission;            // speed defaulted
+  // strategy nullopt: AUTO (also for UNSPECIFIED); range and speed defaulted.
+  PlanRequest request;
   std::optional<std::chrono::nanoseconds> timeout;
   bool validate_only = false;
 };

@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
+#include "core/planner/pipeline.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
@@ -15,7 +16,6 @@
 #include "server/deployment_planner_service.h"
 #include "server/json_log.h"
 #include "server/map_cache.h"
-#include "server/planner_adapter.h"
 #include "server/server_metrics.h"
 
 namespace relayplan::server {
@@ -66,24 +66,29 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
   int solves = options.max_concurrent_solves;
   if (solves <= 0) solves = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   server->limiter_ = std::make_unique<ConcurrencyLimiter>(solves, options.retry_delay);
-  server->planner_ = std::make_unique<Planner>(PlannerOptions{options.cache_bytes});
+  PipelineOptions pipeline;
+  pipeline.field_cache_bytes = options.cache_bytes;
+  server->pipeline_ = std::make_unique<Pipeline>(pipeline);
   server->metrics_ = std::make_unique<ServerMetrics>();
   {
     ConcurrencyLimiter* limiter = server->limiter_.get();
     MapCache* cache = server->map_cache_.get();
-    Planner* planner = server->planner_.get();
+    const Pipeline* pipeline = server->pipeline_.get();
     server->metrics_->SetSolveStatsSource([limiter] { return SolveStats{limiter->in_flight(), limiter->rejected()}; });
     server->metrics_->SetMapCacheStatsSource([cache] { return cache->stats(); });
-    server->metrics_->SetFieldCacheStatsSource([planner] { return planner->field_cache_stats(); });
+    server->metrics_->SetFieldCacheStatsSource([pipeline] {
+      const relayplan::FieldCacheStats stats = pipeline->cache().stats();
+      return FieldCacheStats{stats.hits, stats.misses, stats.bytes};
+    });
   }
   server->service_ = MakeDeploymentPlannerService(ServiceDependencies{
-      options.limits, server->map_cache_.get(), server->limiter_.get(), server->planner_.get(), server->metrics_.get()});
+      options.limits, server->map_cache_.get(), server->limiter_.get(), server->pipeline_.get(), server->metrics_.get()});
 
   grpc::EnableDefaultHealthCheckService(true);
   if (options.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
 
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(options.listen, credentials, &server->port_);
+  if (!options.listen.empty()) builder.AddListeningPort(options.listen, credentials, &server->port_);
   builder.RegisterService(server->service_.get());
   builder.SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes));
   builder.SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes));
@@ -92,7 +97,7 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   builder.AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS, 10000);
   server->server_ = builder.BuildAndStart();
-  if (server->server_ == nullptr || server->port_ == 0) {
+  if (server->server_ == nullptr || (!options.listen.empty() && server->port_ == 0)) {
     return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen));
   }
   grpc::HealthCheckServiceInterface* health = server->server_->GetHealthCheckService();
@@ -138,5 +143,12 @@ void PlannerServer::Drain() {
 }
 
 void PlannerServer::Wait() { server_->Wait(); }
+
+std::shared_ptr<grpc::Channel> PlannerServer::InProcessChannel() const {
+  grpc::ChannelArguments arguments;
+  arguments.SetMaxReceiveMessageSize(static_cast<int>(options_.max_message_bytes));
+  arguments.SetMaxSendMessageSize(static_cast<int>(options_.max_message_bytes));
+  return server_->InProcessChannel(arguments);
+}
 
 }  // namespace relayplan::server

@@ -22,18 +22,23 @@
 #include "server/request_limits.h"
 
 namespace grpc {
+class Channel;
 class Server;
 class Service;
 }  // namespace grpc
+
+namespace relayplan {
+class Pipeline;
+}  // namespace relayplan
 
 namespace relayplan::server {
 
 class ConcurrencyLimiter;
 class MapCache;
-class Planner;
 class ServerMetrics;
 
 struct ServerOptions {
+  // HOST:PORT; empty: no port at all (only InProcessChannel reaches it).
   std::string listen = "0.0.0.0:50051";
   std::string metrics_listen;  // empty: no metrics endpoint
   RequestLimits limits;
@@ -68,13 +73,17 @@ class PlannerServer {
   // Blocks until the server has shut down.
   void Wait();
 
+  // A channel to this server that never leaves the process (relayctl
+  // --local), with the server's message-size limits. Thread-safe.
+  [[nodiscard]] std::shared_ptr<grpc::Channel> InProcessChannel() const;
+
  private:
   PlannerServer() = default;
 
   ServerOptions options_;
   std::unique_ptr<MapCache> map_cache_;
   std::unique_ptr<ConcurrencyLimiter> limiter_;
-  std::unique_ptr<Planner> planner_;
+  std::unique_ptr<Pipeline> pipeline_;
   std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<grpc::Service> service_;
   std::unique_ptr<grpc::Server> server_;

@@ -9,6 +9,7 @@
 
 #include "absl/container/inlined_vector.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/bad_input.h"
 
 namespace relayplan {
 namespace {
@@ -223,8 +224,7 @@ void SweepOctant(const uint8_t* blocked, int64_t centre, const Octant& o, int ra
 
 absl::StatusOr<LineOfSightModel> LineOfSightModel::Create(double range_m) {
   if (!std::isfinite(range_m) || range_m < 0.0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("range_m must be a finite number of metres >= 0, got ", range_m));
+    return BadInput({"", -1, "range_m"}, absl::StrCat("must be a finite number of metres >= 0, got ", range_m));
   }
   return LineOfSightModel(range_m);
 }

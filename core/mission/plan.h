@@ -43,6 +43,15 @@ struct Segment {
   int cluster = -1;  // the tree cluster it works for, -1 when idle
 };
 
+// Why a robot takes no part in a plan (DESIGN.md "Motion"); kNone when it
+// does.
+enum class RobotExclusion : uint8_t {
+  kNone = 0,
+  kOutsideMap = 1,   // the start position is not inside the grid
+  kBlockedCell = 2,  // the start cell is blocked
+  kUnreachable = 3,  // the start cell is not connected to the BS by free cells
+};
+
 struct RobotPlan {
   std::string id;
   Point2 start;
@@ -51,6 +60,9 @@ struct RobotPlan {
   bool reaches_base_station = true;
   std::vector<Segment> segments;  // from time 0 until its last action
   double distance_m = 0.0;        // total leg length
+  // kNone for a robot that reaches the BS; otherwise why it takes no part
+  // (reaches_base_station is then false).
+  RobotExclusion exclusion = RobotExclusion::kNone;
 };
 
 // A robot standing still on a chain position.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/bad_input.h"
 #include "core/common/status_macros.h"
 #include "core/order/auto_tour_solver.h"
 
@@ -223,6 +224,38 @@ absl::StatusOr<ClusterOrder> OrderClusters(const RelayTree& tree, const ClusterC
   }
   order.elapsed = std::chrono::duration_cast<std::chrono::nanoseconds>(StopCondition::Clock::now() - start);
   return order;
+}
+
+absl::Status CheckOrderCoversTree(const ClusterOrder& order, const RelayTree& tree) {
+  const int k = static_cast<int>(tree.clusters.size());
+  if (order.map_digest != tree.map_digest) {
+    return BadInput({"order", -1, "map_digest"}, "the order was made for another map than the tree");
+  }
+  if (order.graph.has_value()) {
+    if (!order.policy.has_value()) return BadInput({"order", -1, "policy"}, "a concurrent order needs a policy");
+    if (static_cast<int>(order.graph->parent.size()) != k || static_cast<int>(order.graph->level.size()) != k) {
+      return BadInput({"order", -1, "graph"},
+                      absl::StrCat("must have a parent and a level for each of the ", k, " clusters of the tree"));
+    }
+    for (int c = 0; c < k; ++c) {
+      const int parent = order.graph->parent[c];
+      if (parent != kBaseStationParent && (parent < 0 || parent >= k || parent == c)) {
+        return BadInput({"order.graph", c, "parent"}, absl::StrCat(parent, " is not another cluster or the BS"));
+      }
+    }
+    return absl::OkStatus();
+  }
+  if (static_cast<int>(order.sequence.size()) != k) {
+    return BadInput({"order", -1, "sequence"},
+                    absl::StrCat("has ", order.sequence.size(), " clusters, the tree ", k));
+  }
+  std::vector<int> seen(k, 0);
+  for (const int c : order.sequence) {
+    if (c < 0 || c >= k || seen[c]++ != 0) {
+      return BadInput({"order", -1, "sequence"}, absl::StrCat("cluster ", c, " is unknown or repeated"));
+    }
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace relayplan

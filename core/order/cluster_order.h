@@ -110,6 +110,14 @@ struct ClusterOrder {
 
 // The edge costs of a sequential tour strategy (S1, S3–S8) on the
 // (K+1)×(K+1) vertex layout. Preconditions as NormaliseClusterCosts.
+// Checks that `order` (made by OrderClusters, perhaps handed back by a
+// client) covers `tree`: made for its map; a sequential order lists every
+// cluster once; a concurrent one has a policy and a parent and level per
+// cluster, each parent a cluster or the BS. InvalidArgument with a BadInput
+// value naming {"order", -1, "map_digest" | "sequence" | "policy" | "graph"}
+// or {"order.graph", c, "parent"}.
+[[nodiscard]] absl::Status CheckOrderCoversTree(const ClusterOrder& order, const RelayTree& tree);
+
 [[nodiscard]] Eigen::MatrixXd SequentialTourCosts(Strategy strategy, const RelayTree& tree,
                                                   const ClusterCosts& costs, int robots);
 

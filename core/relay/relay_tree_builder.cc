@@ -12,6 +12,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/common/bad_input.h"
 #include "core/common/status_macros.h"
 #include "core/fmm/field_cache.h"
 
@@ -346,32 +347,32 @@ const char* UnservedReasonName(UnservedReason reason) {
 absl::Status ValidateRelayTreeRequest(const OccupancyGrid& grid, const RelayTreeRequest& request,
                                       const CommunicationModel& model) {
   const Point2& bs = request.base_station;
-  if (!IsFinite(bs)) return absl::InvalidArgumentError("base_station: coordinates must be finite numbers");
+  if (!IsFinite(bs)) return BadInput({"", -1, "base_station"}, "coordinates must be finite numbers");
   const std::optional<Cell> bs_cell = grid.WorldToCell(bs);
   if (!bs_cell) {
-    return absl::InvalidArgumentError(absl::StrFormat("base_station: (%g, %g) is outside the map", bs.x, bs.y));
+    return BadInput({"", -1, "base_station"}, absl::StrFormat("(%g, %g) is outside the map", bs.x, bs.y));
   }
   if (grid.IsBlocked(bs_cell->x, bs_cell->y)) {
-    return absl::InvalidArgumentError(absl::StrFormat("base_station: (%g, %g) is on a blocked cell", bs.x, bs.y));
+    return BadInput({"", -1, "base_station"}, absl::StrFormat("(%g, %g) is on a blocked cell", bs.x, bs.y));
   }
   const double min_range = grid.resolution() * std::sqrt(2.0);
   if (!std::isfinite(model.range_m()) || model.range_m() < min_range) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "comm_range_m: %g m is shorter than one cell diagonal (%g m) of this map", model.range_m(), min_range));
+    return BadInput({"", -1, "range_m"}, absl::StrFormat("%g m is shorter than one cell diagonal (%g m) of this map",
+                                                  model.range_m(), min_range));
   }
-  if (request.goals.empty()) return absl::InvalidArgumentError("goals: at least one goal is required");
+  if (request.goals.empty()) return BadInput({"goals", -1, ""}, "at least one goal is required");
   std::unordered_map<std::string, size_t> seen;
   seen.reserve(request.goals.size());
   for (size_t i = 0; i < request.goals.size(); ++i) {
     const Goal& goal = request.goals[i];
-    if (goal.id.empty()) return absl::InvalidArgumentError(absl::StrCat("goals[", i, "].id: must not be empty"));
+    if (goal.id.empty()) return BadInput({"goals", static_cast<int>(i), "id"}, "must not be empty");
     auto [it, inserted] = seen.emplace(goal.id, i);
     if (!inserted) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("goals[", i, "].id: \"", goal.id, "\" repeats goals[", it->second, "].id"));
+      return BadInput({"goals", static_cast<int>(i), "id"},
+                      absl::StrCat("\"", goal.id, "\" repeats goals[", it->second, "].id"));
     }
     if (!IsFinite(goal.position)) {
-      return absl::InvalidArgumentError(absl::StrCat("goals[", i, "].position: coordinates must be finite numbers"));
+      return BadInput({"goals", static_cast<int>(i), "position"}, "coordinates must be finite numbers");
     }
   }
   return absl::OkStatus();

@@ -4,12 +4,17 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/bad_input.h"
 #include "core/grid/scenarios.h"
 
 namespace relayplan {
 namespace {
 
-absl::Status Violation(const std::string& what) { return absl::FailedPreconditionError(what); }
+// `where`: the offending field of the tree (core names), for callers that
+// report it (a client-supplied tree is bad input naming that field).
+absl::Status Violation(const std::string& what, const InputField& where = {}) {
+  return WithInputField(absl::FailedPreconditionError(what), where);
+}
 
 // Free cells 4-connected to `start` (1) or not (0), from the grid's own
 // breadth-first search, which the construction code does not use.
@@ -19,12 +24,15 @@ std::vector<uint8_t> ConnectedTo(const OccupancyGrid& grid, CellIndex start) {
   return reachable;
 }
 
-absl::Status CheckPosition(const OccupancyGrid& grid, const GridPosition& p, const std::string& name) {
-  if (p.index < 0 || p.index >= grid.cell_count()) return Violation(absl::StrCat(name, " index is outside the map"));
-  if (!(grid.CellOf(p.index) == p.cell)) return Violation(absl::StrCat(name, " cell does not match its index"));
+absl::Status CheckPosition(const OccupancyGrid& grid, const GridPosition& p, const std::string& name,
+                           const InputField& where) {
+  if (p.index < 0 || p.index >= grid.cell_count()) {
+    return Violation(absl::StrCat(name, " index is outside the map"), where);
+  }
+  if (!(grid.CellOf(p.index) == p.cell)) return Violation(absl::StrCat(name, " cell does not match its index"), where);
   const Point2 centre = grid.CellCentre(p.cell);
   if (std::abs(centre.x - p.position.x) > 1e-9 || std::abs(centre.y - p.position.y) > 1e-9) {
-    return Violation(absl::StrCat(name, " position is not its cell centre"));
+    return Violation(absl::StrCat(name, " position is not its cell centre"), where);
   }
   return absl::OkStatus();
 }
@@ -32,17 +40,17 @@ absl::Status CheckPosition(const OccupancyGrid& grid, const GridPosition& p, con
 }  // namespace
 
 absl::Status ValidateRelayTree(const OccupancyGrid& grid, const RelayTree& tree, const CommunicationModel& model) {
-  if (tree.map_digest != grid.digest()) return Violation("the tree was made for another map (digest differs)");
-  if (tree.blocking_rule != grid.blocking_rule()) return Violation("the tree was made with another blocking rule");
-  if (tree.range_m != model.range_m()) return Violation("the tree was made for another communication range");
+  if (tree.map_digest != grid.digest()) return Violation("the tree was made for another map (digest differs)", {"", -1, "map_digest"});
+  if (tree.blocking_rule != grid.blocking_rule()) return Violation("the tree was made with another blocking rule", {"", -1, "blocking_rule"});
+  if (tree.range_m != model.range_m()) return Violation("the tree was made for another communication range", {"", -1, "range_m"});
   const std::optional<Cell> bs_cell = grid.WorldToCell(tree.base_station);
   if (!bs_cell || grid.Index(*bs_cell) != tree.base_station_cell.index) {
-    return Violation("the BS position does not snap to the recorded BS cell");
+    return Violation("the BS position does not snap to the recorded BS cell", {"", -1, "base_station"});
   }
-  if (auto s = CheckPosition(grid, tree.base_station_cell, "the BS cell"); !s.ok()) return s;
+  if (auto s = CheckPosition(grid, tree.base_station_cell, "the BS cell", {"", -1, "base_station_cell"}); !s.ok()) return s;
   const CellIndex bs = tree.base_station_cell.index;
-  if (grid.IsBlocked(bs)) return Violation("the BS cell is blocked");
-  if (tree.goal_cells.size() != tree.goals.size()) return Violation("goal_cells and goals differ in size");
+  if (grid.IsBlocked(bs)) return Violation("the BS cell is blocked", {"", -1, "base_station_cell"});
+  if (tree.goal_cells.size() != tree.goals.size()) return Violation("goal_cells and goals differ in size", {"", -1, "goal_cells"});
 
   const std::vector<uint8_t> reachable = ConnectedTo(grid, bs);
   auto reachable_free = [&](CellIndex c) { return c >= 0 && c < grid.cell_count() && reachable[c] != 0; };
@@ -51,84 +59,91 @@ absl::Status ValidateRelayTree(const OccupancyGrid& grid, const RelayTree& tree,
   for (size_t k = 0; k < tree.clusters.size(); ++k) {
     const Cluster& cluster = tree.clusters[k];
     const std::string name = absl::StrCat("cluster ", k);
-    if (cluster.id != static_cast<int>(k)) return Violation(absl::StrCat(name, " has id ", cluster.id));
-    if (cluster.goals.empty()) return Violation(absl::StrCat(name, " has no goals"));
-    if (auto s = CheckPosition(grid, cluster.x_mc, name + " x_mc"); !s.ok()) return s;
+    const auto field = [k](std::string what) { return InputField{"clusters", static_cast<int>(k), std::move(what)}; };
+    if (cluster.id != static_cast<int>(k)) return Violation(absl::StrCat(name, " has id ", cluster.id), field("id"));
+    if (cluster.goals.empty()) return Violation(absl::StrCat(name, " has no goals"), field("goals"));
+    if (auto s = CheckPosition(grid, cluster.x_mc, name + " x_mc", field("x_mc")); !s.ok()) return s;
     if (cluster.at_base_station) {
-      if (k != 0) return Violation(absl::StrCat(name, " stands at the BS but is not the first cluster"));
+      if (k != 0) return Violation(absl::StrCat(name, " stands at the BS but is not the first cluster"), field("at_base_station"));
       if (cluster.x_mc.index != bs || !cluster.chain.empty()) {
-        return Violation(absl::StrCat(name, " stands at the BS but has a chain or another x_mc"));
+        return Violation(absl::StrCat(name, " stands at the BS but has a chain or another x_mc"), field("chain"));
       }
     } else {
       if (!reachable_free(cluster.x_mc.index)) {
-        return Violation(absl::StrCat(name, " x_mc is not a free cell reachable from the BS"));
+        return Violation(absl::StrCat(name, " x_mc is not a free cell reachable from the BS"), field("x_mc"));
       }
       CellIndex previous = bs;
       for (size_t r = 0; r < cluster.chain.size(); ++r) {
         const std::string relay = absl::StrCat(name, " relay ", r);
-        if (auto s = CheckPosition(grid, cluster.chain[r], relay); !s.ok()) return s;
+        const InputField relay_field = field(absl::StrCat("chain[", r, "]"));
+        if (auto s = CheckPosition(grid, cluster.chain[r], relay, relay_field); !s.ok()) return s;
         if (!reachable_free(cluster.chain[r].index)) {
-          return Violation(absl::StrCat(relay, " is not a free cell reachable from the BS"));
+          return Violation(absl::StrCat(relay, " is not a free cell reachable from the BS"), relay_field);
         }
         if (!model.Linked(grid, previous, cluster.chain[r].index)) {
-          return Violation(absl::StrCat(relay, " is not linked to the position before it"));
+          return Violation(absl::StrCat(relay, " is not linked to the position before it"), relay_field);
         }
         previous = cluster.chain[r].index;
       }
       if (!model.Linked(grid, previous, cluster.x_mc.index)) {
-        return Violation(absl::StrCat(name, " x_mc is not linked to its last relay (or the BS)"));
+        return Violation(absl::StrCat(name, " x_mc is not linked to its last relay (or the BS)"), field("x_mc"));
       }
     }
     for (size_t g = 0; g < cluster.goals.size(); ++g) {
       const int goal = cluster.goals[g];
       if (goal < 0 || goal >= static_cast<int>(tree.goals.size())) {
-        return Violation(absl::StrCat(name, " names goal ", goal, ", which does not exist"));
+        return Violation(absl::StrCat(name, " names goal ", goal, ", which does not exist"),
+                         field(absl::StrCat("goals[", g, "]")));
       }
       ++placed[goal];
       const std::optional<Cell> cell = grid.WorldToCell(tree.goals[goal].position);
       if (!cell || grid.Index(*cell) != tree.goal_cells[goal]) {
-        return Violation(absl::StrCat("goal ", goal, " does not snap to its recorded cell"));
+        return Violation(absl::StrCat("goal ", goal, " does not snap to its recorded cell"), {"goals", goal, "position"});
       }
       if (!reachable_free(tree.goal_cells[goal])) {
-        return Violation(absl::StrCat("served goal ", goal, " is not on a free cell reachable from the BS"));
+        return Violation(absl::StrCat("served goal ", goal, " is not on a free cell reachable from the BS"),
+                         {"goals", goal, "position"});
       }
       if (!model.Linked(grid, tree.goal_cells[goal], cluster.x_mc.index)) {
-        return Violation(absl::StrCat("goal ", goal, " is not linked to the x_mc of ", name));
+        return Violation(absl::StrCat("goal ", goal, " is not linked to the x_mc of ", name),
+                         field(absl::StrCat("goals[", g, "]")));
       }
     }
   }
 
   const double range_cells = model.range_m() / grid.resolution();
   const int reach = static_cast<int>(std::ceil(range_cells)) + 1;
-  for (const UnservedGoal& unserved : tree.unserved) {
+  for (size_t u = 0; u < tree.unserved.size(); ++u) {
+    const UnservedGoal& unserved = tree.unserved[u];
     const int goal = unserved.goal;
+    const InputField reason_field{"unserved", static_cast<int>(u), "reason"};
     if (goal < 0 || goal >= static_cast<int>(tree.goals.size())) {
-      return Violation(absl::StrCat("unserved goal ", goal, " does not exist"));
+      return Violation(absl::StrCat("unserved goal ", goal, " does not exist"), {"unserved", static_cast<int>(u), "goal"});
     }
     ++placed[goal];
     const std::optional<Cell> cell = grid.WorldToCell(tree.goals[goal].position);
     const std::string name = absl::StrCat("unserved goal ", goal, " (", UnservedReasonName(unserved.reason), ")");
     switch (unserved.reason) {
       case UnservedReason::kOutsideMap:
-        if (cell) return Violation(name + " is inside the map");
+        if (cell) return Violation(name + " is inside the map", reason_field);
         break;
       case UnservedReason::kBlockedCell:
-        if (!cell || !grid.IsBlocked(cell->x, cell->y)) return Violation(name + " is not on a blocked cell");
+        if (!cell || !grid.IsBlocked(cell->x, cell->y)) return Violation(name + " is not on a blocked cell", reason_field);
         break;
       case UnservedReason::kUnreachable:
         if (!cell || grid.IsBlocked(cell->x, cell->y) || reachable[grid.Index(*cell)]) {
-          return Violation(name + " is not a free unreachable cell");
+          return Violation(name + " is not a free unreachable cell", reason_field);
         }
         break;
       case UnservedReason::kNotCoverable: {
-        if (!cell || !reachable[grid.Index(*cell)]) return Violation(name + " is not a reachable free cell");
+        if (!cell || !reachable[grid.Index(*cell)]) return Violation(name + " is not a reachable free cell", reason_field);
         const CellIndex g = grid.Index(*cell);
         for (int y = cell->y - reach; y <= cell->y + reach; ++y) {
           for (int x = cell->x - reach; x <= cell->x + reach; ++x) {
             if (!grid.InBounds(x, y)) continue;
             const CellIndex c = grid.Index(x, y);
             if (reachable[c] && model.Linked(grid, g, c)) {
-              return Violation(absl::StrCat(name, " is linked to reachable cell ", c));
+              return Violation(absl::StrCat(name, " is linked to reachable cell ", c), reason_field);
             }
           }
         }
@@ -140,7 +155,8 @@ absl::Status ValidateRelayTree(const OccupancyGrid& grid, const RelayTree& tree,
   }
   for (size_t g = 0; g < placed.size(); ++g) {
     if (placed[g] != 1) {
-      return Violation(absl::StrCat("goal ", g, " appears ", placed[g], " times among clusters and unserved"));
+      return Violation(absl::StrCat("goal ", g, " appears ", placed[g], " times among clusters and unserved"),
+                       {"goals", static_cast<int>(g), ""});
     }
   }
   return absl::OkStatus();

@@ -16,7 +16,9 @@
 // coverable" no reachable free cell within range is linked to it;
 // "team too small" is accepted as the planner's decision).
 //
-// Returns OK, or FailedPrecondition naming the first violation. Cost: one BFS
+// Returns OK, or FailedPrecondition naming the first violation, with the
+// offending field of the tree attached as an InputField (core names, e.g.
+// {"clusters", 3, "chain[1]"}; core/common/bad_input.h). Cost: one BFS
 // over the grid plus O(range²) links per "not coverable" goal.
 // Thread safety: pure function.
 #ifndef RELAYPLAN_CORE_RELAY_RELAY_TREE_VALIDATOR_H_

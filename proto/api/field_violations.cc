@@ -1,6 +1,6 @@
 #include "proto/api/field_violations.h"
 
-#include <cctype>
+#include <algorithm>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -55,58 +55,54 @@ absl::Status ViolationCollector::ToStatus() const {
 
 namespace {
 
-// The length of a field path at the start of `text` ("a_b[3].c"), 0 if none.
-size_t LeadingFieldPath(std::string_view text) {
-  size_t i = 0;
-  while (true) {
-    const size_t name_start = i;
-    while (i < text.size() && (std::islower(static_cast<unsigned char>(text[i])) || text[i] == '_' ||
-                               (i > name_start && std::isdigit(static_cast<unsigned char>(text[i]))))) {
-      ++i;
-    }
-    if (i == name_start) return 0;
-    while (i < text.size() && text[i] == '[') {
-      size_t j = i + 1;
-      while (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) ++j;
-      if (j == i + 1 || j >= text.size() || text[j] != ']') return 0;
-      i = j + 1;
-    }
-    if (i < text.size() && text[i] == '.') {
-      ++i;
-      continue;
-    }
-    return i;
-  }
-}
+struct Rename {
+  std::string_view entity;  // the last part of core's entity ("" for none)
+  std::string_view core;    // the field's name in core
+  std::string_view wire;    // its name in the proto
+};
 
-// Core's names for fields whose proto name differs.
-std::string ProtoFieldPath(std::string path) {
-  if (path.rfind("robots[", 0) == 0) {
-    const size_t dot = path.find("].start");
-    if (dot != std::string::npos && (dot + 7 == path.size() || path[dot + 7] == '.')) {
-      path.replace(dot, 7, "].start_position");
-    }
+// Fields whose proto name differs from core's.
+constexpr Rename kRenames[] = {
+    {"robots", "start", "start_position"},
+    {"", "range_m", "comm_range_m"},
+    {"tree", "range_m", "comm_range_m"},
+    {"tree", "blocking_rule", "unknown_is_free"},
+    {"tree", "goal_cells", "goal_cell_indices"},
+    {"clusters", "goals", "goal_indices"},
+    {"unserved", "goal", "goal_index"},
+};
+
+// `field` ("goals[3]", "start", "chain[1]") with its leading name renamed.
+std::string WireField(std::string_view entity, std::string_view field) {
+  const size_t end = std::min(field.find_first_of("[."), field.size());
+  const std::string_view name = field.substr(0, end);
+  for (const Rename& rename : kRenames) {
+    if (rename.entity == entity && rename.core == name) return std::string(rename.wire).append(field.substr(end));
   }
-  constexpr std::string_view kGraphParent = "order.graph.parent[";
-  if (path.rfind(kGraphParent, 0) == 0 && path.back() == ']') {
-    const std::string index = path.substr(kGraphParent.size(), path.size() - kGraphParent.size() - 1);
-    path = absl::StrCat("order.graph[", index, "].parent");
-  }
-  if (path == "range_m") path = "comm_range_m";
-  return path;
+  return std::string(field);
 }
 
 }  // namespace
 
+std::string ProtoFieldPath(const InputField& where, std::string_view prefix) {
+  const std::string_view entity = where.entity;
+  const size_t dot = entity.rfind('.');
+  const std::string_view last = dot == std::string_view::npos ? entity : entity.substr(dot + 1);
+  std::string path = entity.empty() ? std::string(prefix) : FieldPath(prefix, entity);
+  if (where.index >= 0) path = FieldPath(path, static_cast<size_t>(where.index));
+  if (!where.field.empty()) path = FieldPath(path, WireField(last, where.field));
+  return path;
+}
+
 absl::Status WithFieldViolation(const absl::Status& status, std::string_view prefix) {
-  if (status.code() != absl::StatusCode::kInvalidArgument) return status;
+  const std::optional<InputField> where = GetBadInput(status);
+  if (!where.has_value()) return status;
   if (GetDetail<google::rpc::BadRequest>(status).has_value()) return status;
-  const std::string_view message(status.message().data(), status.message().size());
-  const size_t length = LeadingFieldPath(message);
-  if (length == 0 || message.substr(length, 2) != ": ") return status;
+  std::string_view message(status.message().data(), status.message().size());
+  const std::string core_name = InputFieldName(*where);
+  if (!core_name.empty() && message.rfind(core_name + ": ", 0) == 0) message.remove_prefix(core_name.size() + 2);
   ViolationCollector violations;
-  violations.Add(FieldPath(prefix, ProtoFieldPath(std::string(message.substr(0, length)))),
-                 std::string(message.substr(length + 2)));
+  violations.Add(ProtoFieldPath(*where, prefix), std::string(message));
   return violations.ToStatus();
 }
 

@@ -16,6 +16,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/common/bad_input.h"
 
 namespace relayplan::api {
 
@@ -53,14 +54,17 @@ class ViolationCollector {
   size_t total_ = 0;
 };
 
-// Core reports bad input as InvalidArgument whose message starts with the
-// field ("goals[3].position: coordinates must be finite numbers",
-// "robots[0].start: is on a blocked cell", "speed_mps: ..."). This turns such
-// a status into the wire form: one BadRequest field violation with the proto
-// path (`prefix` joined in front; core's "robots[i].start" becomes
-// "robots[i].start_position", "order.graph.parent[i]" "order.graph[i].parent"),
-// keeping the message. Any other status, or one that already carries a
-// BadRequest, comes back unchanged.
+// The proto field path of a field core named (core/common/bad_input.h):
+// core's names become the wire's ("robots[i].start" ->
+// "robots[i].start_position", "range_m" -> "comm_range_m", a tree's
+// "clusters[k].goals[g]" -> "tree.clusters[k].goal_indices[g]", ...), with
+// `prefix` joined in front.
+[[nodiscard]] std::string ProtoFieldPath(const InputField& where, std::string_view prefix = "");
+
+// The wire form of a core status: InvalidArgument carrying a BadInput value
+// becomes one BadRequest field violation at ProtoFieldPath (the description
+// is the message after core's own field name). Any other status, or one that
+// already carries a BadRequest, comes back unchanged.
 [[nodiscard]] absl::Status WithFieldViolation(const absl::Status& status, std::string_view prefix = "");
 template <typename T>
 [[nodiscard]] absl::StatusOr<T> WithFieldViolation(absl::StatusOr<T> result, std::string_view prefix = "") {

@@ -57,6 +57,20 @@ std::optional<RobotRole> FromProto(relayplan::v1::Role role) {
   }
 }
 
+relayplan::v1::RobotExclusionReason ToProto(RobotExclusion exclusion) {
+  switch (exclusion) {
+    case RobotExclusion::kNone:
+      return relayplan::v1::ROBOT_EXCLUSION_REASON_UNSPECIFIED;
+    case RobotExclusion::kOutsideMap:
+      return relayplan::v1::ROBOT_EXCLUSION_REASON_OUTSIDE_MAP;
+    case RobotExclusion::kBlockedCell:
+      return relayplan::v1::ROBOT_EXCLUSION_REASON_BLOCKED_CELL;
+    case RobotExclusion::kUnreachable:
+      return relayplan::v1::ROBOT_EXCLUSION_REASON_UNREACHABLE;
+  }
+  return relayplan::v1::ROBOT_EXCLUSION_REASON_UNSPECIFIED;
+}
+
 relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy strategy) {
   relayplan::v1::Plan out;
   out.set_map_digest(plan.map_digest);
@@ -78,10 +92,11 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
       *schedule->add_segments() = SegmentToProto(segment);
       worked = worked || segment.role != RobotRole::kIdle;
     }
-    if (!robot.reaches_base_station) {
+    if (!robot.reaches_base_station || robot.exclusion != RobotExclusion::kNone) {
       relayplan::v1::ExcludedRobot* excluded = out.add_excluded_robots();
       excluded->set_robot_id(robot.id);
-      excluded->set_reason(relayplan::v1::ROBOT_EXCLUSION_REASON_UNREACHABLE);
+      excluded->set_reason(ToProto(robot.exclusion == RobotExclusion::kNone ? RobotExclusion::kUnreachable
+                                                                            : robot.exclusion));
     } else if (!worked) {
       out.add_idle_robot_ids(robot.id);
     }

@@ -1,6 +1,6 @@
 // FromProto/ToProto between relayplan.v1.Plan and core's Plan
 // (core/mission/plan.h), and the planner facade's by-products: AUTO's
-// runners-up and the stage timings (core/planner/planner.h).
+// runners-up and the stage timings (core/planner/pipeline.h).
 //
 // Thread safety: free functions on values.
 #ifndef RELAYPLAN_PROTO_API_PLAN_CONVERSION_H_
@@ -11,7 +11,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "core/mission/plan.h"
-#include "core/planner/planner.h"
+#include "core/planner/pipeline.h"
 #include "core/relay/relay_tree.h"
 #include "relayplan/v1/common.pb.h"
 #include "relayplan/v1/plan.pb.h"
@@ -22,10 +22,14 @@ namespace relayplan::api {
 // nullopt for ROLE_UNSPECIFIED and unknown values.
 [[nodiscard]] std::optional<RobotRole> FromProto(relayplan::v1::Role role);
 
+// UNSPECIFIED for kNone.
+[[nodiscard]] relayplan::v1::RobotExclusionReason ToProto(RobotExclusion exclusion);
+
 // The wire plan. Goal ids come from `tree.goals` (the plan's goal indices
 // index it); `strategy` is the one whose order the plan executes. Fills the
 // derived fields: idle_robot_ids (robots that reach the BS but never work)
-// and excluded_robots (those that do not reach it, reason UNREACHABLE).
+// and excluded_robots (those that take no part, with their reason; a robot
+// not reaching the BS without one is UNREACHABLE).
 [[nodiscard]] relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy strategy);
 
 // The core plan of a wire plan (robot and goal references by index; derived

@@ -257,13 +257,6 @@ TEST_F(PlanningTest, BadInputHasExactCodesAndFieldPaths) {
     cases.push_back(c);
   }
   {
-    BadCase c{"robot on a wall", base, grpc::StatusCode::INVALID_ARGUMENT, "robots[2].start_position",
-              "INVALID_ARGUMENT"};
-    c.request.mutable_robots(2)->mutable_start_position()->set_x(0.1);  // the outer wall
-    c.request.mutable_robots(2)->mutable_start_position()->set_y(0.1);
-    cases.push_back(c);
-  }
-  {
     BadCase c{"negative range", base, grpc::StatusCode::INVALID_ARGUMENT, "comm_range_m", "INVALID_ARGUMENT"};
     c.request.set_comm_range_m(-1.0);
     cases.push_back(c);
@@ -360,6 +353,134 @@ TEST_F(PlanningTest, TreeOrOrderForAnotherMapIsRefused) {
     status = Stub()->Allocate(context4.get(), allocate, &allocate_response);
     EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
     EXPECT_THAT(ViolationFields(status), Contains("order.sequence")) << status.error_message();
+  }
+}
+
+// Fault 2 of issue 10: a robot outside the map or on a blocked cell is
+// excluded with its reason and the rest of the team is planned.
+TEST_F(PlanningTest, RobotsOutsideTheMapOrOnAWallAreExcludedWithTheirReason) {
+  const pb::PlanDeploymentRequest base = DefaultScenario(30, 6, 4, pb::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS, false);
+  pb::PlanDeploymentResponse reference;
+  ASSERT_TRUE(Plan(base, &reference).ok());
+
+  pb::PlanDeploymentRequest request = base;
+  pb::Robot* outside = request.add_robots();
+  outside->set_id("outside");
+  outside->mutable_start_position()->set_x(-5.0);
+  outside->mutable_start_position()->set_y(3.0);
+  pb::Robot* on_wall = request.add_robots();
+  on_wall->set_id("on_wall");
+  on_wall->mutable_start_position()->set_x(0.1);  // the outer wall
+  on_wall->mutable_start_position()->set_y(0.1);
+  pb::PlanDeploymentResponse response;
+  const grpc::Status status = Plan(request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const pb::Plan& plan = response.plan();
+  ASSERT_EQ(plan.robots_size(), 8);
+  ASSERT_EQ(plan.excluded_robots_size(), 2);
+  EXPECT_EQ(plan.excluded_robots(0).robot_id(), "outside");
+  EXPECT_EQ(plan.excluded_robots(0).reason(), pb::ROBOT_EXCLUSION_REASON_OUTSIDE_MAP);
+  EXPECT_EQ(plan.excluded_robots(1).robot_id(), "on_wall");
+  EXPECT_EQ(plan.excluded_robots(1).reason(), pb::ROBOT_EXCLUSION_REASON_BLOCKED_CELL);
+  EXPECT_FALSE(plan.robots(6).reaches_base_station());
+  EXPECT_EQ(plan.robots(6).segments_size(), 0);
+  EXPECT_EQ(plan.robots(7).segments_size(), 0);
+  // The rest is planned as without them.
+  EXPECT_DOUBLE_EQ(plan.mission_time_s(), reference.plan().mission_time_s());
+  EXPECT_EQ(plan.services_size(), reference.plan().services_size());
+  for (const pb::GoalService& service : plan.services()) {
+    EXPECT_NE(service.robot_id(), "outside");
+    EXPECT_NE(service.robot_id(), "on_wall");
+  }
+}
+
+// Fault 3 of issue 10: a goal with a NaN coordinate is bad input (not an
+// unserved goal), on every RPC that takes goals.
+TEST_F(PlanningTest, NanGoalIsInvalidArgumentNamingItsPosition) {
+  pb::PlanDeploymentRequest request = DefaultScenario(10, 4, 5, pb::STRATEGY_S1_CLUSTER_DISTANCE, false);
+  request.mutable_goals(3)->mutable_position()->set_y(std::numeric_limits<double>::quiet_NaN());
+  pb::PlanDeploymentResponse response;
+  grpc::Status status = Plan(request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_THAT(ViolationFields(status), ::testing::ElementsAre("goals[3].position.y"));
+
+  pb::ComputeRelayTreeRequest tree_request;
+  *tree_request.mutable_map() = request.map();
+  *tree_request.mutable_base_station() = request.base_station();
+  *tree_request.mutable_goals() = request.goals();
+  pb::ComputeRelayTreeResponse tree_response;
+  auto context = ContextWithDeadline(kCall);
+  status = Stub()->ComputeRelayTree(context.get(), tree_request, &tree_response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_THAT(ViolationFields(status), ::testing::ElementsAre("goals[3].position.y"));
+}
+
+// Fault 1 of issue 10: a tree handed back that no longer holds is
+// INVALID_ARGUMENT naming the first bad field, on OrderClusters and Allocate;
+// never INTERNAL.
+TEST_F(PlanningTest, ATreeThatNoLongerHoldsIsInvalidArgumentNamingTheField) {
+  const pb::PlanDeploymentRequest request = DefaultScenario(40, 30, 3, pb::STRATEGY_S1_CLUSTER_DISTANCE, false);
+  const Chained chained = RunChained(*Stub(), request, pb::STRATEGY_S1_CLUSTER_DISTANCE);
+  const pb::RelayTree& tree = chained.tree;
+  ASSERT_GE(tree.clusters_size(), 3);
+  int with_chain = -1;
+  for (const pb::Cluster& cluster : tree.clusters()) {
+    if (cluster.chain_size() > 0) with_chain = cluster.id();
+  }
+  ASSERT_GE(with_chain, 0);
+
+  struct Tampered {
+    std::string name;
+    pb::RelayTree tree;
+    std::string field;
+  };
+  std::vector<Tampered> cases;
+  {
+    Tampered c{"chain relays removed", tree, absl::StrCat("tree.clusters[", with_chain, "].x_mc")};
+    c.tree.mutable_clusters(with_chain)->clear_chain();
+    c.tree.mutable_clusters(with_chain)->set_relays_required(1);
+    cases.push_back(c);
+  }
+  {
+    Tampered c{"BS moved 3 m", tree, "tree.base_station"};
+    c.tree.mutable_base_station()->set_x(tree.base_station().x() + 3.0);
+    cases.push_back(c);
+  }
+  {
+    const pb::Cluster& last = tree.clusters(tree.clusters_size() - 1);
+    const int goal = last.goal_indices(0);
+    const int other = tree.clusters(1).goal_indices(0);
+    Tampered c{"goal moved into another cluster", tree, absl::StrCat("tree.goals[", goal, "].position")};
+    *c.tree.mutable_goals(goal)->mutable_position() = tree.goals(other).position();
+    cases.push_back(c);
+  }
+  for (const Tampered& c : cases) {
+    SCOPED_TRACE(c.name);
+    pb::OrderClustersRequest order_request;
+    *order_request.mutable_map() = request.map();
+    *order_request.mutable_tree() = c.tree;
+    *order_request.mutable_robots() = request.robots();
+    order_request.set_strategy(pb::STRATEGY_S1_CLUSTER_DISTANCE);
+    pb::OrderClustersResponse order_response;
+    auto context = ContextWithDeadline(kCall);
+    grpc::Status status = Stub()->OrderClusters(context.get(), order_request, &order_response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+    EXPECT_THAT(ViolationFields(status), ::testing::ElementsAre(c.field)) << status.error_message();
+    EXPECT_EQ(ErrorReason(status), "INVALID_ARGUMENT");
+
+    pb::AllocateRequest allocate;
+    *allocate.mutable_map() = request.map();
+    *allocate.mutable_tree() = c.tree;
+    *allocate.mutable_order() = chained.order.order();
+    // The order stays consistent with the tree it is sent with, so that the
+    // tree itself is what fails.
+    *allocate.mutable_order()->mutable_base_station() = c.tree.base_station();
+    *allocate.mutable_robots() = request.robots();
+    pb::AllocateResponse allocate_response;
+    auto context2 = ContextWithDeadline(kCall);
+    status = Stub()->Allocate(context2.get(), allocate, &allocate_response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+    EXPECT_THAT(ViolationFields(status), ::testing::ElementsAre(c.field)) << status.error_message();
   }
 }
 

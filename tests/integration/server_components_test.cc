@@ -168,9 +168,9 @@ TEST(RequestValidationTest, ValidRequestResolvesAndCachesTheMap) {
   ASSERT_OK_AND_ASSIGN(ComputeRelayTreeCall call, ValidateRequest(TreeRequest(grid), RequestLimits(), cache));
   EXPECT_EQ(call.map.grid->digest(), grid.digest());
   EXPECT_FALSE(call.map.cache_hit);
-  EXPECT_EQ(call.inputs.comm_range_m, kDefaultCommRangeM);
-  ASSERT_EQ(call.inputs.goals.size(), 1u);
-  EXPECT_EQ(call.inputs.goals[0].id, "0");
+  EXPECT_EQ(call.request.range_m, kDefaultCommRangeM);
+  ASSERT_EQ(call.request.goals.size(), 1u);
+  EXPECT_EQ(call.request.goals[0].id, "0");
 
   relayplan::v1::ComputeRelayTreeRequest by_digest = TreeRequest(grid);
   by_digest.mutable_map()->set_digest(grid.digest());
@@ -256,9 +256,9 @@ TEST(RequestValidationTest, PlanDeploymentDefaults) {
   request.add_goals()->mutable_position()->set_x(2.5);
   request.add_robots()->mutable_start_position()->set_x(0.5);
   ASSERT_OK_AND_ASSIGN(PlanDeploymentCall call, ValidateRequest(request, RequestLimits(), cache));
-  EXPECT_FALSE(call.strategy.has_value());  // AUTO
-  EXPECT_EQ(call.mission.speed_mps, kDefaultSpeedMps);
-  EXPECT_EQ(call.mission.service_time_s, 0.0);
+  EXPECT_FALSE(call.request.strategy.has_value());  // AUTO
+  EXPECT_EQ(call.request.mission.speed_mps, kDefaultSpeedMps);
+  EXPECT_EQ(call.request.mission.service_time_s, 0.0);
 
   request.set_speed_mps(-1);
   request.set_service_time_s(std::nan(""));

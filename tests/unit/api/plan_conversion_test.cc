@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "core/common/bad_input.h"
 #include "gmock/gmock.h"
 #include "google/rpc/error_details.pb.h"
 #include "gtest/gtest.h"
@@ -140,22 +141,26 @@ std::vector<std::string> Fields(const absl::Status& status) {
   return fields;
 }
 
-TEST(WithFieldViolationTest, CoreMessagesBecomeFieldViolations) {
-  absl::Status status = WithFieldViolation(absl::InvalidArgumentError("robots[3].start: is on a blocked cell"));
-  EXPECT_THAT(status, StatusIs(absl::StatusCode::kInvalidArgument, "robots[3].start_position: is on a blocked cell"));
+TEST(WithFieldViolationTest, CoreBadInputBecomesAFieldViolationAtTheProtoPath) {
+  absl::Status status = WithFieldViolation(BadInput({"robots", 3, "start"}, "coordinates must be finite numbers"));
+  EXPECT_THAT(status,
+              StatusIs(absl::StatusCode::kInvalidArgument, "robots[3].start_position: coordinates must be finite numbers"));
   EXPECT_THAT(Fields(status), ElementsAre("robots[3].start_position"));
 
-  EXPECT_THAT(Fields(WithFieldViolation(absl::InvalidArgumentError("goals[12].position: coordinates must be finite"))),
+  EXPECT_THAT(Fields(WithFieldViolation(BadInput({"goals", 12, "position"}, "must be finite"))),
               ElementsAre("goals[12].position"));
-  EXPECT_THAT(Fields(WithFieldViolation(absl::InvalidArgumentError("speed_mps: must be positive"))),
-              ElementsAre("speed_mps"));
-  EXPECT_THAT(Fields(WithFieldViolation(absl::InvalidArgumentError("order.graph.parent[2]: 5 is not a cluster"))),
+  EXPECT_THAT(Fields(WithFieldViolation(BadInput({"", -1, "speed_mps"}, "must be positive"))), ElementsAre("speed_mps"));
+  EXPECT_THAT(Fields(WithFieldViolation(BadInput({"", -1, "range_m"}, "too short"))), ElementsAre("comm_range_m"));
+  EXPECT_THAT(Fields(WithFieldViolation(BadInput({"order.graph", 2, "parent"}, "5 is not a cluster"))),
               ElementsAre("order.graph[2].parent"));
-  EXPECT_THAT(Fields(WithFieldViolation(absl::InvalidArgumentError("sequence: bad"), "order")),
+  EXPECT_THAT(Fields(WithFieldViolation(BadInput({"", -1, "sequence"}, "bad"), "order")),
               ElementsAre("order.sequence"));
+  EXPECT_THAT(Fields(WithFieldViolation(BadInput({"goals", -1, ""}, "at least one goal is required"))),
+              ElementsAre("goals"));
 
-  // Not a field message, not InvalidArgument, or already detailed: unchanged.
-  const absl::Status plain = absl::InvalidArgumentError("tree.clusters is empty: there is nothing to order");
+  // Not bad input, or already detailed: unchanged. Message text is never
+  // parsed.
+  const absl::Status plain = absl::InvalidArgumentError("robots[3].start: is on a blocked cell");
   EXPECT_EQ(WithFieldViolation(plain), plain);
   const absl::Status deadline = absl::DeadlineExceededError("speed_mps: late");
   EXPECT_EQ(WithFieldViolation(deadline), deadline);
@@ -163,6 +168,20 @@ TEST(WithFieldViolationTest, CoreMessagesBecomeFieldViolations) {
   violations.Add("goals", "none");
   const absl::Status detailed = violations.ToStatus();
   EXPECT_EQ(WithFieldViolation(detailed), detailed);
+}
+
+TEST(ProtoFieldPathTest, TreeFieldsTakeTheirWireNames) {
+  EXPECT_EQ(ProtoFieldPath({"tree.clusters", 4, "chain[1]"}), "tree.clusters[4].chain[1]");
+  EXPECT_EQ(ProtoFieldPath({"tree.clusters", 4, "goals[2]"}), "tree.clusters[4].goal_indices[2]");
+  EXPECT_EQ(ProtoFieldPath({"tree.clusters", 0, "x_mc"}), "tree.clusters[0].x_mc");
+  EXPECT_EQ(ProtoFieldPath({"tree", -1, "range_m"}), "tree.comm_range_m");
+  EXPECT_EQ(ProtoFieldPath({"tree", -1, "blocking_rule"}), "tree.unknown_is_free");
+  EXPECT_EQ(ProtoFieldPath({"tree", -1, "goal_cells"}), "tree.goal_cell_indices");
+  EXPECT_EQ(ProtoFieldPath({"tree", -1, "base_station"}), "tree.base_station");
+  EXPECT_EQ(ProtoFieldPath({"tree.goals", 7, "position"}), "tree.goals[7].position");
+  EXPECT_EQ(ProtoFieldPath({"tree.unserved", 1, "goal"}), "tree.unserved[1].goal_index");
+  EXPECT_EQ(ProtoFieldPath({"tree", -1, ""}), "tree");
+  EXPECT_EQ(ProtoFieldPath({"", -1, "timeout"}, "x"), "x.timeout");
 }
 
 }  // namespace

@@ -205,14 +205,12 @@ TEST(MissionTest, RefusesBadInputNamingTheField) {
   bad = request;
   bad.mission.speed_mps = -1.0;
   EXPECT_THAT(PlanDeployment(grid, bad, cache), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speed_mps")));
+  // A robot outside the map or on a blocked cell is excluded, not bad input
+  // (tests/unit/planner/pipeline_test.cc); not finite is bad input.
   bad = request;
-  bad.robots[0].start = At(grid, 4, 0);
+  bad.robots[0].start = Point2{std::nan(""), 1.0};
   EXPECT_THAT(PlanDeployment(grid, bad, cache),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("robots[0].start: is on a blocked cell")));
-  bad = request;
-  bad.robots[0].start = Point2{-5.0, 1.0};
-  EXPECT_THAT(PlanDeployment(grid, bad, cache),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("robots[0].start: is outside")));
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("robots[0].start: coordinates must be finite")));
   bad = request;
   bad.robots.push_back(bad.robots[0]);
   EXPECT_THAT(PlanDeployment(grid, bad, cache), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("robots[1].id")));

@@ -1,3 +1,3 @@
 relayplan_cc_test(NAME planner_test
-  SRCS planner_test.cc
+  SRCS planner_test.cc pipeline_test.cc
   DEPS relayplan::planner relayplan::grid)

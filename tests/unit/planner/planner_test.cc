@@ -38,17 +38,18 @@ void CheckAllStrategies(const OccupancyGrid& grid, const PlanRequest& given, Fie
   // A budget the tour solvers never reach, so their effort limit alone decides
   // and separate runs agree (slow sanitizer builds would hit 50 ms).
   PlanRequest base = given;
-  base.tour_budget = std::chrono::seconds(30);
+  PipelineOptions options;
+  options.tour_budget = std::chrono::seconds(30);
   const LineOfSightModel model = LineOfSightModel::Create(base.range_m).value();
   double best = std::numeric_limits<double>::infinity();
   PlanRequest first = base;
   first.strategy = Strategy::kS1ClusterDistance;
-  ASSERT_OK_AND_ASSIGN(const PlanResult built, PlanDeployment(grid, first, cache));
+  ASSERT_OK_AND_ASSIGN(const PlanResult built, PlanDeployment(grid, first, cache, StopCondition(), options));
   for (Strategy strategy : AllStrategies()) {
     SCOPED_TRACE(std::string(StrategyShortName(strategy)));
     PlanRequest request = base;
     request.strategy = strategy;
-    ASSERT_OK_AND_ASSIGN(PlanResult result, PlanFromTree(grid, built.tree, built.costs, request, cache));
+    ASSERT_OK_AND_ASSIGN(PlanResult result, PlanFromTree(grid, built.tree, built.costs, request, cache, StopCondition(), nullptr, options));
     ASSERT_OK(ValidateRelayTree(grid, result.tree, model));
     ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
     EXPECT_GE(result.plan.mission_time_s + 1e-9, result.plan.lower_bound_s);
@@ -59,7 +60,7 @@ void CheckAllStrategies(const OccupancyGrid& grid, const PlanRequest& given, Fie
   }
   PlanRequest automatic = base;
   automatic.strategy.reset();
-  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanFromTree(grid, built.tree, built.costs, automatic, cache));
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanFromTree(grid, built.tree, built.costs, automatic, cache, StopCondition(), nullptr, options));
   EXPECT_TRUE(result.automatic);
   EXPECT_LE(result.plan.mission_time_s, best + 1e-9);
   EXPECT_EQ(result.runners_up.size(), AllStrategies().size() - 1);

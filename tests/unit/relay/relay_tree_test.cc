@@ -222,7 +222,7 @@ TEST(RelayTreeTest, RefusesBadInputNamingTheField) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("base_station: (-3, 0) is outside")));
   EXPECT_THAT(build(Centre(grid, 4, 1), {goal}, model),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("blocked")));
-  EXPECT_THAT(build(bs, {goal}, Model(0.0)), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("comm_range_m")));
+  EXPECT_THAT(build(bs, {goal}, Model(0.0)), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("range_m: ")));
   EXPECT_THAT(LineOfSightModel::Create(-1.0), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("range_m")));
 }
 

@@ -1,0 +1,335 @@
+#include "core/planner/pipeline.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "core/comm/line_of_sight_model.h"
+#include "core/common/bad_input.h"
+#include "core/common/parallel_for.h"
+#include "core/common/status_macros.h"
+#include "core/mission/executor.h"
+#include "core/mission/plan_validator.h"
+#include "core/relay/relay_tree_builder.h"
+#include "core/relay/relay_tree_validator.h"
+#include "core/team/team_admission.h"
+
+namespace relayplan {
+
+struct Pipeline::Admitted {
+  TeamTree team;
+  TeamAdmission admission;
+  std::vector<Robot> placed;  // the robots the executor plans for
+  TravelTable table;          // of team.tree; empty when it has no clusters
+};
+
+namespace {
+
+// A tree handed back by a client, checked before any stage trusts it: bad
+// input naming the first violation's field under "tree".
+absl::Status CheckClientTree(const OccupancyGrid& grid, const RelayTree& tree) {
+  absl::StatusOr<LineOfSightModel> model = LineOfSightModel::Create(tree.range_m);
+  if (!model.ok()) return BadInput({"tree", -1, "range_m"}, std::string(model.status().message()));
+  const absl::Status valid = ValidateRelayTree(grid, tree, *model);
+  if (valid.ok()) return valid;
+  InputField where = GetInputField(valid).value_or(InputField{});
+  where.entity = where.entity.empty() ? "tree" : absl::StrCat("tree.", where.entity);
+  return BadInput(std::move(where), absl::StrCat("does not hold on this map: ", valid.message()));
+}
+
+// The order, executed plan and verdict of one strategy on an admitted team.
+struct StrategyRun {
+  absl::Status status = absl::UnknownError("not run");
+  ClusterOrder order;
+  Plan plan;
+};
+
+absl::Status ValidateWholeTeamPlan(const OccupancyGrid& grid, const RelayTree& tree, const std::vector<Robot>& robots,
+                                   const MissionOptions& mission, const Plan& plan, std::string_view what) {
+  RELAYPLAN_ASSIGN_OR_RETURN(const LineOfSightModel model, LineOfSightModel::Create(tree.range_m));
+  const absl::Status valid = ValidatePlan(grid, model, tree, robots, mission, plan);
+  if (valid.ok()) return valid;
+  return absl::InternalError(absl::StrCat("the plan of ", std::string(what), " failed validation (a bug): ", valid.message()));
+}
+
+// A plan with nothing to do: every goal of `tree` unserved.
+Plan EmptyPlan(const OccupancyGrid& grid, const RelayTree& tree, const std::vector<Robot>& robots,
+               const TeamAdmission& admission) {
+  Plan plan;
+  plan.map_digest = grid.digest();
+  plan.unserved = tree.unserved;
+  return PlanForWholeTeam(std::move(plan), robots, admission);
+}
+
+ClusterOrder EmptyOrder(const OccupancyGrid& grid, Strategy strategy) {
+  ClusterOrder order;
+  order.map_digest = grid.digest();
+  order.strategy = strategy;
+  order.proven_optimal = true;
+  return order;
+}
+
+}  // namespace
+
+Pipeline::Pipeline(PipelineOptions options)
+    : options_(options),
+      own_cache_(std::make_unique<FieldCache>(FieldCacheOptions{options.field_cache_bytes})),
+      cache_(own_cache_.get()) {}
+
+Pipeline::Pipeline(FieldCache& cache, PipelineOptions options) : options_(options), cache_(&cache) {}
+
+Pipeline::~Pipeline() = default;
+
+CacheCounts Pipeline::Counts() const {
+  const FieldCacheStats stats = cache_->stats();
+  return CacheCounts{stats.hits, stats.misses};
+}
+
+absl::StatusOr<TreeResult> Pipeline::ComputeRelayTree(const OccupancyGrid& grid, const TreeRequest& request,
+                                                      const StopCondition& stop) const {
+  RELAYPLAN_ASSIGN_OR_RETURN(const LineOfSightModel model, LineOfSightModel::Create(request.range_m));
+  TreeResult result;
+  {
+    StageTimer timer(kStageRelayTree, [this] { return Counts(); }, &result.timings);
+    RELAYPLAN_ASSIGN_OR_RETURN(result.tree, BuildRelayTree(grid, RelayTreeRequest{request.base_station, request.goals},
+                                                           model, *cache_, stop));
+  }
+  return result;
+}
+
+absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitAndCost(const OccupancyGrid& grid, const RelayTree& tree,
+                                                          const std::vector<Robot>& robots,
+                                                          std::vector<StageTiming>& timings,
+                                                          const StopCondition& stop) const {
+  Admitted admitted;
+  admitted.admission = AdmitTeam(grid, tree, robots);
+  admitted.placed = PlacedRobots(robots, admitted.admission);
+  admitted.team.usable_robots = admitted.admission.usable;
+  admitted.team.removed_clusters = ClustersTooBigForTeam(tree, admitted.team.usable_robots);
+  admitted.team.tree = PruneClustersForTeam(tree, admitted.team.usable_robots);
+  if (admitted.team.tree.clusters.empty()) return admitted;
+  StageTimer timer(kStageClusterCosts, [this] { return Counts(); }, &timings);
+  RELAYPLAN_ASSIGN_OR_RETURN(admitted.table,
+                             ComputeTravelTable(grid, admitted.team.tree, *cache_, options_.threads, stop));
+  RELAYPLAN_ASSIGN_OR_RETURN(admitted.team.costs, ClusterCostsFromTravelTable(admitted.team.tree, admitted.table));
+  return admitted;
+}
+
+absl::StatusOr<OrderResult> Pipeline::OrderClusters(const OccupancyGrid& grid, const OrderRequest& request,
+                                                    const StopCondition& stop) const {
+  RELAYPLAN_RETURN_IF_ERROR(ValidateTeamInput(request.robots, MissionOptions{}));
+  RELAYPLAN_RETURN_IF_ERROR(CheckClientTree(grid, request.tree));
+  OrderResult result;
+  RELAYPLAN_ASSIGN_OR_RETURN(Admitted admitted, AdmitAndCost(grid, request.tree, request.robots, result.timings, stop));
+  result.team = std::move(admitted.team);
+  if (result.team.tree.clusters.empty()) {
+    result.order = EmptyOrder(grid, request.strategy);
+    return result;
+  }
+  OrderOptions options;
+  options.strategy = request.strategy;
+  options.robots = result.team.usable_robots;
+  options.tour.time_budget = options_.tour_budget;
+  options.tour.stop = &stop;
+  options.expected_map_digest = grid.digest();
+  {
+    StageTimer timer(kStageOrder, [this] { return Counts(); }, &result.timings);
+    RELAYPLAN_ASSIGN_OR_RETURN(result.order, relayplan::OrderClusters(result.team.tree, result.team.costs, options));
+  }
+  if (stop.ShouldStop()) return stop.Status();
+  return result;
+}
+
+absl::StatusOr<AllocateResult> Pipeline::Allocate(const OccupancyGrid& grid, const AllocateRequest& request,
+                                                  const StopCondition& stop) const {
+  RELAYPLAN_RETURN_IF_ERROR(ValidateTeamInput(request.robots, request.mission));
+  RELAYPLAN_RETURN_IF_ERROR(CheckClientTree(grid, request.tree));
+  AllocateResult result;
+  RELAYPLAN_ASSIGN_OR_RETURN(Admitted admitted, AdmitAndCost(grid, request.tree, request.robots, result.timings, stop));
+  result.team = std::move(admitted.team);
+  if (result.team.tree.clusters.empty()) {
+    result.plan = EmptyPlan(grid, result.team.tree, request.robots, admitted.admission);
+    return result;
+  }
+  RELAYPLAN_RETURN_IF_ERROR(CheckOrderCoversTree(request.order, result.team.tree));
+  Plan plan;
+  {
+    StageTimer timer(kStageExecute, [this] { return Counts(); }, &result.timings);
+    RELAYPLAN_ASSIGN_OR_RETURN(plan, ExecuteMission(grid, result.team.tree, admitted.placed, request.order,
+                                                    result.team.costs.distance, request.mission, *cache_, stop,
+                                                    &admitted.table));
+  }
+  result.plan = PlanForWholeTeam(std::move(plan), request.robots, admitted.admission);
+  {
+    StageTimer timer(kStageValidatePlan, [this] { return Counts(); }, &result.timings);
+    RELAYPLAN_RETURN_IF_ERROR(ValidateWholeTeamPlan(grid, result.team.tree, request.robots, request.mission,
+                                                    result.plan, StrategyShortName(request.order.strategy)));
+  }
+  return result;
+}
+
+absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, RelayTree tree, ClusterCosts costs,
+                                                  const PlanRequest& request, const StopCondition& stop,
+                                                  const TravelTable* table) const {
+  RELAYPLAN_RETURN_IF_ERROR(ValidateTeamInput(request.robots, request.mission));
+  if (options_.tour_budget <= std::chrono::nanoseconds::zero()) {
+    return BadInput({"", -1, "timeout"}, "the tour budget must be positive");
+  }
+  const TeamAdmission admission = AdmitTeam(grid, tree, request.robots);
+  const std::vector<Robot> placed = PlacedRobots(request.robots, admission);
+
+  PlanResult result;
+  result.tree = std::move(tree);
+  result.costs = std::move(costs);
+  result.strategy = request.strategy.value_or(Strategy::kS1ClusterDistance);
+  result.automatic = !request.strategy.has_value();
+  if (result.tree.clusters.empty() || admission.usable == 0) {
+    result.plan = EmptyPlan(grid, result.tree, request.robots, admission);
+    result.order = EmptyOrder(grid, result.strategy);
+    return result;
+  }
+
+  std::optional<TravelTable> own_table;
+  if (table == nullptr) {
+    StageTimer timer(kStageClusterCosts, [this] { return Counts(); }, &result.timings);
+    RELAYPLAN_ASSIGN_OR_RETURN(own_table, ComputeTravelTable(grid, result.tree, *cache_, options_.threads, stop));
+    table = &*own_table;
+  }
+  // One strategy on the admitted team: order, execute, restate for the whole
+  // team, validate. `timings` null inside AUTO (its stage is timed whole).
+  auto run_strategy = [&](Strategy strategy, std::vector<StageTiming>* timings) {
+    StrategyRun run;
+    std::vector<StageTiming> ignored;
+    std::vector<StageTiming>* into = timings != nullptr ? timings : &ignored;
+    OrderOptions options;
+    options.strategy = strategy;
+    options.robots = admission.usable;
+    options.expected_map_digest = grid.digest();
+    options.tour.stop = &stop;
+    options.tour.time_budget = options_.tour_budget;
+    {
+      StageTimer timer(kStageOrder, timings != nullptr ? std::function<CacheCounts()>([this] { return Counts(); })
+                                                       : std::function<CacheCounts()>(),
+                       into);
+      absl::StatusOr<ClusterOrder> order = relayplan::OrderClusters(result.tree, result.costs, options);
+      if (!order.ok()) {
+        run.status = order.status();
+        return run;
+      }
+      run.order = *std::move(order);
+    }
+    {
+      StageTimer timer(kStageExecute, timings != nullptr ? std::function<CacheCounts()>([this] { return Counts(); })
+                                                         : std::function<CacheCounts()>(),
+                       into);
+      absl::StatusOr<Plan> plan = ExecuteMission(grid, result.tree, placed, run.order, result.costs.distance,
+                                                 request.mission, *cache_, stop, table);
+      if (!plan.ok()) {
+        run.status = plan.status();
+        return run;
+      }
+      run.plan = PlanForWholeTeam(*std::move(plan), request.robots, admission);
+    }
+    StageTimer timer(kStageValidatePlan, std::function<CacheCounts()>(), into);
+    run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, run.plan,
+                                       StrategyShortName(strategy));
+    return run;
+  };
+
+  if (request.strategy) {
+    StrategyRun run = run_strategy(*request.strategy, &result.timings);
+    RELAYPLAN_RETURN_IF_ERROR(run.status);
+    result.order = std::move(run.order);
+    result.plan = std::move(run.plan);
+    return result;
+  }
+
+  const std::vector<Strategy>& strategies = AllStrategies();
+  std::vector<StrategyRun> runs(strategies.size());
+  {
+    StageTimer timer(kStageAuto, [this] { return Counts(); }, &result.timings);
+    (void)ParallelFor(static_cast<int>(strategies.size()), options_.threads, [&](int i) -> absl::Status {
+      runs[i] = run_strategy(strategies[i], nullptr);
+      return absl::OkStatus();
+    });
+  }
+  int best = -1;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].status.code() == absl::StatusCode::kInternal) return runs[i].status;
+    if (!runs[i].status.ok()) continue;
+    if (best < 0 || runs[i].plan.mission_time_s < runs[best].plan.mission_time_s) best = static_cast<int>(i);
+  }
+  if (best < 0) {
+    if (stop.ShouldStop()) return stop.Status();
+    return runs.front().status;
+  }
+  result.strategy = strategies[best];
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (static_cast<int>(i) == best) continue;
+    StrategyOutcome outcome;
+    outcome.strategy = strategies[i];
+    outcome.ok = runs[i].status.ok();
+    outcome.mission_time_s = outcome.ok ? runs[i].plan.mission_time_s : 0.0;
+    if (!outcome.ok) outcome.error = std::string(runs[i].status.message());
+    result.runners_up.push_back(std::move(outcome));
+  }
+  std::stable_sort(result.runners_up.begin(), result.runners_up.end(),
+                   [](const StrategyOutcome& a, const StrategyOutcome& b) {
+                     if (a.ok != b.ok) return a.ok;
+                     return a.ok && a.mission_time_s < b.mission_time_s;
+                   });
+  result.order = std::move(runs[best].order);
+  result.plan = std::move(runs[best].plan);
+  return result;
+}
+
+absl::StatusOr<PlanResult> Pipeline::PlanDeployment(const OccupancyGrid& grid, const PlanRequest& request,
+                                                    const StopCondition& stop) const {
+  RELAYPLAN_ASSIGN_OR_RETURN(const LineOfSightModel model, LineOfSightModel::Create(request.range_m));
+  RELAYPLAN_RETURN_IF_ERROR(ValidateTeamInput(request.robots, request.mission));
+  std::vector<StageTiming> timings;
+  RelayTree tree;
+  {
+    StageTimer timer(kStageRelayTree, [this] { return Counts(); }, &timings);
+    RELAYPLAN_ASSIGN_OR_RETURN(
+        tree, BuildRelayTree(grid, RelayTreeRequest{request.base_station, request.goals}, model, *cache_, stop));
+  }
+  RELAYPLAN_ASSIGN_OR_RETURN(Admitted admitted, AdmitAndCost(grid, tree, request.robots, timings, stop));
+  const bool has_table = !admitted.team.tree.clusters.empty();
+  RELAYPLAN_ASSIGN_OR_RETURN(PlanResult result,
+                             PlanFromTree(grid, std::move(admitted.team.tree), std::move(admitted.team.costs), request,
+                                          stop, has_table ? &admitted.table : nullptr));
+  result.removed_clusters = std::move(admitted.team.removed_clusters);
+  timings.insert(timings.end(), result.timings.begin(), result.timings.end());
+  result.timings = std::move(timings);
+  return result;
+}
+
+absl::StatusOr<ClusterCosts> ClusterCostsFromTravelTable(const RelayTree& tree, const TravelTable& table) {
+  if (!table.Fits(tree)) return absl::InvalidArgumentError("travel table: it was made for another tree");
+  const int k = static_cast<int>(tree.clusters.size());
+  std::vector<CellIndex> vertices{tree.base_station_cell.index};
+  for (const Cluster& cluster : tree.clusters) vertices.push_back(cluster.x_mc.index);
+  Eigen::MatrixXd distance = Eigen::MatrixXd::Zero(k + 1, k + 1);
+  for (int v = 0; v <= k; ++v) {
+    for (int w = v + 1; w <= k; ++w) {
+      distance(v, w) = table.Distance(vertices[v], vertices[w]);
+      distance(w, v) = distance(v, w);
+    }
+  }
+  std::vector<std::vector<double>> goal_distances(k);
+  for (int c = 0; c < k; ++c) {
+    for (const int g : tree.clusters[c].goals) {
+      goal_distances[c].push_back(table.Distance(vertices[c + 1], tree.goal_cells[g]));
+    }
+  }
+  return MakeClusterCosts(std::move(distance), goal_distances);
+}
+
+absl::StatusOr<ClusterCosts> ComputeClusterCosts(const OccupancyGrid& grid, const RelayTree& tree,
+                                                 FieldCache& cache, int threads, const StopCondition& stop) {
+  RELAYPLAN_ASSIGN_OR_RETURN(const TravelTable table, ComputeTravelTable(grid, tree, cache, threads, stop));
+  return ClusterCostsFromTravelTable(tree, table);
+}
+
+}  // namespace relayplan

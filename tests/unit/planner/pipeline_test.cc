@@ -1,0 +1,231 @@
+#include "core/planner/pipeline.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "core/comm/line_of_sight_model.h"
+#include "core/common/bad_input.h"
+#include "core/grid/scenarios.h"
+#include "core/mission/plan_validator.h"
+#include "core/relay/relay_tree_validator.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/testing/status_matchers.h"
+
+namespace relayplan {
+namespace {
+
+using ::relayplan::testing::StatusIs;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+// A one-cell corridor `length` cells of 1 m long between two walls.
+OccupancyGrid Corridor(int length) {
+  OccupancyMessage message;
+  message.width = length;
+  message.height = 3;
+  message.resolution = 1.0;
+  message.data.assign(static_cast<size_t>(length) * 3, 100);
+  for (int x = 0; x < length; ++x) message.data[length + x] = 0;
+  return OccupancyGrid::Create(std::move(message)).value();
+}
+
+Point2 At(const OccupancyGrid& grid, int x, int y) { return grid.CellCentre(Cell{x, y}); }
+
+std::vector<Robot> Team(int count, Point2 start) {
+  std::vector<Robot> robots;
+  for (int i = 0; i < count; ++i) robots.push_back({absl::StrCat("r", i), start});
+  return robots;
+}
+
+void ExpectValid(const OccupancyGrid& grid, const RelayTree& tree, const std::vector<Robot>& robots,
+                 const MissionOptions& mission, const Plan& plan) {
+  const LineOfSightModel model = LineOfSightModel::Create(tree.range_m).value();
+  EXPECT_OK(ValidateRelayTree(grid, tree, model));
+  EXPECT_OK(ValidatePlan(grid, model, tree, robots, mission, plan));
+}
+
+std::vector<std::string> Stages(const std::vector<StageTiming>& timings) {
+  std::vector<std::string> names;
+  for (const StageTiming& timing : timings) names.push_back(timing.stage);
+  return names;
+}
+
+// 30 m corridor, BS at x = 0, range 10 m: a goal at 5 m (the BS cluster,
+// one robot) and one at 25 m (a cluster with relays: more than two robots).
+PlanRequest CorridorRequest(const OccupancyGrid& grid, int robots) {
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"near", At(grid, 5, 1)}, {"far", At(grid, 25, 1)}};
+  request.robots = Team(robots, request.base_station);
+  request.strategy = Strategy::kS1ClusterDistance;
+  return request;
+}
+
+TEST(PipelineTest, RobotsOutsideTheMapOrOnBlockedCellsAreExcludedAndTheRestPlanned) {
+  const OccupancyGrid grid = Corridor(30);
+  const Pipeline pipeline;
+  const PlanRequest team_only = CorridorRequest(grid, 4);
+  ASSERT_OK_AND_ASSIGN(const PlanResult reference, pipeline.PlanDeployment(grid, team_only));
+
+  PlanRequest request = team_only;
+  request.robots.insert(request.robots.begin() + 1, Robot{"outside", {-5.0, 1.5}});
+  request.robots.insert(request.robots.begin() + 3, Robot{"on_wall", At(grid, 10, 0)});
+  ASSERT_OK_AND_ASSIGN(const PlanResult result, pipeline.PlanDeployment(grid, request));
+  ExpectValid(grid, result.tree, request.robots, request.mission, result.plan);
+  ASSERT_EQ(result.plan.robots.size(), 6u);
+  EXPECT_EQ(result.plan.robots[1].id, "outside");
+  EXPECT_EQ(result.plan.robots[1].exclusion, RobotExclusion::kOutsideMap);
+  EXPECT_TRUE(result.plan.robots[1].segments.empty());
+  EXPECT_EQ(result.plan.robots[3].id, "on_wall");
+  EXPECT_EQ(result.plan.robots[3].exclusion, RobotExclusion::kBlockedCell);
+  EXPECT_EQ(result.plan.robots[0].exclusion, RobotExclusion::kNone);
+  // The same plan as without them, robot indices renumbered.
+  EXPECT_DOUBLE_EQ(result.plan.mission_time_s, reference.plan.mission_time_s);
+  ASSERT_EQ(result.plan.services.size(), reference.plan.services.size());
+  for (size_t s = 0; s < result.plan.services.size(); ++s) {
+    EXPECT_EQ(result.plan.robots[result.plan.services[s].robot].id,
+              reference.plan.robots[reference.plan.services[s].robot].id);
+  }
+}
+
+TEST(PipelineTest, ChainedOperationsAgreeWithPlanDeployment) {
+  const OccupancyGrid grid = Corridor(30);
+  const Pipeline pipeline;
+  // Two robots: the far cluster does not fit and is removed; five: it fits.
+  for (const int robots : {2, 5}) {
+    SCOPED_TRACE(robots);
+    const PlanRequest request = CorridorRequest(grid, robots);
+    ASSERT_OK_AND_ASSIGN(const PlanResult planned, pipeline.PlanDeployment(grid, request));
+    ASSERT_OK_AND_ASSIGN(const TreeResult tree,
+                         pipeline.ComputeRelayTree(grid, TreeRequest{request.base_station, request.goals, 10.0}));
+    EXPECT_THAT(Stages(tree.timings), ElementsAre("relay_tree"));
+    ASSERT_OK_AND_ASSIGN(const OrderResult order,
+                         pipeline.OrderClusters(grid, OrderRequest{tree.tree, request.robots, *request.strategy}));
+    EXPECT_EQ(order.team.removed_clusters, planned.removed_clusters);
+    EXPECT_EQ(order.team.tree.clusters.size(), planned.tree.clusters.size());
+    EXPECT_EQ(order.order.sequence, planned.order.sequence);
+    ASSERT_OK_AND_ASSIGN(const AllocateResult allocated,
+                         pipeline.Allocate(grid, AllocateRequest{tree.tree, order.order, request.robots,
+                                                                 request.mission}));
+    EXPECT_THAT(Stages(allocated.timings), ElementsAre("cluster_costs", "execute", "validate_plan"));
+    EXPECT_DOUBLE_EQ(allocated.plan.mission_time_s, planned.plan.mission_time_s);
+    EXPECT_EQ(allocated.plan.services.size(), planned.plan.services.size());
+    ExpectValid(grid, allocated.team.tree, request.robots, request.mission, allocated.plan);
+    EXPECT_THAT(Stages(planned.timings),
+                ElementsAre("relay_tree", "cluster_costs", "order", "execute", "validate_plan"));
+  }
+  // Two robots: only the BS cluster fits.
+  ASSERT_OK_AND_ASSIGN(const PlanResult small, pipeline.PlanDeployment(grid, CorridorRequest(grid, 2)));
+  EXPECT_EQ(small.removed_clusters.size(), 1u);
+  EXPECT_EQ(small.plan.services.size(), 1u);
+}
+
+TEST(PipelineTest, NoRobotReachingTheBaseStationIsAnOutcomeForEveryOperation) {
+  const OccupancyGrid grid = Corridor(30);
+  const Pipeline pipeline;
+  PlanRequest request = CorridorRequest(grid, 0);
+  request.robots = {{"outside", {-5.0, 1.5}}, {"on_wall", At(grid, 3, 0)}};
+  ASSERT_OK_AND_ASSIGN(const PlanResult planned, pipeline.PlanDeployment(grid, request));
+  EXPECT_TRUE(planned.tree.clusters.empty());
+  EXPECT_EQ(planned.removed_clusters.size(), 2u);
+  EXPECT_TRUE(planned.plan.services.empty());
+  EXPECT_EQ(planned.plan.unserved.size(), 2u);
+  ExpectValid(grid, planned.tree, request.robots, request.mission, planned.plan);
+
+  ASSERT_OK_AND_ASSIGN(const TreeResult tree,
+                       pipeline.ComputeRelayTree(grid, TreeRequest{request.base_station, request.goals, 10.0}));
+  ASSERT_OK_AND_ASSIGN(const OrderResult order,
+                       pipeline.OrderClusters(grid, OrderRequest{tree.tree, request.robots, *request.strategy}));
+  EXPECT_TRUE(order.team.tree.clusters.empty());
+  EXPECT_EQ(order.team.removed_clusters, planned.removed_clusters);
+  EXPECT_TRUE(order.order.sequence.empty());
+  ASSERT_OK_AND_ASSIGN(const AllocateResult allocated,
+                       pipeline.Allocate(grid, AllocateRequest{tree.tree, order.order, request.robots, {}}));
+  EXPECT_TRUE(allocated.plan.services.empty());
+  EXPECT_EQ(allocated.plan.robots.size(), 2u);
+  EXPECT_EQ(allocated.plan.robots[1].exclusion, RobotExclusion::kBlockedCell);
+  request.strategy.reset();  // AUTO too
+  ASSERT_OK_AND_ASSIGN(const PlanResult automatic, pipeline.PlanDeployment(grid, request));
+  EXPECT_TRUE(automatic.plan.services.empty());
+}
+
+TEST(PipelineTest, ATreeThatNoLongerHoldsIsBadInputNamingTheFirstBadField) {
+  const OccupancyGrid& grid = DefaultMap();
+  const Pipeline pipeline;
+  const Point2 bs = DefaultBaseStation("centre").value();
+  std::vector<Goal> goals;
+  const std::vector<Point2> positions = RandomReachableGoals(grid, bs, 40, 3);
+  for (size_t i = 0; i < positions.size(); ++i) goals.push_back({absl::StrCat("g", i), positions[i]});
+  ASSERT_OK_AND_ASSIGN(const TreeResult built, pipeline.ComputeRelayTree(grid, TreeRequest{bs, goals, 10.0}));
+  const RelayTree& tree = built.tree;
+  const std::vector<Robot> robots = Team(30, bs);
+  int with_chain = -1;
+  for (const Cluster& cluster : tree.clusters) {
+    if (!cluster.chain.empty()) with_chain = cluster.id;
+  }
+  ASSERT_GE(with_chain, 0);
+  ASSERT_GE(tree.clusters.size(), 3u);
+
+  struct Tampered {
+    std::string name;
+    RelayTree tree;
+    InputField field;
+  };
+  std::vector<Tampered> cases;
+  {
+    Tampered c{"chain removed", tree, {"tree.clusters", with_chain, "x_mc"}};
+    c.tree.clusters[with_chain].chain.clear();
+    cases.push_back(c);
+  }
+  {
+    Tampered c{"BS moved 3 m", tree, {"tree", -1, "base_station"}};
+    c.tree.base_station.x += 3.0;
+    cases.push_back(c);
+  }
+  {
+    // The first goal of the last cluster moved onto a goal of cluster 1.
+    const int goal = tree.clusters.back().goals.front();
+    const int other = tree.clusters[1].goals.front();
+    Tampered c{"goal moved into another cluster", tree, {"tree.goals", goal, "position"}};
+    c.tree.goals[goal].position = tree.goals[other].position;
+    cases.push_back(c);
+  }
+  ASSERT_OK_AND_ASSIGN(const OrderResult order,
+                       pipeline.OrderClusters(grid, OrderRequest{tree, robots, Strategy::kC1RelayLevelLowestChains}));
+  for (const Tampered& c : cases) {
+    SCOPED_TRACE(c.name);
+    const absl::StatusOr<OrderResult> ordered =
+        pipeline.OrderClusters(grid, OrderRequest{c.tree, robots, Strategy::kS1ClusterDistance});
+    EXPECT_THAT(ordered, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("does not hold on this map")));
+    EXPECT_EQ(GetBadInput(ordered.status()), c.field);
+    const absl::StatusOr<AllocateResult> allocated =
+        pipeline.Allocate(grid, AllocateRequest{c.tree, order.order, robots, {}});
+    EXPECT_THAT(allocated, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("does not hold on this map")));
+    EXPECT_EQ(GetBadInput(allocated.status()), c.field);
+  }
+}
+
+TEST(PipelineTest, AutoOnTheOwnCacheMatchesEveryStrategyAndReportsTimings) {
+  const OccupancyGrid grid = Corridor(30);
+  PipelineOptions options;
+  options.tour_budget = std::chrono::seconds(30);
+  const Pipeline pipeline(options);
+  PlanRequest request = CorridorRequest(grid, 5);
+  request.strategy.reset();
+  ASSERT_OK_AND_ASSIGN(const PlanResult automatic, pipeline.PlanDeployment(grid, request));
+  EXPECT_TRUE(automatic.automatic);
+  EXPECT_EQ(automatic.runners_up.size(), AllStrategies().size() - 1);
+  EXPECT_THAT(Stages(automatic.timings), ElementsAre("relay_tree", "cluster_costs", "auto"));
+  for (const StrategyOutcome& outcome : automatic.runners_up) {
+    EXPECT_TRUE(outcome.ok) << outcome.error;
+    EXPECT_GE(outcome.mission_time_s + 1e-9, automatic.plan.mission_time_s);
+  }
+  ExpectValid(grid, automatic.tree, request.robots, request.mission, automatic.plan);
+  EXPECT_GT(pipeline.cache().stats().misses, 0);
+}
+
+}  // namespace
+}  // namespace relayplan
