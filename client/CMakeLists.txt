@@ -5,9 +5,10 @@
 #                       Only deployment_planner_client.cc includes gRPC headers.
 #   relayplan::picture  SVG / PNG pictures of maps, fields, trees and plans
 #                       (wire messages + libpng; no core, no gRPC)
-#   relayplan::relayctl_lib  relayctl's pieces (flags, inputs, local planner),
-#                       linking api + core for --local
-#   relayctl            the CLI (DESIGN.md "The CLI contract")
+#   relayplan::relayctl_lib  relayctl's pieces (flags, inputs, output)
+#   relayctl            the CLI (DESIGN.md "The CLI contract"); --local runs the
+#                       server's service in-process (relayplan::server_runtime)
+#                       behind an in-process channel, through relayplan::client
 relayplan_cc_library(NAME client
   HDRS deployment_planner_client.h status_text.h
   SRCS deployment_planner_client.cc status_text.cc
@@ -21,15 +22,15 @@ relayplan_cc_library(NAME picture
   PRIVATE_DEPS PNG::PNG absl::strings absl::str_format)
 
 relayplan_cc_library(NAME relayctl_lib
-  HDRS cli_flags.h cli_inputs.h local_planner.h progress.h cli_output.h
-  SRCS cli_flags.cc cli_inputs.cc local_planner.cc progress.cc cli_output.cc
+  HDRS cli_flags.h cli_inputs.h progress.h cli_output.h
+  SRCS cli_flags.cc cli_inputs.cc progress.cc cli_output.cc
   DEPS relayplan::api relayplan::proto relayplan::grid relayplan::common absl::status absl::statusor
        absl::strings
-  PRIVATE_DEPS relayplan::planner relayplan::mission relayplan::order relayplan::relay relayplan::comm
-               relayplan::fmm absl::str_format Threads::Threads)
+  PRIVATE_DEPS absl::str_format Threads::Threads)
 
 add_executable(relayctl relayctl.cc)
 target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::api
+                      relayplan::server_runtime spdlog::spdlog
                       relayplan::fmm relayplan::grid absl::str_format absl::strings Threads::Threads)
 relayplan_warnings(relayctl)
 

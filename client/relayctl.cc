@@ -27,7 +27,6 @@
 #include "client/cli_inputs.h"
 #include "client/cli_output.h"
 #include "client/deployment_planner_client.h"
-#include "client/local_planner.h"
 #include "client/picture.h"
 #include "client/progress.h"
 #include "client/status_text.h"
@@ -38,6 +37,9 @@
 #include "core/grid/scenarios.h"
 #include "proto/api/json.h"
 #include "proto/api/strategy.h"
+#include "server/json_log.h"
+#include "server/server_runner.h"
+#include "spdlog/spdlog.h"
 
 namespace relayplan::client {
 namespace {
@@ -433,13 +435,31 @@ absl::Status RunField(const CliFlags& flags) {
 
 // --- the planning commands --------------------------------------------------------
 
+// Where requests go: a server, or (--local) the real service running in this
+// process behind an in-process gRPC channel, reached through the same client
+// library, so local and remote output are equal by construction.
 struct Backend {
   bool local = false;
   std::optional<std::chrono::milliseconds> timeout;
+  std::unique_ptr<server::PlannerServer> local_server;  // --local only; outlives the client
   std::unique_ptr<DeploymentPlannerClient> client;
-  std::unique_ptr<LocalPlanner> planner;
   std::string where;  // for progress lines
 };
+
+// The service in-process: no port, no request limits (the caller's own
+// machine), one solve at a time, its log lines off (stdout carries the JSON).
+absl::StatusOr<std::unique_ptr<server::PlannerServer>> StartInProcessServer() {
+  server::ConfigureLogging(/*json=*/false);
+  spdlog::set_level(spdlog::level::off);
+  server::ServerOptions options;
+  options.listen.clear();
+  options.max_concurrent_solves = 1;
+  options.limits.max_cells = INT64_MAX;
+  options.limits.max_goals = INT64_MAX;
+  options.limits.max_robots = INT64_MAX;
+  options.drain_delay = std::chrono::milliseconds(0);
+  return server::PlannerServer::Start(options);
+}
 
 absl::StatusOr<Backend> BackendFromFlags(const CliFlags& flags, Progress* progress) {
   Backend backend;
@@ -453,9 +473,18 @@ absl::StatusOr<Backend> BackendFromFlags(const CliFlags& flags, Progress* progre
       return absl::InvalidArgumentError("--local runs in-process: --server and --tls* do not apply");
     }
     backend.where = "in process";
-    backend.planner = std::make_unique<LocalPlanner>([progress](const std::string& stage) {
-      if (progress != nullptr) progress->SetStage(stage);
-    });
+    if (progress != nullptr) progress->SetStage("starting the service in process");
+    auto server = StartInProcessServer();
+    if (!server.ok()) return server.status();
+    backend.local_server = *std::move(server);
+    ClientOptions options;
+    options.target = "in-process";
+    options.default_deadline = backend.timeout.has_value()
+                                   ? *backend.timeout + std::chrono::milliseconds(kDeadlineMargin)
+                                   : std::chrono::milliseconds(kDefaultDeadline);
+    auto client = DeploymentPlannerClient::CreateWithChannel(backend.local_server->InProcessChannel(), options);
+    if (!client.ok()) return client.status();
+    backend.client = *std::move(client);
     return backend;
   }
   auto client = ClientFromFlags(flags, backend.timeout, std::chrono::milliseconds(kDefaultDeadline));
@@ -485,8 +514,7 @@ absl::Status RunRelayTree(const CliFlags& flags) {
   request.set_comm_range_m(*range);
   SetTimeout(backend->timeout, request.mutable_timeout());
   progress.SetStage(backend->local ? "in process" : "waiting for " + backend->where);
-  auto response = backend->local ? backend->planner->ComputeRelayTree(map->grid(), request)
-                                 : backend->client->ComputeRelayTree(request);
+  auto response = backend->client->ComputeRelayTree(request);
   progress.Stop();
   if (!response.ok()) return response.status();
   if (absl::Status status = WritePictures(flags, *map, [&](Scene& scene) { AddRelayTree(scene, response->tree()); });
@@ -521,8 +549,7 @@ absl::Status RunOrder(const CliFlags& flags) {
   request.set_strategy(*strategy);
   SetTimeout(backend->timeout, request.mutable_timeout());
   progress.SetStage(backend->local ? "in process" : "waiting for " + backend->where);
-  auto response = backend->local ? backend->planner->OrderClusters(map->grid(), request)
-                                 : backend->client->OrderClusters(request);
+  auto response = backend->client->OrderClusters(request);
   progress.Stop();
   if (!response.ok()) return response.status();
   if (flags.Bool("json")) return PrintJson(*response);
@@ -560,8 +587,7 @@ absl::Status RunAllocate(const CliFlags& flags) {
   request.set_service_time_s(*service);
   SetTimeout(backend->timeout, request.mutable_timeout());
   progress.SetStage(backend->local ? "in process" : "waiting for " + backend->where);
-  auto response =
-      backend->local ? backend->planner->Allocate(map->grid(), request) : backend->client->Allocate(request);
+  auto response = backend->client->Allocate(request);
   progress.Stop();
   if (!response.ok()) return response.status();
   if (absl::Status status =
@@ -607,8 +633,7 @@ absl::Status RunPlan(const CliFlags& flags) {
   request.set_service_time_s(*service);
   SetTimeout(backend->timeout, request.mutable_timeout());
   progress.SetStage(backend->local ? "in process" : "waiting for " + backend->where);
-  auto response = backend->local ? backend->planner->PlanDeployment(map->grid(), request)
-                                 : backend->client->PlanDeployment(request);
+  auto response = backend->client->PlanDeployment(request);
   progress.Stop();
   if (!response.ok()) return response.status();
   if (absl::Status status = WritePictures(flags, *map,

@@ -8,26 +8,12 @@
 namespace relayplan {
 namespace {
 
-std::string_view DefaultReason(absl::StatusCode code) {
-  switch (code) {
-    case absl::StatusCode::kCancelled: return "CANCELLED";
-    case absl::StatusCode::kUnknown: return "UNKNOWN";
-    case absl::StatusCode::kInvalidArgument: return error_reason::kInvalidArgument;
-    case absl::StatusCode::kDeadlineExceeded: return "DEADLINE_EXCEEDED";
-    case absl::StatusCode::kNotFound: return "NOT_FOUND";
-    case absl::StatusCode::kAlreadyExists: return "ALREADY_EXISTS";
-    case absl::StatusCode::kPermissionDenied: return "PERMISSION_DENIED";
-    case absl::StatusCode::kResourceExhausted: return "RESOURCE_EXHAUSTED";
-    case absl::StatusCode::kFailedPrecondition: return "FAILED_PRECONDITION";
-    case absl::StatusCode::kAborted: return "ABORTED";
-    case absl::StatusCode::kOutOfRange: return "OUT_OF_RANGE";
-    case absl::StatusCode::kUnimplemented: return error_reason::kNotImplemented;
-    case absl::StatusCode::kInternal: return "INTERNAL";
-    case absl::StatusCode::kUnavailable: return "UNAVAILABLE";
-    case absl::StatusCode::kDataLoss: return "DATA_LOSS";
-    case absl::StatusCode::kUnauthenticated: return "UNAUTHENTICATED";
-    default: return "UNKNOWN";
-  }
+// The ErrorInfo reason of a status without one: the code's name (absl's),
+// except for the two reasons the API spells its own way.
+std::string DefaultReason(absl::StatusCode code) {
+  if (code == absl::StatusCode::kInvalidArgument) return std::string(error_reason::kInvalidArgument);
+  if (code == absl::StatusCode::kUnimplemented) return std::string(error_reason::kNotImplemented);
+  return absl::StatusCodeToString(code);
 }
 
 }  // namespace

@@ -71,7 +71,7 @@ class CallScope {
   // Records the outcome and converts it.
   grpc::Status Finish(const absl::Status& status) {
     const double ms = MillisecondsSince(start_);
-    const std::string_view code = StatusCodeName(status.code());
+    const std::string code = StatusCodeName(status.code());
     metrics_.RecordRpc(method_, code, ms / 1000.0);
     LogEvent event("rpc");
     event.Add("method", method_)

@@ -216,7 +216,7 @@ absl::StatusOr<AllocateCall> ValidateRequest(const relayplan::v1::AllocateReques
   call.request.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
                                                 "metres per second", violations);
   call.request.mission.service_time_s =
-      NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
+      NonNegativeOrDefault(request.service_time_s(), kDefaultServiceTimeS, "service_time_s", "seconds", violations);
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   std::optional<ClusterOrder> order;
@@ -254,7 +254,7 @@ absl::StatusOr<PlanDeploymentCall> ValidateRequest(const relayplan::v1::PlanDepl
   call.request.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
                                                 "metres per second", violations);
   call.request.mission.service_time_s =
-      NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
+      NonNegativeOrDefault(request.service_time_s(), kDefaultServiceTimeS, "service_time_s", "seconds", violations);
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());

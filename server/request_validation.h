@@ -28,6 +28,7 @@
 #include "core/order/strategy.h"
 #include "core/relay/relay_tree.h"
 #include "proto/api/fleet_conversion.h"
+#include "proto/api/request_defaults.h"
 #include "relayplan/v1/planner_service.pb.h"
 #include "server/map_cache.h"
 #include "core/planner/pipeline.h"
@@ -35,8 +36,9 @@
 
 namespace relayplan::server {
 
-inline constexpr double kDefaultCommRangeM = 10.0;
-inline constexpr double kDefaultSpeedMps = 0.2;
+using api::kDefaultCommRangeM;
+using api::kDefaultServiceTimeS;
+using api::kDefaultSpeedMps;
 
 struct ResolvedMap {
   // The grid with the request's blocking rule.

@@ -9,7 +9,7 @@
 #ifndef RELAYPLAN_SERVER_STATUS_CONVERSION_H_
 #define RELAYPLAN_SERVER_STATUS_CONVERSION_H_
 
-#include <string_view>
+#include <string>
 
 #include "absl/status/status.h"
 #include "grpcpp/support/status.h"
@@ -19,7 +19,7 @@ namespace relayplan::server {
 [[nodiscard]] grpc::Status ToGrpcStatus(const absl::Status& status);
 
 // "OK", "INVALID_ARGUMENT", ... (metrics labels, logs).
-[[nodiscard]] std::string_view StatusCodeName(absl::StatusCode code);
+[[nodiscard]] std::string StatusCodeName(absl::StatusCode code);
 
 }  // namespace relayplan::server
 

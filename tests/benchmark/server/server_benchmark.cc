@@ -1,7 +1,8 @@
 // DESIGN.md's default scenario (default map, BS centre, 200 goals seed 1,
 // 20 robots, C1) planned in-process (core's PlanDeployment, warm cache) and
 // through a real relayplan-server on 127.0.0.1 (grid sent once, then the
-// digest; warm), and an 8-client load reporting plans/s and p50/p99 latency.
+// digest; warm), through the same service on an in-process channel
+// (relayctl --local), and an 8-client load reporting plans/s and p50/p99 latency.
 // Targets (DESIGN.md / issue 6): loopback within 1.2x of in-process. The
 // plan message benchmarks show the wire share: building, serialising, parsing.
 #include <algorithm>
@@ -20,6 +21,9 @@
 #include "proto/api/fleet_conversion.h"
 #include "proto/api/grid_conversion.h"
 #include "proto/api/plan_conversion.h"
+#include "server/json_log.h"
+#include "server/server_runner.h"
+#include "spdlog/spdlog.h"
 #include "tests/integration/planning_scenarios.h"
 #include "tests/integration/server_process.h"
 
@@ -154,6 +158,38 @@ void BM_LoopbackWarm(benchmark::State& state) {
   state.counters["server_ms"] = benchmark::Counter(server_ms / static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_LoopbackWarm)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same call through the service in this process, on an in-process
+// channel (what relayctl --local does): the wire without the socket.
+void BM_InProcessChannelWarm(benchmark::State& state) {
+  server::ConfigureLogging(/*json=*/false);
+  spdlog::set_level(spdlog::level::off);  // one line per call otherwise
+  server::ServerOptions options;
+  options.listen.clear();
+  options.drain_delay = std::chrono::milliseconds(0);
+  auto server = server::PlannerServer::Start(options);
+  if (!server.ok()) {
+    state.SkipWithError(std::string(server.status().message()).c_str());
+    return;
+  }
+  auto stub = pb::DeploymentPlanner::NewStub((*server)->InProcessChannel());
+  {
+    const pb::PlanDeploymentRequest first =
+        DefaultScenario(kGoals, kRobots, 1, pb::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS, true);
+    pb::PlanDeploymentResponse response;
+    auto context = ContextWithDeadline(std::chrono::seconds(120));
+    (void)stub->PlanDeployment(context.get(), first, &response);  // grid cached, fields warm
+  }
+  const pb::PlanDeploymentRequest request =
+      DefaultScenario(kGoals, kRobots, 1, pb::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS, false);
+  for (auto _ : state) {
+    pb::PlanDeploymentResponse response;
+    auto context = ContextWithDeadline(std::chrono::seconds(120));
+    const grpc::Status status = stub->PlanDeployment(context.get(), request, &response);
+    if (!status.ok()) state.SkipWithError(status.error_message().c_str());
+  }
+}
+BENCHMARK(BM_InProcessChannelWarm)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // 8 clients, each with its own connection, for a fixed number of plans each;
 // reports plans/s and latency percentiles.
