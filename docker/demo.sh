@@ -17,6 +17,9 @@ build_dir="${RELAYPLAN_BUILD_DIR:-build}"
 
 bash docker/install-deps.sh build
 
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"   # cache hits across checkouts
+export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
+
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build_dir" --target relayplan-server relayctl
 

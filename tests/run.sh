@@ -18,6 +18,11 @@ done
 
 bash docker/install-deps.sh test
 
+# ccache keys on paths relative to the checkout, so a fresh clone in another
+# folder (CI) reuses what earlier builds of the same sources compiled.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$top}"
+export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
+
 jobs="$(nproc)"
 if [ "$sanitize" -eq 1 ]; then
   build_dir="${RELAYPLAN_BUILD_DIR:-build-asan}"
