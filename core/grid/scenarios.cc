@@ -1,5 +1,6 @@
 #include "core/grid/scenarios.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -103,6 +104,21 @@ Point2 NearestFreeToCentre(const OccupancyGrid& grid) {
     return grid.CellCentre(Cell{grid.width() / 2, grid.height() / 2});
   }
   return grid.CellCentre(best_index);
+}
+
+Point2 NearestFreeToCentreOfLargestComponent(const OccupancyGrid& grid) {
+  std::vector<uint8_t> seen(static_cast<size_t>(grid.cell_count()), 0);
+  std::vector<CellIndex> largest;
+  for (CellIndex c = 0; c < grid.cell_count(); ++c) {
+    if (grid.IsBlocked(c) || seen[static_cast<size_t>(c)] != 0) continue;
+    std::vector<CellIndex> component = ReachableFreeCells(grid, grid.CellCentre(c));
+    for (const CellIndex i : component) seen[static_cast<size_t>(i)] = 1;
+    if (component.size() > largest.size()) largest = std::move(component);
+  }
+  OccupancyMessage only_largest = grid.message();  // same geometry, the rest blocked
+  std::fill(only_largest.data.begin(), only_largest.data.end(), int8_t{100});
+  for (const CellIndex i : largest) only_largest.data[static_cast<size_t>(i)] = 0;
+  return NearestFreeToCentre(*OccupancyGrid::Create(std::move(only_largest)));
 }
 
 std::vector<CellIndex> ReachableFreeCells(const OccupancyGrid& grid, const Point2& from) {

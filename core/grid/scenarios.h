@@ -40,6 +40,12 @@ const OccupancyGrid& DefaultMap();
 [[nodiscard]] OccupancyGrid MakeLargeScenarioGrid(uint32_t seed = 1);
 // The free cell centre nearest the grid's centre (ties: smaller cell index).
 [[nodiscard]] Point2 NearestFreeToCentre(const OccupancyGrid& grid);
+// The same within the largest 4-connected free component (ties between
+// components of equal size: the one holding the smaller cell index). SLAM
+// maps can have a small pocket at their centre (uos_avz does), which would
+// put every goal in BS range. The grid centre cell when no cell is free.
+// O(cells).
+[[nodiscard]] Point2 NearestFreeToCentreOfLargestComponent(const OccupancyGrid& grid);
 
 // The free cells 4-connected to `from` (row-major indices, ascending).
 // Empty when `from` is outside the map or blocked.

@@ -1,7 +1,6 @@
 // Relay-tree construction (issue targets: default scenario, BS centre, range
 // 10 m, uniform random reachable goals; fields computed inside each iteration
 // with a cold cache). Counters: clusters, relays, relays per served goal.
-#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -98,24 +97,6 @@ void BM_RelayTreeGridSide(benchmark::State& state) {
 }
 BENCHMARK(BM_RelayTreeGridSide)->Arg(500)->Arg(1000)->Arg(1414)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// NearestFreeToCentre within the largest 4-connected free component: SLAM
-// maps can have a small pocket at their centre (uos_avz does), which would
-// put every goal in BS range.
-Point2 CentreOfLargestComponent(const OccupancyGrid& grid) {
-  std::vector<uint8_t> seen(static_cast<size_t>(grid.cell_count()), 0);
-  std::vector<CellIndex> largest;
-  for (CellIndex c = 0; c < grid.cell_count(); ++c) {
-    if (grid.IsBlocked(c) || seen[static_cast<size_t>(c)] != 0) continue;
-    std::vector<CellIndex> component = ReachableFreeCells(grid, grid.CellCentre(c));
-    for (const CellIndex i : component) seen[static_cast<size_t>(i)] = 1;
-    if (component.size() > largest.size()) largest = std::move(component);
-  }
-  OccupancyMessage only_largest = grid.message();  // same geometry, the rest blocked
-  std::fill(only_largest.data.begin(), only_largest.data.end(), int8_t{100});
-  for (const CellIndex i : largest) only_largest.data[static_cast<size_t>(i)] = 0;
-  return NearestFreeToCentre(OccupancyGrid::Create(std::move(only_largest)).value());
-}
-
 void BM_RelayTreeSharedMap(benchmark::State& state, const std::string& relative) {
   const char* source = std::getenv("RELAYPLAN_SOURCE_DIR");
   const std::string path = std::string(source ? source : ".") + "/../shared/maps/" + relative;
@@ -125,7 +106,7 @@ void BM_RelayTreeSharedMap(benchmark::State& state, const std::string& relative)
     return;
   }
   const OccupancyGrid grid = OccupancyGrid::Create(*std::move(message)).value();
-  RunCold(state, grid, CentreOfLargestComponent(grid), 200);
+  RunCold(state, grid, NearestFreeToCentreOfLargestComponent(grid), 200);
 }
 BENCHMARK_CAPTURE(BM_RelayTreeSharedMap, willow, std::string("willow_garage/willow-2010-02-18-0.10.yaml"))
     ->Unit(benchmark::kMillisecond);

@@ -147,6 +147,33 @@ TEST(NearestFreeToCentreTest, BreaksTiesBySmallerIndex) {
   EXPECT_EQ(NearestFreeToCentre(full), (Point2{1.5, 0.5}));
 }
 
+TEST(NearestFreeToCentreOfLargestComponentTest, SkipsAPocketAtTheCentre) {
+  // 7 x 3 (row 0 first): a one-cell pocket at the centre (3, 1), five free
+  // cells on the left (x 0-1, (1, 2) blocked), six on the right (x 5-6).
+  const std::vector<int8_t> data = {
+      0, 0, 100, 100, 100, 0, 0,  // y = 0
+      0, 0, 100, 0, 100, 0, 0,    // y = 1
+      0, 100, 100, 100, 100, 0, 0,  // y = 2
+  };
+  const OccupancyGrid grid = SmallGrid(7, 3, data);
+  EXPECT_EQ(NearestFreeToCentre(grid), (Point2{3.5, 1.5}));
+  EXPECT_EQ(NearestFreeToCentreOfLargestComponent(grid), (Point2{5.5, 1.5}));
+}
+
+TEST(NearestFreeToCentreOfLargestComponentTest, EqualComponentsPreferTheSmallerIndexAndAFullGridItsCentre) {
+  // Six free cells on each side: the left one holds cell 0.
+  const std::vector<int8_t> data = {
+      0, 0, 100, 100, 100, 0, 0,  //
+      0, 0, 100, 0, 100, 0, 0,    //
+      0, 0, 100, 100, 100, 0, 0,  //
+  };
+  EXPECT_EQ(NearestFreeToCentreOfLargestComponent(SmallGrid(7, 3, data)), (Point2{1.5, 1.5}));
+  EXPECT_EQ(NearestFreeToCentreOfLargestComponent(SmallGrid(2, 1, {100, 100})), (Point2{1.5, 0.5}));
+  // Every free cell connected: the same cell as NearestFreeToCentre.
+  const OccupancyGrid& office = DefaultMap();
+  EXPECT_EQ(NearestFreeToCentreOfLargestComponent(office), NearestFreeToCentre(office));
+}
+
 TEST(ReachableFreeCellsTest, FollowsFourConnectivity) {
   // 0 . #      row 2
   // # # .      row 1 (diagonal only: not connected)
