@@ -7,6 +7,9 @@
 #                       (wire messages + libpng; no core, no gRPC)
 #   relayplan::relayctl_lib  relayctl's pieces (flags, inputs, local planner),
 #                       linking api + core for --local
+#   relayplan::eval     the evaluation runner (issue 12): the paper's Sect. 6
+#                       grid in-process through the core facade, one CSV row
+#                       per run (core + yaml-cpp; no proto, no gRPC)
 #   relayctl            the CLI (DESIGN.md "The CLI contract")
 relayplan_cc_library(NAME client
   HDRS deployment_planner_client.h status_text.h
@@ -27,6 +30,13 @@ relayplan_cc_library(NAME relayctl_lib
        absl::strings
   PRIVATE_DEPS relayplan::planner relayplan::mission relayplan::order relayplan::relay relayplan::comm
                relayplan::fmm absl::str_format Threads::Threads)
+
+relayplan_cc_library(NAME eval
+  HDRS eval_runner.h
+  SRCS eval_runner.cc
+  DEPS relayplan::common relayplan::order absl::status absl::statusor
+  PRIVATE_DEPS relayplan::planner relayplan::mission relayplan::relay relayplan::comm relayplan::fmm
+               relayplan::grid yaml-cpp absl::strings absl::str_format Threads::Threads)
 
 add_executable(relayctl relayctl.cc)
 target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::api

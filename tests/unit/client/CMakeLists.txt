@@ -10,3 +10,7 @@ relayplan_cc_test(NAME cli_test
 relayplan_cc_test(NAME deployment_planner_client_test
   SRCS deployment_planner_client_test.cc
   DEPS relayplan::client relayplan::proto relayplan::grpc_health_proto gRPC::grpc++ absl::synchronization)
+
+relayplan_cc_test(NAME eval_runner_test
+  SRCS eval_runner_test.cc
+  DEPS relayplan::eval relayplan::grid absl::strings absl::str_format)
