@@ -54,14 +54,19 @@ add_library(relayplan_proto_generated STATIC
   relayplan/v1/plan.proto
   relayplan/v1/planner_service.proto
   relayplan/v1/relay_tree.proto)
-protobuf_generate(TARGET relayplan_proto_generated LANGUAGE cpp)
-protobuf_generate(TARGET relayplan_proto_generated LANGUAGE grpc
-  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
-  PLUGIN ${RELAYPLAN_GRPC_PLUGIN})
+# google/api/annotations.proto (the google.api.http routes) is imported from
+# the googleapis folder; IMPORT_DIRS comes after this folder, so our output
+# paths stay relayplan/v1/x.pb.h.
 find_path(RELAYPLAN_GOOGLEAPIS_DIR google/rpc/status.proto
   PATHS /usr/share/gocode/src/github.com/gogo/googleapis REQUIRED NO_DEFAULT_PATH)
+protobuf_generate(TARGET relayplan_proto_generated LANGUAGE cpp IMPORT_DIRS ${RELAYPLAN_GOOGLEAPIS_DIR})
+protobuf_generate(TARGET relayplan_proto_generated LANGUAGE grpc
+  GENERATE_EXTENSIONS .grpc.pb.h .grpc.pb.cc
+  IMPORT_DIRS ${RELAYPLAN_GOOGLEAPIS_DIR}
+  PLUGIN ${RELAYPLAN_GRPC_PLUGIN})
 relayplan_generate_system_protos(TARGET relayplan_proto_generated ROOT ${RELAYPLAN_GOOGLEAPIS_DIR}
-  FILES google/rpc/status.proto google/rpc/error_details.proto)
+  FILES google/rpc/status.proto google/rpc/error_details.proto google/api/http.proto
+        google/api/annotations.proto)
 target_include_directories(relayplan_proto_generated SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(relayplan_proto_generated PUBLIC protobuf::libprotobuf gRPC::grpc++)
 add_library(relayplan::proto_generated ALIAS relayplan_proto_generated)

@@ -35,9 +35,14 @@ def main():
         well_known = str(importlib.resources.files("grpc_tools") / "_proto")
         protos = [os.path.join("relayplan/v1", name) for name in sorted(os.listdir(os.path.join(proto_dir, "relayplan/v1")))
                   if name.endswith(".proto")]
-        if protoc.main(["protoc", f"-I{proto_dir}", f"-I{well_known}", f"--python_out={stubs}",
+        googleapis = "/usr/share/gocode/src/github.com/gogo/googleapis"  # google/api/annotations.proto
+        if protoc.main(["protoc", f"-I{proto_dir}", f"-I{googleapis}", f"-I{well_known}", f"--python_out={stubs}",
                         f"--grpc_python_out={stubs}"] + protos) != 0:
             print("FAIL: protoc on proto/")
+            return 1
+        if protoc.main(["protoc", f"-I{googleapis}", f"-I{well_known}", f"--python_out={stubs}",
+                        "google/api/http.proto", "google/api/annotations.proto"]) != 0:
+            print("FAIL: protoc on google/api")
             return 1
         health_dir = "/usr/share/grpc-proto/grpc/health/v1"
         if protoc.main(["protoc", f"-I{health_dir}", f"--python_out={stubs}", f"--grpc_python_out={stubs}",
