@@ -46,6 +46,11 @@ ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain; with --tls_key serv
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert.");
 ABSL_FLAG(std::string, tls_client_ca, "",
           "PEM CA bundle; when given, clients must present a certificate it signed (mutual TLS).");
+ABSL_FLAG(std::string, http_listen, "",
+          "HTTP/JSON address HOST:PORT for POST /v1/<rpc> (the google.api.http routes); empty turns it off; port 0 "
+          "picks a free port (see --http_port_file).");
+ABSL_FLAG(std::string, http_port_file, "", "If set, write the bound HTTP/JSON port (one decimal line) to this file.");
+ABSL_FLAG(int, http_threads, 8, "HTTP/JSON requests served at once (each waits for its gRPC call).");
 ABSL_FLAG(bool, reflection, false, "Serve grpc.reflection.v1alpha server reflection.");
 ABSL_FLAG(bool, log_json, false, "Log JSON lines instead of text.");
 
@@ -76,7 +81,7 @@ int main(int argc, char** argv) {
       "(relayplan.v1.DeploymentPlanner, grpc.health.v1, optional reflection and Prometheus metrics).\n"
       "SIGTERM or SIGINT drains: health NOT_SERVING, --drain_delay_s, then --drain_grace_s for in-flight calls, "
       "exit 0.\n"
-      "Usage: relayplan-server [--listen HOST:PORT] [--metrics_listen HOST:PORT] [flags]");
+      "Usage: relayplan-server [--listen HOST:PORT] [--http_listen HOST:PORT] [--metrics_listen HOST:PORT] [flags]");
   // --help lists this file's flags (absl would look for a file named after
   // the program).
   absl::FlagsUsageConfig usage;
@@ -110,6 +115,8 @@ int main(int argc, char** argv) {
   options.tls_key = absl::GetFlag(FLAGS_tls_key);
   options.tls_client_ca = absl::GetFlag(FLAGS_tls_client_ca);
   options.reflection = absl::GetFlag(FLAGS_reflection);
+  options.http_listen = absl::GetFlag(FLAGS_http_listen);
+  options.http_threads = absl::GetFlag(FLAGS_http_threads);
 
   auto server = relayplan::server::PlannerServer::Start(options);
   if (!server.ok()) {
@@ -127,10 +134,17 @@ int main(int argc, char** argv) {
     relayplan::server::LogEvent("start_failed").Add("error", "cannot write --metrics_port_file " + metrics_port_file).Error();
     return 1;
   }
+  const std::string http_port_file = absl::GetFlag(FLAGS_http_port_file);
+  if (!http_port_file.empty() && (*server)->http_port() != 0 &&
+      !WritePortFile(http_port_file, (*server)->http_port())) {
+    relayplan::server::LogEvent("start_failed").Add("error", "cannot write --http_port_file " + http_port_file).Error();
+    return 1;
+  }
   relayplan::server::LogEvent("serving")
       .Add("listen", options.listen)
       .Add("port", (*server)->port())
       .Add("metrics_port", (*server)->metrics_port())
+      .Add("http_port", (*server)->http_port())
       .Add("tls", !options.tls_cert.empty())
       .Add("mutual_tls", !options.tls_client_ca.empty())
       .Add("reflection", options.reflection)

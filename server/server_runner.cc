@@ -13,6 +13,7 @@
 #include "grpcpp/impl/service_type.h"
 #include "server/concurrency_limiter.h"
 #include "server/deployment_planner_service.h"
+#include "server/http_gateway.h"
 #include "server/json_log.h"
 #include "server/map_cache.h"
 #include "server/planner_adapter.h"
@@ -109,10 +110,29 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
     }
     server->metrics_port_ = *metrics_port;
   }
+
+  if (!options.http_listen.empty()) {
+    grpc::ChannelArguments arguments;
+    arguments.SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes));
+    arguments.SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes));
+    HttpGatewayOptions http;
+    http.listen = options.http_listen;
+    http.max_message_bytes = options.max_message_bytes;
+    http.threads = options.http_threads;
+    absl::StatusOr<std::unique_ptr<HttpGateway>> gateway =
+        HttpGateway::Start(http, server->server_->InProcessChannel(arguments));
+    if (!gateway.ok()) {
+      server->server_->Shutdown();
+      return gateway.status();
+    }
+    server->http_ = *std::move(gateway);
+    server->http_port_ = server->http_->port();
+  }
   return server;
 }
 
 PlannerServer::~PlannerServer() {
+  if (http_ != nullptr) http_->Stop();  // its handlers finish their in-process calls first
   if (server_ != nullptr) {
     server_->Shutdown(std::chrono::system_clock::now());
     server_->Wait();
@@ -131,6 +151,7 @@ void PlannerServer::Drain() {
   std::this_thread::sleep_for(options_.drain_delay);
   const auto start = std::chrono::steady_clock::now();
   server_->Shutdown(std::chrono::system_clock::now() + options_.drain_grace);
+  if (http_ != nullptr) http_->Stop();
   LogEvent("drain_end")
       .Add("shutdown_ms",
            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count())

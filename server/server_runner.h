@@ -7,7 +7,8 @@
 //   Drain(): health NOT_SERVING (watchers see it at once) -> wait
 //   drain_delay (load balancers and probes notice) -> Shutdown(now + grace):
 //   no new calls, in-flight calls get until the deadline, then everything
-//   still open (e.g. health Watch streams) is cancelled -> Wait() returns.
+//   still open (e.g. health Watch streams) is cancelled -> the HTTP gateway
+//   stops -> Wait() returns.
 //
 // Thread safety: Drain may be called from any thread, once; Wait from one.
 #ifndef RELAYPLAN_SERVER_SERVER_RUNNER_H_
@@ -29,6 +30,7 @@ class Service;
 namespace relayplan::server {
 
 class ConcurrencyLimiter;
+class HttpGateway;
 class MapCache;
 class Planner;
 class ServerMetrics;
@@ -48,6 +50,9 @@ struct ServerOptions {
   std::string tls_key;        // PEM file
   std::string tls_client_ca;  // PEM file; enables mutual TLS
   bool reflection = false;
+  // HTTP/JSON gateway (server/http_gateway.h) HOST:PORT; empty: off.
+  std::string http_listen;
+  int http_threads = 8;
 };
 
 class PlannerServer {
@@ -62,6 +67,8 @@ class PlannerServer {
   [[nodiscard]] int port() const { return port_; }
   // The bound metrics port, or 0 when metrics are off.
   [[nodiscard]] int metrics_port() const { return metrics_port_; }
+  // The bound HTTP/JSON port, or 0 when the gateway is off.
+  [[nodiscard]] int http_port() const { return http_port_; }
 
   // The drain sequence above; returns when Shutdown has finished.
   void Drain();
@@ -78,8 +85,10 @@ class PlannerServer {
   std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<grpc::Service> service_;
   std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<HttpGateway> http_;  // forwards to server_ in-process
   int port_ = 0;
   int metrics_port_ = 0;
+  int http_port_ = 0;
 };
 
 }  // namespace relayplan::server

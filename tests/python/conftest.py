@@ -1,0 +1,92 @@
+"""Fixtures of the Python client tests: a real relayplan-server on a loopback
+port (started once per session, stopped by its PID), and paths.
+
+Environment (set by ctest, tests/python/CMakeLists.txt):
+  RELAYPLAN_SERVER_BINARY  relayplan-server
+  RELAYCTL_BINARY          relayctl
+  RELAYPLAN_SOURCE_DIR     the repository top
+"""
+import os
+import subprocess
+import tempfile
+import time
+
+import pytest
+
+SOURCE_DIR = os.environ.get("RELAYPLAN_SOURCE_DIR",
+                            os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+EXAMPLES = os.path.join(SOURCE_DIR, "examples")
+
+
+def _read_port(path, process, seconds=30):
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline and process.poll() is None:
+        try:
+            with open(path) as f:
+                port = int(f.read().strip() or 0)
+            if port:
+                return port
+        except (OSError, ValueError):
+            pass
+        time.sleep(0.02)
+    raise RuntimeError("relayplan-server did not start")
+
+
+class Server:
+    def __init__(self, *flags):
+        self.work = tempfile.TemporaryDirectory(prefix="relayplan-pytest-")
+        port_file = os.path.join(self.work.name, "port")
+        http_port_file = os.path.join(self.work.name, "http_port")
+        self.log_path = os.path.join(self.work.name, "server.log")
+        self.log = open(self.log_path, "w")
+        self.process = subprocess.Popen(
+            [os.environ["RELAYPLAN_SERVER_BINARY"], "--listen=127.0.0.1:0", f"--port_file={port_file}",
+             "--http_listen=127.0.0.1:0", f"--http_port_file={http_port_file}", "--drain_delay_s=0",
+             "--drain_grace_s=2", *flags], stdout=self.log, stderr=self.log)
+        try:
+            self.port = _read_port(port_file, self.process)
+            self.http_port = _read_port(http_port_file, self.process)
+        except RuntimeError:
+            self.stop()
+            raise
+        self.target = f"127.0.0.1:{self.port}"
+
+    def stop(self):
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        self.log.close()
+
+    def log_text(self):
+        with open(self.log_path) as f:
+            return f.read()
+
+
+@pytest.fixture(scope="session")
+def server():
+    running = Server()
+    yield running
+    running.stop()
+
+
+@pytest.fixture()
+def fresh_server():
+    """A server of this test alone (an empty map cache)."""
+    running = Server()
+    yield running
+    running.stop()
+
+
+@pytest.fixture(scope="session")
+def office_map():
+    return os.path.join(EXAMPLES, "maps", "office.yaml")
+
+
+@pytest.fixture(scope="session")
+def office_goals():
+    import relayplan
+    return relayplan.read_points_csv(os.path.join(EXAMPLES, "data", "office_goals.csv"))
