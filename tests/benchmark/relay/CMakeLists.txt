@@ -1,3 +1,3 @@
 relayplan_cc_benchmark(NAME relay_benchmark
   SRCS relay_benchmark.cc
-  DEPS relayplan::relay relayplan::grid absl::strings)
+  DEPS relayplan::relay relayplan::grid absl::strings absl::flat_hash_map)

@@ -1,11 +1,15 @@
 // Relay-tree construction (issue targets: default scenario, BS centre, range
 // 10 m, uniform random reachable goals; fields computed inside each iteration
-// with a cold cache). Counters: clusters, relays, relays per served goal.
+// with a cold cache). Counters: clusters, relays (robots the clusters need,
+// summed), relays per served goal, relay posts (distinct cells of chains and
+// x_mc), shared posts (posts on two or more clusters' chain or x_mc) and
+// their share of the posts.
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "benchmark/benchmark.h"
 #include "core/comm/line_of_sight_model.h"
@@ -29,14 +33,24 @@ std::vector<Goal> MakeGoals(const std::vector<Point2>& positions) {
 void ReportTree(benchmark::State& state, const RelayTree& tree) {
   int relays = 0;
   int served = 0;
+  absl::flat_hash_map<CellIndex, int> clusters_on_post;
   for (const Cluster& c : tree.clusters) {
     relays += c.relays_required();
     served += static_cast<int>(c.goals.size());
+    if (c.at_base_station) continue;
+    for (const GridPosition& p : c.chain) ++clusters_on_post[p.index];
+    ++clusters_on_post[c.x_mc.index];
   }
+  int shared = 0;
+  for (const auto& [post, clusters] : clusters_on_post) shared += clusters > 1 ? 1 : 0;
+  const auto posts = static_cast<double>(clusters_on_post.size());
   state.counters["clusters"] = static_cast<double>(tree.clusters.size());
   state.counters["relays"] = relays;
   state.counters["relays_per_served_goal"] = served > 0 ? static_cast<double>(relays) / served : 0.0;
   state.counters["clusters_per_goal"] = static_cast<double>(tree.clusters.size()) / tree.goals.size();
+  state.counters["relay_posts"] = posts;
+  state.counters["shared_posts"] = shared;
+  state.counters["shared_post_share"] = posts > 0 ? shared / posts : 0.0;
 }
 
 void RunCold(benchmark::State& state, const OccupancyGrid& grid, const Point2& bs, int goal_count) {
