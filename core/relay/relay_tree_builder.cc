@@ -289,6 +289,9 @@ class CoverageBuckets {
   size_t cursor_ = 0;
 };
 
+// The chain outward from the BS along `path` (x_mc first, the BS last): from
+// the BS, each next relay is the path point farthest toward x_mc that is
+// linked to the previous relay, until x_mc is linked to the last one.
 absl::StatusOr<std::vector<GridPosition>> BuildChain(const OccupancyGrid& grid, const CommunicationModel& model,
                                                      CellIndex x_mc, CellIndex base_station,
                                                      const std::vector<CellIndex>& path) {
@@ -297,13 +300,15 @@ absl::StatusOr<std::vector<GridPosition>> BuildChain(const OccupancyGrid& grid, 
   }
   const double range_cells = model.range_m() / grid.resolution();
   const double max_squared = range_cells * range_cells * (1.0 + 1e-9);
-  std::vector<GridPosition> reversed;
-  size_t last = 0;
-  CellIndex current = x_mc;
-  while (!model.Linked(grid, current, base_station)) {
+  std::vector<GridPosition> chain;
+  size_t last = path.size() - 1;  // the previous relay's place on the path
+  CellIndex current = base_station;
+  while (!model.Linked(grid, current, x_mc)) {
     const Cell c = grid.CellOf(current);
-    size_t next = 0;
-    for (size_t j = path.size() - 1; j > last; --j) {
+    size_t next = last;
+    // path[0] is x_mc, not linked; the first linked point from there on is
+    // the farthest along.
+    for (size_t j = 1; j < last; ++j) {
       const Cell p = grid.CellOf(path[j]);
       const double dx = p.x - c.x;
       const double dy = p.y - c.y;
@@ -313,16 +318,15 @@ absl::StatusOr<std::vector<GridPosition>> BuildChain(const OccupancyGrid& grid, 
         break;
       }
     }
-    if (next == 0) {
+    if (next == last) {
       return absl::InternalError(absl::StrCat("the relay chain to cell ", x_mc, " cannot advance past cell ",
                                               current, " along its Voronoi path"));
     }
     last = next;
     current = path[next];
-    reversed.push_back(PositionOf(grid, current));
+    chain.push_back(PositionOf(grid, current));
   }
-  std::reverse(reversed.begin(), reversed.end());
-  return reversed;
+  return chain;
 }
 
 }  // namespace

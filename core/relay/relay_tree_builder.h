@@ -17,16 +17,26 @@
 //    the base-station cluster, which comes first when present). Implemented as lazy greedy over a max-heap: counts only decrease, so a
 //    popped entry whose count is current is the true maximum.
 // 4. The chain of cluster k follows the Voronoi path (the descent, from x_mc
-//    to the BS, of the field from the BS with speed = distance to obstacles).
-//    Starting at x_mc, while the BS is not linked to the last relay, the next
-//    relay is the path point farthest along the path (anywhere after the last
-//    relay) that is linked to the last relay. The chain lists those relays BS
-//    → x_mc, x_mc excluded; the cluster needs len(chain) + 1 relay robots.
+//    to the BS, of the field from the BS with speed = distance to obstacles),
+//    placed outward from the BS: starting at the BS, while x_mc is not linked
+//    to the last relay (the BS at first), the next relay is the path point
+//    farthest toward x_mc (anywhere between the last relay and x_mc) that is
+//    linked to the last relay. The chain lists those relays BS → x_mc, x_mc
+//    excluded; the cluster needs len(chain) + 1 relay robots. Descents that
+//    meet coincide from there to the BS, so two clusters' paths share a
+//    prefix from the BS, and their chains share every relay up to the first
+//    one that either chain places beyond that prefix (each relay depends
+//    only on the previous one and the path; a relay whose farthest linked
+//    point lies on the prefix for both paths is the same cell). Until 2026-12
+//    chains were placed from x_mc toward the BS, which gave chains sharing a
+//    corridor different cells.
 //
 // Guarantees (checked by ValidateRelayTree and the property tests): every
 // served goal is linked to its cluster's x_mc (or to the BS for cluster 0);
 // consecutive chain positions, the first relay and the BS, and the last relay
-// and x_mc are linked; every relay position is a free cell reachable from the
+// and x_mc are linked, and no position of BS, chain, x_mc is linked to one two
+// or more places further on (ValidateChainPlacement checks the rule itself
+// against the Voronoi paths); every relay position is a free cell reachable from the
 // BS; every coverable goal is in exactly one cluster; the clusters' goal
 // counts never increase with k.
 //

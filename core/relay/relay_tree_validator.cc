@@ -1,6 +1,9 @@
 #include "core/relay/relay_tree_validator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -29,7 +32,88 @@ absl::Status CheckPosition(const OccupancyGrid& grid, const GridPosition& p, con
   return absl::OkStatus();
 }
 
+// Position i of a cluster's BS -> chain -> x_mc sequence: the BS at 0, x_mc last.
+CellIndex ChainPosition(CellIndex bs, const Cluster& cluster, size_t i) {
+  if (i == 0) return bs;
+  return i <= cluster.chain.size() ? cluster.chain[i - 1].index : cluster.x_mc.index;
+}
+
+std::string PositionName(const Cluster& cluster, size_t i) {
+  if (i == 0) return "the BS";
+  return i <= cluster.chain.size() ? absl::StrCat("relay ", i - 1) : std::string("x_mc");
+}
+
+// Each position is the farthest linked one from the position before it, so
+// no position is linked to one two or more places further on.
+absl::Status CheckNoShortcut(const OccupancyGrid& grid, const CommunicationModel& model, CellIndex bs,
+                             const Cluster& cluster, const std::string& name) {
+  const size_t positions = cluster.chain.size() + 2;
+  for (size_t i = 0; i + 2 < positions; ++i) {
+    for (size_t j = i + 2; j < positions; ++j) {
+      if (model.Linked(grid, ChainPosition(bs, cluster, i), ChainPosition(bs, cluster, j))) {
+        return Violation(absl::StrCat(name, " ", PositionName(cluster, i), " is linked to ",
+                                      PositionName(cluster, j), ": the chain skips no position when placed outward"));
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
+
+absl::Status ValidateChainPlacement(const OccupancyGrid& grid, const RelayTree& tree, const CommunicationModel& model,
+                                    const VoronoiPathFunction& voronoi_path) {
+  const CellIndex bs = tree.base_station_cell.index;
+  for (const Cluster& cluster : tree.clusters) {
+    if (cluster.at_base_station) continue;
+    const std::string name = absl::StrCat("cluster ", cluster.id);
+    absl::StatusOr<std::vector<CellIndex>> found = voronoi_path(cluster.x_mc.index);
+    if (!found.ok()) return found.status();
+    // BS first, x_mc last.
+    std::vector<CellIndex> path(found->rbegin(), found->rend());
+    if (path.empty() || path.front() != bs || path.back() != cluster.x_mc.index) {
+      return Violation(absl::StrCat(name, " Voronoi path does not join x_mc to the BS"));
+    }
+    for (size_t i = 0; i < path.size(); ++i) {
+      if (path[i] < 0 || path[i] >= grid.cell_count() || grid.IsBlocked(path[i])) {
+        return Violation(absl::StrCat(name, " Voronoi path point ", i, " is not a free cell"));
+      }
+      if (i == 0) continue;
+      const Cell a = grid.CellOf(path[i - 1]);
+      const Cell b = grid.CellOf(path[i]);
+      if (std::max(std::abs(a.x - b.x), std::abs(a.y - b.y)) != 1) {
+        return Violation(absl::StrCat(name, " Voronoi path points ", i - 1, " and ", i, " are not 8-adjacent"));
+      }
+    }
+    // Place of each position on the path, the BS at 0 and x_mc last.
+    std::vector<size_t> place = {0};
+    for (size_t r = 0; r < cluster.chain.size(); ++r) {
+      const auto at = std::find(path.begin() + static_cast<std::ptrdiff_t>(place.back()) + 1, path.end() - 1,
+                                cluster.chain[r].index);
+      if (at == path.end() - 1) {
+        return Violation(absl::StrCat(name, " relay ", r, " is not on its Voronoi path beyond the position before it"));
+      }
+      place.push_back(static_cast<size_t>(at - path.begin()));
+    }
+    place.push_back(path.size() - 1);
+    for (size_t i = 1; i < place.size(); ++i) {
+      const CellIndex previous = path[place[i - 1]];
+      if (!model.Linked(grid, previous, path[place[i]])) {
+        return Violation(absl::StrCat(name, " ", PositionName(cluster, i), " is not linked to ",
+                                      PositionName(cluster, i - 1)));
+      }
+      if (i + 1 == place.size()) break;  // x_mc: nothing lies beyond it
+      for (size_t q = place[i] + 1; q < path.size(); ++q) {
+        if (model.Linked(grid, previous, path[q])) {
+          return Violation(absl::StrCat(name, " ", PositionName(cluster, i), " is not the farthest path point linked to ",
+                                        PositionName(cluster, i - 1), " (path point ", q, " of ", path.size(),
+                                        " is linked to it)"));
+        }
+      }
+    }
+  }
+  return absl::OkStatus();
+}
 
 absl::Status ValidateRelayTree(const OccupancyGrid& grid, const RelayTree& tree, const CommunicationModel& model) {
   if (tree.map_digest != grid.digest()) return Violation("the tree was made for another map (digest differs)");
@@ -78,6 +162,7 @@ absl::Status ValidateRelayTree(const OccupancyGrid& grid, const RelayTree& tree,
       if (!model.Linked(grid, previous, cluster.x_mc.index)) {
         return Violation(absl::StrCat(name, " x_mc is not linked to its last relay (or the BS)"));
       }
+      if (auto s = CheckNoShortcut(grid, model, bs, cluster, name); !s.ok()) return s;
     }
     for (size_t g = 0; g < cluster.goals.size(); ++g) {
       const int goal = cluster.goals[g];

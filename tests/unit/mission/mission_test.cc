@@ -89,15 +89,16 @@ TEST(MissionTest, CorridorNeedingTwoRelaysAndThreeRobots) {
   EXPECT_EQ(result.tree.clusters[0].relays_required(), 2);
   ASSERT_EQ(result.plan.services.size(), 1u);
   const Service& service = result.plan.services[0];
-  // Relays reach x = 5 and x = 15 at 25 s and 75 s; the visitor reaches the
+  // x_mc at 15 (10 m short of the goal), its one relay 10 m out from the BS:
+  // relays reach x = 10 and x = 15 at 50 s and 75 s; the visitor reaches the
   // goal 25 m away at 125 s and serves at once.
   EXPECT_DOUBLE_EQ(service.start_s, 125.0);
   EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 125.0);
   ASSERT_EQ(service.chain.size(), 2u);
-  EXPECT_EQ(service.chain[0].position, At(grid, 5, 1));
+  EXPECT_EQ(service.chain[0].position, At(grid, 10, 1));
   EXPECT_EQ(service.chain[1].position, At(grid, 15, 1));
   EXPECT_EQ(result.plan.relays_used, 2);
-  EXPECT_DOUBLE_EQ(result.plan.total_distance_m, 5.0 + 15.0 + 25.0);
+  EXPECT_DOUBLE_EQ(result.plan.total_distance_m, 10.0 + 15.0 + 25.0);
 }
 
 TEST(MissionTest, RelaysComeFirstAndServicesLastTheServiceTime) {
@@ -107,7 +108,7 @@ TEST(MissionTest, RelaysComeFirstAndServicesLastTheServiceTime) {
   request.base_station = At(grid, 0, 1);
   request.goals = {{"g", At(grid, 25, 1)}};
   // The robot near the goal is also the nearest to x_mc (15), so relay
-  // priority sends it there (9 m, 45 s), one BS robot to x = 5 (25 s), and the
+  // priority sends it there (9 m, 45 s), one BS robot to x = 10 (50 s), and the
   // other BS robot visits the goal (25 m, 125 s).
   request.robots = Team(2, request.base_station);
   request.robots.push_back({"near", At(grid, 24, 1)});

@@ -54,16 +54,26 @@ std::vector<Goal> Goals(const std::vector<Point2>& positions) {
 
 LineOfSightModel Model(double range) { return LineOfSightModel::Create(range).value(); }
 
+// The Voronoi paths of `tree`'s BS, from `cache`.
+VoronoiPathFunction PathsOf(FieldCache& cache, const OccupancyGrid& grid, const RelayTree& tree) {
+  const CellIndex bs = tree.base_station_cell.index;
+  return [&cache, &grid, bs](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs, from));
+    return std::move(path.cells);
+  };
+}
+
 absl::StatusOr<RelayTree> Build(const OccupancyGrid& grid, Point2 bs, std::vector<Point2> goals,
                                 const CommunicationModel& model) {
   FieldCache cache;
   auto tree = BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, model, cache);
   if (tree.ok()) {
-    const absl::Status valid = ValidateRelayTree(grid, *tree, model);
-    EXPECT_OK(valid);
+    EXPECT_OK(ValidateRelayTree(grid, *tree, model));
+    EXPECT_OK(ValidateChainPlacement(grid, *tree, model, PathsOf(cache, grid, *tree)));
   }
   return tree;
 }
+
 
 std::vector<Cell> ChainCells(const Cluster& cluster) {
   std::vector<Cell> cells;
@@ -95,9 +105,10 @@ TEST(RelayTreeTest, StraightCorridorNeedsExactlyThreeRelaysAndTheXmc) {
   ASSERT_EQ(tree.clusters.size(), 1u);
   const Cluster& cluster = tree.clusters[0];
   EXPECT_FALSE(cluster.at_base_station);
-  // Nearest covering cell to the BS is 10 m short of the goal.
+  // Nearest covering cell to the BS is 10 m short of the goal; relays every
+  // 10 m outward from the BS until x_mc (5 m on) is linked.
   EXPECT_EQ(cluster.x_mc.cell, (Cell{35, 1}));
-  EXPECT_THAT(ChainCells(cluster), ElementsAre(Cell{5, 1}, Cell{15, 1}, Cell{25, 1}));
+  EXPECT_THAT(ChainCells(cluster), ElementsAre(Cell{10, 1}, Cell{20, 1}, Cell{30, 1}));
   EXPECT_EQ(cluster.relays_required(), 4);
   EXPECT_THAT(cluster.goals, ElementsAre(0));
 }
@@ -124,8 +135,111 @@ TEST(RelayTreeTest, TwoRoomsShareOneXmcInTheCorridor) {
   EXPECT_EQ(tree.clusters[0].x_mc.cell, (Cell{10, 5}));  // the only cell within 4 m of both
   EXPECT_THAT(tree.clusters[0].goals, ElementsAre(0, 1));
   EXPECT_EQ(tree.clusters[0].relays_required(), static_cast<int>(tree.clusters[0].chain.size()) + 1);
-  // Along the corridor's middle row, 4 m per hop, until the BS sees a relay.
-  EXPECT_THAT(ChainCells(tree.clusters[0]), ElementsAre(Cell{2, 5}, Cell{6, 5}));
+  // Along the corridor's middle row outward from the BS, 4 m per hop, until
+  // x_mc (1 m past the second relay) is linked.
+  EXPECT_THAT(ChainCells(tree.clusters[0]), ElementsAre(Cell{5, 5}, Cell{9, 5}));
+}
+
+TEST(RelayTreeTest, ChainsAlongOneCorridorShareTheirPostsFromTheBaseStation) {
+  // A one-cell corridor 80 m long, BS at x = 0, range 10 m, goals at 45 and
+  // 78: two clusters (their covering cells 35-55 and 68-79 do not meet), x_mc
+  // at 35 and 68. Placed outward, both chains start 10, 20, 30; placed from
+  // x_mc (until 2026-12) they were 5, 15, 25 and 8, 18, ..., 58: no post shared.
+  const std::string wall(80, '#');
+  const OccupancyGrid grid = Draw({wall, std::string(80, '.'), wall});
+  const LineOfSightModel model = Model(10.0);
+  ASSERT_OK_AND_ASSIGN(RelayTree tree,
+                       Build(grid, Centre(grid, 0, 1), {Centre(grid, 45, 1), Centre(grid, 78, 1)}, model));
+  ASSERT_EQ(tree.clusters.size(), 2u);
+  EXPECT_EQ(tree.clusters[0].x_mc.cell, (Cell{35, 1}));
+  EXPECT_THAT(tree.clusters[0].goals, ElementsAre(0));
+  EXPECT_THAT(ChainCells(tree.clusters[0]), ElementsAre(Cell{10, 1}, Cell{20, 1}, Cell{30, 1}));
+  EXPECT_EQ(tree.clusters[1].x_mc.cell, (Cell{68, 1}));
+  EXPECT_THAT(tree.clusters[1].goals, ElementsAre(1));
+  EXPECT_THAT(ChainCells(tree.clusters[1]), ElementsAre(Cell{10, 1}, Cell{20, 1}, Cell{30, 1}, Cell{40, 1},
+                                                        Cell{50, 1}, Cell{60, 1}));
+  EXPECT_EQ(tree.clusters[1].relays_required(), 7);
+}
+
+// A trunk (row 25, x = 0..36) from the BS to a T junction with a corridor
+// (x = 36, y = 1..49) running both ways; a goal at each end.
+OccupancyGrid TJunction() {
+  std::vector<std::string> rows;
+  for (int y = 50; y >= 0; --y) {
+    std::string row(38, '#');
+    if (y >= 1 && y <= 49) row[36] = '.';
+    if (y == 25) std::fill(row.begin(), row.begin() + 37, '.');
+    rows.push_back(row);
+  }
+  return Draw(rows);
+}
+
+TEST(RelayTreeTest, ClustersBeyondAJunctionShareTheTrunkPosts) {
+  const OccupancyGrid grid = TJunction();
+  const LineOfSightModel model = Model(10.0);
+  // Goals at (36, 1) and (36, 49): x_mc 10 m short of each, at (36, 11) and
+  // (36, 39), both 36 + 14 m from the BS; the tie goes to the smaller index.
+  ASSERT_OK_AND_ASSIGN(RelayTree tree,
+                       Build(grid, Centre(grid, 0, 25), {Centre(grid, 36, 49), Centre(grid, 36, 1)}, model));
+  ASSERT_EQ(tree.clusters.size(), 2u);
+  EXPECT_EQ(tree.clusters[0].x_mc.cell, (Cell{36, 11}));
+  EXPECT_THAT(tree.clusters[0].goals, ElementsAre(1));
+  EXPECT_EQ(tree.clusters[1].x_mc.cell, (Cell{36, 39}));
+  EXPECT_THAT(tree.clusters[1].goals, ElementsAre(0));
+  // Outward: every 10 m along the trunk, then the junction (6 m on; nothing
+  // past it is in line of sight from (30, 25)), then 10 m into each branch,
+  // from where x_mc (4 m on) is linked.
+  EXPECT_THAT(ChainCells(tree.clusters[0]),
+              ElementsAre(Cell{10, 25}, Cell{20, 25}, Cell{30, 25}, Cell{36, 25}, Cell{36, 15}));
+  EXPECT_THAT(ChainCells(tree.clusters[1]),
+              ElementsAre(Cell{10, 25}, Cell{20, 25}, Cell{30, 25}, Cell{36, 25}, Cell{36, 35}));
+}
+
+TEST(RelayTreeTest, ValidatorRefusesAChainWithARelayToSpare) {
+  const std::string wall(50, '#');
+  const OccupancyGrid grid = Draw({wall, std::string(50, '.'), wall});
+  const LineOfSightModel model = Model(10.0);
+  ASSERT_OK_AND_ASSIGN(RelayTree tree, Build(grid, Centre(grid, 0, 1), {Centre(grid, 45, 1)}, model));
+  ASSERT_EQ(ChainCells(tree.clusters[0]).size(), 3u);
+  RelayTree spare = tree;  // 10, 15, 20, 30: 10 sees 20
+  std::vector<GridPosition>& chain = spare.clusters[0].chain;
+  chain.insert(chain.begin() + 1, GridPosition{grid.Index(15, 1), Cell{15, 1}, Centre(grid, 15, 1)});
+  EXPECT_THAT(ValidateRelayTree(grid, spare, model),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("cluster 0 relay 0 is linked to relay 2")));
+  RelayTree bs_sees_second = tree;  // 5, 10, 20, 30: the BS sees 10
+  bs_sees_second.clusters[0].chain.insert(bs_sees_second.clusters[0].chain.begin(),
+                                          GridPosition{grid.Index(5, 1), Cell{5, 1}, Centre(grid, 5, 1)});
+  EXPECT_THAT(ValidateRelayTree(grid, bs_sees_second, model),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("the BS is linked to relay 1")));
+}
+
+TEST(RelayTreeTest, ChainPlacementRefusesChainsPlacedFromTheXmc) {
+  const std::string wall(50, '#');
+  const OccupancyGrid grid = Draw({wall, std::string(50, '.'), wall});
+  const LineOfSightModel model = Model(10.0);
+  FieldCache cache;
+  ASSERT_OK_AND_ASSIGN(RelayTree tree,
+                       BuildRelayTree(grid, RelayTreeRequest{Centre(grid, 0, 1), Goals({Centre(grid, 45, 1)})},
+                                      model, cache));
+  ASSERT_OK(ValidateChainPlacement(grid, tree, model, PathsOf(cache, grid, tree)));
+  // The chain placed from x_mc (35) toward the BS: 5, 15, 25. Its links hold
+  // and it skips nothing, but 5 is not the farthest cell the BS sees.
+  RelayTree inward = tree;
+  inward.clusters[0].chain.clear();
+  for (int x : {5, 15, 25}) inward.clusters[0].chain.push_back({grid.Index(x, 1), Cell{x, 1}, Centre(grid, x, 1)});
+  ASSERT_OK(ValidateRelayTree(grid, inward, model));
+  EXPECT_THAT(ValidateChainPlacement(grid, inward, model, PathsOf(cache, grid, inward)),
+              StatusIs(absl::StatusCode::kFailedPrecondition,
+                       HasSubstr("cluster 0 relay 0 is not the farthest path point linked to the BS")));
+  RelayTree off_path = tree;
+  off_path.clusters[0].chain[1].index = grid.Index(20, 0);  // a wall cell, not on the path
+  EXPECT_THAT(ValidateChainPlacement(grid, off_path, model, PathsOf(cache, grid, off_path)),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("relay 1 is not on its Voronoi path")));
+  const VoronoiPathFunction broken = [](CellIndex) -> absl::StatusOr<std::vector<CellIndex>> {
+    return std::vector<CellIndex>{5, 7};
+  };
+  EXPECT_THAT(ValidateChainPlacement(grid, tree, model, broken),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("does not join x_mc to the BS")));
 }
 
 TEST(RelayTreeTest, ClassifiesUnservableGoals) {
@@ -244,14 +358,58 @@ TEST(RelayTreeTest, ValidatorRejectsABrokenTree) {
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("another map")));
 }
 
+// Where each relay of `cluster` lies on `path` (BS first).
+std::vector<size_t> PlacesOnPath(const Cluster& cluster, const std::vector<CellIndex>& path) {
+  std::vector<size_t> places;
+  for (const GridPosition& relay : cluster.chain) {
+    places.push_back(static_cast<size_t>(std::find(path.begin(), path.end(), relay.index) - path.begin()));
+  }
+  return places;
+}
+
+// For every two clusters, their chains are equal up to the first relay that
+// either places beyond the common prefix (from the BS) of their Voronoi
+// paths. Returns how many relays of those pairs were shared.
+int ExpectChainsShareTheirCommonPrefix(FieldCache& cache, const OccupancyGrid& grid, const RelayTree& tree) {
+  const VoronoiPathFunction paths = PathsOf(cache, grid, tree);
+  std::vector<std::vector<CellIndex>> from_bs(tree.clusters.size());
+  for (size_t k = 0; k < tree.clusters.size(); ++k) {
+    if (tree.clusters[k].at_base_station) continue;
+    absl::StatusOr<std::vector<CellIndex>> path = paths(tree.clusters[k].x_mc.index);
+    EXPECT_OK(path.status());
+    if (path.ok()) from_bs[k].assign(path->rbegin(), path->rend());
+  }
+  int shared = 0;
+  for (size_t a = 0; a < tree.clusters.size(); ++a) {
+    if (from_bs[a].empty()) continue;
+    const std::vector<size_t> places_a = PlacesOnPath(tree.clusters[a], from_bs[a]);
+    for (size_t b = a + 1; b < tree.clusters.size(); ++b) {
+      if (from_bs[b].empty()) continue;
+      const auto [end_a, end_b] = std::mismatch(from_bs[a].begin(), from_bs[a].end(), from_bs[b].begin(),
+                                                from_bs[b].end());
+      const auto prefix = static_cast<size_t>(end_a - from_bs[a].begin());
+      const std::vector<size_t> places_b = PlacesOnPath(tree.clusters[b], from_bs[b]);
+      for (size_t j = 0; j < std::min(places_a.size(), places_b.size()); ++j) {
+        if (places_a[j] >= prefix || places_b[j] >= prefix) break;
+        EXPECT_EQ(tree.clusters[a].chain[j], tree.clusters[b].chain[j]) << "clusters " << a << ", " << b << " relay " << j;
+        ++shared;
+      }
+    }
+  }
+  return shared;
+}
+
 // Independent brute force for the unserved reasons: BFS reachability and
-// pairwise links.
-void ExpectPropertiesHold(const OccupancyGrid& grid, const RelayTree& tree, const CommunicationModel& model) {
-  ASSERT_OK(ValidateRelayTree(grid, tree, model));
+// pairwise links; the chain rule on the Voronoi paths of `cache`.
+int ExpectPropertiesHold(FieldCache& cache, const OccupancyGrid& grid, const RelayTree& tree,
+                         const CommunicationModel& model) {
+  EXPECT_OK(ValidateRelayTree(grid, tree, model));
+  EXPECT_OK(ValidateChainPlacement(grid, tree, model, PathsOf(cache, grid, tree)));
   for (size_t k = 1; k < tree.clusters.size(); ++k) {
     if (tree.clusters[k - 1].at_base_station) continue;
     EXPECT_GE(tree.clusters[k - 1].goals.size(), tree.clusters[k].goals.size()) << "cluster " << k;
   }
+  return ExpectChainsShareTheirCommonPrefix(cache, grid, tree);
 }
 
 TEST(RelayTreePropertyTest, RandomMaps) {
@@ -283,7 +441,7 @@ TEST(RelayTreePropertyTest, RandomMaps) {
     const LineOfSightModel model = Model(1.0 + (rng() % 80) / 10.0);
     FieldCache cache;
     ASSERT_OK_AND_ASSIGN(RelayTree tree, BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, model, cache));
-    ExpectPropertiesHold(grid, tree, model);
+    ExpectPropertiesHold(cache, grid, tree, model);
   }
 }
 
@@ -359,7 +517,7 @@ TEST(RelayTreePropertyTest, GreedyMatchesTheReferenceOnRandomMaps) {
       // every chain through it; that is the model's doing, not the greedy's.
       if (model == &jammed && absl::IsInternal(built_tree.status())) continue;
       ASSERT_OK_AND_ASSIGN(RelayTree tree, std::move(built_tree));
-      ExpectPropertiesHold(grid, tree, *model);
+      ExpectPropertiesHold(cache, grid, tree, *model);
       ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field,
                            cache.GetCompleteField(grid, grid.Index(*grid.WorldToCell(bs)), SpeedKind::kUniform));
       ASSERT_OK_AND_ASSIGN(const std::vector<float> distance, field->Values());
@@ -413,7 +571,8 @@ TEST(RelayTreePropertyTest, DefaultMapBothBaseStations) {
     ASSERT_OK_AND_ASSIGN(Point2 bs, DefaultBaseStation(name));
     const std::vector<Point2> goals = RandomReachableGoals(grid, bs, 500, 1);
     ASSERT_OK_AND_ASSIGN(RelayTree tree, BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, model, cache));
-    ExpectPropertiesHold(grid, tree, model);
+    // Clusters whose paths share a corridor from the BS share its posts.
+    EXPECT_GT(ExpectPropertiesHold(cache, grid, tree, model), 0) << name;
     EXPECT_TRUE(tree.unserved.empty()) << name;
   }
 }
@@ -433,7 +592,7 @@ TEST(RelayTreePropertyTest, SharedMaps) {
     goals.push_back(Point2{grid.origin().x - 1.0, grid.origin().y - 1.0});
     FieldCache cache;
     ASSERT_OK_AND_ASSIGN(RelayTree tree, BuildRelayTree(grid, RelayTreeRequest{bs, Goals(goals)}, model, cache));
-    ExpectPropertiesHold(grid, tree, model);
+    ExpectPropertiesHold(cache, grid, tree, model);
     ASSERT_EQ(tree.unserved.size(), 1u);
     EXPECT_EQ(tree.unserved[0].reason, UnservedReason::kOutsideMap);
   }
