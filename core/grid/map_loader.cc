@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "absl/functional/function_ref.h"
 #include "core/common/status_macros.h"
 
 namespace relayplan {
@@ -81,15 +82,15 @@ absl::StatusOr<FileBytes> ReadWholeFile(const std::string& path) {
 
 // Samples row by row from the top, `channels` per pixel: 1 grey, 2 grey+alpha,
 // 3 RGB, 4 RGBA; each sample in 0..maxval. Samples of maxval < 256 are bytes
-// at `bytes` (owned by `owned_bytes` or by the caller's file buffer); wider
-// ones are in `wide`.
+// at `bytes`; wider ones are big-endian byte pairs at `bytes`, or, when
+// `bytes` is null, values in `wide`. `bytes` points into the caller's file
+// buffer.
 struct DecodedImage {
   int width = 0;
   int height = 0;
   int channels = 1;
   uint32_t maxval = 255;
   const unsigned char* bytes = nullptr;
-  std::vector<unsigned char> owned_bytes;
   std::vector<uint16_t> wide;
 };
 
@@ -113,39 +114,34 @@ double ScaledAverage(uint32_t sum, int count, uint32_t maxval) {
   return (sum / static_cast<double>(count)) * 255.0 / maxval;
 }
 
-template <typename Sample>
-OccupancyMessage MessageFromSamples(const DecodedImage& image, const Sample* samples, const RosMapMetadata& metadata) {
-  OccupancyMessage message;
-  message.width = image.width;
-  message.height = image.height;
-  message.resolution = metadata.resolution;
-  message.origin = metadata.origin;
-  message.data.resize(static_cast<size_t>(image.width) * image.height);
-  const size_t width = static_cast<size_t>(image.width);
-  const int channels = image.channels;
-  const bool has_alpha = channels == 2 || channels == 4;
-  const bool trinary = metadata.mode == MapMode::kTrinary;
-  if (channels == 1) {
-    std::vector<int8_t> table(image.maxval + 1);
-    for (uint32_t s = 0; s <= image.maxval; ++s) {
-      table[s] = ClassifyAverage(ScaledAverage(s, 1, image.maxval), false, metadata);
+// Applies map_server's rules to one image row at a time, so that a decoder
+// never holds more than a row of samples beside the occupancy it makes.
+class RowClassifier {
+ public:
+  RowClassifier(int width, int channels, uint32_t maxval, const RosMapMetadata& metadata)
+      : width_(static_cast<size_t>(width)), channels_(channels), maxval_(maxval), metadata_(metadata) {
+    if (channels_ == 1) {
+      table_.resize(maxval_ + 1);
+      for (uint32_t s = 0; s <= maxval_; ++s) {
+        table_[s] = ClassifyAverage(ScaledAverage(s, 1, maxval_), false, metadata_);
+      }
     }
-    for (int row = 0; row < image.height; ++row) {
-      const Sample* in = samples + row * width;
-      int8_t* out = message.data.data() + (image.height - 1 - row) * width;
-      for (size_t i = 0; i < width; ++i) out[i] = table[in[i]];
-    }
-    return message;
   }
-  for (int row = 0; row < image.height; ++row) {
-    const Sample* in = samples + row * width * channels;
-    int8_t* out = message.data.data() + (image.height - 1 - row) * width;
-    for (size_t i = 0; i < width; ++i) {
-      const Sample* p = in + i * channels;
+
+  template <typename Sample>
+  void Classify(const Sample* in, int8_t* out) const {
+    if (channels_ == 1) {
+      for (size_t i = 0; i < width_; ++i) out[i] = table_[in[i]];
+      return;
+    }
+    const bool has_alpha = channels_ == 2 || channels_ == 4;
+    const bool trinary = metadata_.mode == MapMode::kTrinary;
+    for (size_t i = 0; i < width_; ++i) {
+      const Sample* p = in + i * channels_;
       uint32_t sum = 0;
       int count = 0;
-      uint32_t alpha = image.maxval;
-      if (channels == 2) {
+      uint32_t alpha = maxval_;
+      if (channels_ == 2) {
         // SDL_image expands grey+alpha to RGBA: (g, g, g, a).
         alpha = p[1];
         sum = 3u * p[0];
@@ -153,21 +149,65 @@ OccupancyMessage MessageFromSamples(const DecodedImage& image, const Sample* sam
       } else {
         for (int k = 0; k < 3; ++k) sum += p[k];
         count = 3;
-        if (channels == 4) alpha = p[3];
+        if (channels_ == 4) alpha = p[3];
       }
       if (has_alpha && trinary) {
         sum += alpha;
         ++count;
       }
-      out[i] = ClassifyAverage(ScaledAverage(sum, count, image.maxval), has_alpha && alpha == 0, metadata);
+      out[i] = ClassifyAverage(ScaledAverage(sum, count, maxval_), has_alpha && alpha == 0, metadata_);
     }
   }
+
+  // A row of big-endian 16-bit samples.
+  void ClassifyBigEndian16(const unsigned char* in, int8_t* out) {
+    wide_row_.resize(width_ * channels_);
+    for (size_t i = 0; i < wide_row_.size(); ++i) {
+      wide_row_[i] = static_cast<uint16_t>((in[2 * i] << 8) | in[2 * i + 1]);
+    }
+    Classify(wide_row_.data(), out);
+  }
+
+ private:
+  size_t width_;
+  int channels_;
+  uint32_t maxval_;
+  const RosMapMetadata& metadata_;
+  std::vector<int8_t> table_;       // grey: sample -> occupancy
+  std::vector<uint16_t> wide_row_;  // scratch for ClassifyBigEndian16
+};
+
+// An empty message of the image's size; file row r becomes grid row
+// height - 1 - r (RowOf).
+OccupancyMessage EmptyMessage(int width, int height, const RosMapMetadata& metadata) {
+  OccupancyMessage message;
+  message.width = width;
+  message.height = height;
+  message.resolution = metadata.resolution;
+  message.origin = metadata.origin;
+  message.data.resize(static_cast<size_t>(width) * height);
   return message;
 }
 
+int8_t* RowOf(OccupancyMessage& message, int64_t file_row) {
+  return message.data.data() + (message.height - 1 - file_row) * static_cast<size_t>(message.width);
+}
+
 OccupancyMessage MessageFromImage(const DecodedImage& image, const RosMapMetadata& metadata) {
-  if (image.bytes != nullptr) return MessageFromSamples(image, image.bytes, metadata);
-  return MessageFromSamples(image, image.wide.data(), metadata);
+  OccupancyMessage message = EmptyMessage(image.width, image.height, metadata);
+  RowClassifier classifier(image.width, image.channels, image.maxval, metadata);
+  const size_t samples_per_row = static_cast<size_t>(image.width) * image.channels;
+  for (int row = 0; row < image.height; ++row) {
+    int8_t* out = RowOf(message, row);
+    if (image.bytes == nullptr) {
+      classifier.Classify(image.wide.data() + row * samples_per_row, out);
+    } else if (image.maxval < 256) {
+      classifier.Classify(image.bytes + row * samples_per_row, out);
+    } else {
+      classifier.ClassifyBigEndian16(image.bytes + 2 * row * samples_per_row, out);
+    }
+  }
+  return message;
 }
 
 // ----------------------------------------------------------------------------
@@ -268,17 +308,11 @@ absl::StatusOr<DecodedImage> DecodePgm(std::string_view bytes, const std::string
                                  std::to_string(needed));
     }
     const auto* raster = reinterpret_cast<const unsigned char*>(bytes.data() + position);
-    if (sample_bytes == 1) {
-      image.bytes = raster;  // a view into the caller's buffer
-    } else {
-      image.wide.resize(cells);
-      for (uint64_t i = 0; i < cells; ++i) {
-        image.wide[i] = static_cast<uint16_t>((raster[2 * i] << 8) | raster[2 * i + 1]);
-      }
-    }
+    image.bytes = raster;  // a view into the caller's buffer, read row by row
     if (maxval != 255 && maxval != 65535) {
       for (uint64_t i = 0; i < cells; ++i) {
-        const uint32_t sample = sample_bytes == 1 ? raster[i] : image.wide[i];
+        const uint32_t sample =
+            sample_bytes == 1 ? raster[i] : static_cast<uint32_t>((raster[2 * i] << 8) | raster[2 * i + 1]);
         if (sample > maxval) {
           return FileError(name, "sample " + std::to_string(sample) + " at pixel " + std::to_string(i) +
                                      " exceeds maxval " + std::to_string(maxval));
@@ -346,19 +380,40 @@ struct PngHeader {
   uint32_t height = 0;
   int channels = 0;
   int bit_depth = 0;
-  size_t row_bytes = 0;
+  bool interlaced = false;
+  size_t row_bytes = 0;       // after the transforms
+  uint64_t filtered_bytes = 0;  // the inflated image data: (raw row + filter byte) x height
 };
+
+// Limits on what libpng may allocate for chunks before the image data (the
+// palette and tRNS are at most 1 KiB; every other ancillary chunk is skipped
+// unread, so a chunk that claims gigabytes costs nothing).
+constexpr png_alloc_size_t kPngChunkMallocMax = png_alloc_size_t{1} << 20;
+constexpr png_uint_32 kPngChunkCacheMax = 16;
+// Deflate cannot expand data more than 1032 to 1 (zlib's technical details);
+// a PNG whose image data cannot fit in its compressed bytes is refused
+// before anything of the image's size is allocated.
+constexpr uint64_t kDeflateMaxRatio = 1032;
 
 bool ReadPngHeader(png_structp png, png_infop info, PngHeader* header) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_set_user_limits(png, 1u << 30, 1u << 30);
+  png_set_chunk_malloc_max(png, kPngChunkMallocMax);
+  png_set_chunk_cache_max(png, kPngChunkCacheMax);
+  // Ignore every chunk but IHDR, PLTE, tRNS, IDAT and IEND (libpng's meaning
+  // of a negative count): text, ICC profiles, gamma and so on are not read.
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
   png_read_info(png, info);
   const int color_type = png_get_color_type(png, info);
   const int bit_depth = png_get_bit_depth(png, info);
+  header->filtered_bytes =
+      (uint64_t{png_get_image_width(png, info)} * png_get_channels(png, info) * bit_depth + 7) / 8 + 1;
+  header->filtered_bytes *= png_get_image_height(png, info);
+  header->interlaced = png_get_interlace_type(png, info) != PNG_INTERLACE_NONE;
   if (color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (color_type == PNG_COLOR_TYPE_GRAY && bit_depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
-  png_set_interlace_handling(png);
+  if (header->interlaced) png_set_interlace_handling(png);
   png_read_update_info(png, info);
   header->width = png_get_image_width(png, info);
   header->height = png_get_image_height(png, info);
@@ -368,9 +423,22 @@ bool ReadPngHeader(png_structp png, png_infop info, PngHeader* header) {
   return true;
 }
 
-bool ReadPngRows(png_structp png, png_bytepp rows) {
+// An interlaced image needs every row at once (each pass fills some pixels of
+// many rows).
+bool ReadPngImage(png_structp png, png_bytepp rows) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_read_image(png, rows);
+  return true;
+}
+
+// A non-interlaced image is read one row at a time into `row`, each handed to
+// `sink(file_row)` before the next is decoded.
+bool ReadPngRowByRow(png_structp png, png_bytep row, uint32_t height, absl::FunctionRef<void(uint32_t)> sink) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  for (uint32_t r = 0; r < height; ++r) {
+    png_read_row(png, row, nullptr);
+    sink(r);
+  }
   return true;
 }
 
@@ -386,7 +454,12 @@ class PngReadGuard {
   png_infop info_;
 };
 
-absl::StatusOr<DecodedImage> DecodePng(std::string_view bytes, const std::string& name) {
+// Decodes a PNG and applies map_server's rules. Memory beyond the occupancy
+// itself: one row of samples (an interlaced image: all of them), and nothing
+// of the declared size before the declaration is checked against the grid
+// limit and against what the file's compressed bytes can hold.
+absl::StatusOr<OccupancyMessage> DecodePng(std::string_view bytes, const RosMapMetadata& metadata,
+                                           const std::string& name) {
   PngSource source;
   source.data = reinterpret_cast<const unsigned char*>(bytes.data());
   source.size = bytes.size();
@@ -408,32 +481,43 @@ absl::StatusOr<DecodedImage> DecodePng(std::string_view bytes, const std::string
       header.row_bytes != size_t{header.width} * header.channels * (header.bit_depth / 8)) {
     return FileError(name, "unsupported PNG layout");
   }
-  DecodedImage image;
-  std::vector<unsigned char>& buffer = image.owned_bytes;
+  const uint64_t compressed = source.size - source.offset;
+  if (header.filtered_bytes / kDeflateMaxRatio > compressed) {
+    return FileError(name, "bad PNG: " + std::to_string(header.width) + " x " + std::to_string(header.height) +
+                               " pixels need " + std::to_string(header.filtered_bytes) +
+                               " bytes of image data, more than the " + std::to_string(compressed) +
+                               " bytes left in the file can hold");
+  }
+
+  RowClassifier classifier(static_cast<int>(header.width), header.channels,
+                           header.bit_depth == 8 ? 255u : 65535u, metadata);
+  OccupancyMessage message;
+  std::vector<unsigned char> buffer;
   std::vector<png_bytep> rows;
   try {
-    buffer.resize(header.row_bytes * header.height);
-    rows.resize(header.height);
-    if (header.bit_depth == 16) image.wide.resize(size_t{header.width} * header.height * header.channels);
+    message = EmptyMessage(static_cast<int>(header.width), static_cast<int>(header.height), metadata);
+    buffer.resize(header.interlaced ? header.row_bytes * header.height : header.row_bytes);
+    if (header.interlaced) rows.resize(header.height);
   } catch (const std::bad_alloc&) {
     return absl::ResourceExhaustedError(name + ": not enough memory to decode the PNG");
   }
-  for (uint32_t row = 0; row < header.height; ++row) rows[row] = buffer.data() + row * header.row_bytes;
-  if (!ReadPngRows(png, rows.data())) return FileError(name, std::string("bad PNG: ") + error.message);
-
-  image.width = static_cast<int>(header.width);
-  image.height = static_cast<int>(header.height);
-  image.channels = header.channels;
-  if (header.bit_depth == 8) {
-    image.maxval = 255;
-    image.bytes = buffer.data();
-  } else {
-    image.maxval = 65535;
-    for (size_t i = 0; i < image.wide.size(); ++i) {
-      image.wide[i] = static_cast<uint16_t>((buffer[2 * i] << 8) | buffer[2 * i + 1]);
+  auto classify = [&](uint32_t file_row, const unsigned char* samples) {
+    if (header.bit_depth == 8) {
+      classifier.Classify(samples, RowOf(message, file_row));
+    } else {
+      classifier.ClassifyBigEndian16(samples, RowOf(message, file_row));
     }
+  };
+  if (header.interlaced) {
+    for (uint32_t row = 0; row < header.height; ++row) rows[row] = buffer.data() + row * header.row_bytes;
+    if (!ReadPngImage(png, rows.data())) return FileError(name, std::string("bad PNG: ") + error.message);
+    for (uint32_t row = 0; row < header.height; ++row) classify(row, rows[row]);
+  } else {
+    const bool ok =
+        ReadPngRowByRow(png, buffer.data(), header.height, [&](uint32_t row) { classify(row, buffer.data()); });
+    if (!ok) return FileError(name, std::string("bad PNG: ") + error.message);
   }
-  return image;
+  return message;
 }
 
 // ----------------------------------------------------------------------------
@@ -606,9 +690,9 @@ absl::StatusOr<OccupancyMessage> OccupancyFromImageBytes(std::string_view bytes,
     return FileError(name, "thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1");
   }
   if (bytes.empty()) return FileError(name, "empty file");
-  absl::StatusOr<DecodedImage> image = HasPngSignature(bytes) ? DecodePng(bytes, name) : DecodePgm(bytes, name);
-  if (!image.ok()) return image.status();
-  return MessageFromImage(*image, metadata);
+  if (HasPngSignature(bytes)) return DecodePng(bytes, metadata, name);
+  RELAYPLAN_ASSIGN_OR_RETURN(const DecodedImage image, DecodePgm(bytes, name));
+  return MessageFromImage(image, metadata);
 }
 
 absl::StatusOr<OccupancyMessage> LoadRosMapImage(const std::string& image_path, const RosMapMetadata& metadata) {
