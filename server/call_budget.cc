@@ -47,7 +47,15 @@ StopCondition MakeStopCondition(grpc::ServerContext& context, std::optional<std:
   const auto deadline =
       EffectiveDeadline(context.deadline(), timeout, StopCondition::Clock::now(), std::chrono::system_clock::now());
   grpc::ServerContext* call = &context;
-  return StopCondition(deadline, [call] { return call->IsCancelled(); });
+  const std::chrono::system_clock::time_point grpc_deadline = context.deadline();
+  return StopCondition(deadline, [call, grpc_deadline] {
+    return CancelledByCaller(call->IsCancelled(), grpc_deadline, std::chrono::system_clock::now());
+  });
+}
+
+bool CancelledByCaller(bool call_cancelled, std::chrono::system_clock::time_point grpc_deadline,
+                       std::chrono::system_clock::time_point system_now) {
+  return call_cancelled && system_now < grpc_deadline;
 }
 
 }  // namespace relayplan::server

@@ -33,7 +33,14 @@ namespace relayplan::server {
     std::chrono::system_clock::time_point grpc_deadline, std::optional<std::chrono::nanoseconds> timeout,
     StopCondition::Clock::time_point steady_now, std::chrono::system_clock::time_point system_now);
 
-// Stops at the effective deadline or when the call is cancelled.
+// Whether a cancelled call was cancelled by its caller: gRPC also cancels a
+// call when its deadline passes, and that is the deadline, not the caller
+// (the StopCondition then reports DeadlineExceeded once its own deadline,
+// derived from the same one, passes).
+[[nodiscard]] bool CancelledByCaller(bool call_cancelled, std::chrono::system_clock::time_point grpc_deadline,
+                                     std::chrono::system_clock::time_point system_now);
+
+// Stops at the effective deadline or when the caller cancels the call.
 [[nodiscard]] StopCondition MakeStopCondition(grpc::ServerContext& context,
                                               std::optional<std::chrono::nanoseconds> timeout);
 

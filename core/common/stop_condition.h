@@ -31,15 +31,16 @@ class StopCondition {
   }
 
   // True once the deadline has passed or the caller cancelled.
-  [[nodiscard]] bool ShouldStop() const {
-    if (cancelled_ && cancelled_()) return true;
-    return deadline_ != Clock::time_point::max() && Clock::now() >= deadline_;
-  }
+  [[nodiscard]] bool ShouldStop() const { return DeadlinePassed() || (cancelled_ && cancelled_()); }
 
-  // The status a loop returns when it stops: Cancelled if the callback says
-  // so, DeadlineExceeded otherwise.
+  // The status a loop returns when it stops: DeadlineExceeded once the
+  // deadline has passed (checked first: a transport that cancels the call at
+  // its deadline makes both true, and the deadline is the cause), Cancelled
+  // if the callback says so, DeadlineExceeded otherwise.
   [[nodiscard]] absl::Status Status() const {
-    if (cancelled_ && cancelled_()) return absl::CancelledError("the caller cancelled the request");
+    if (!DeadlinePassed() && cancelled_ && cancelled_()) {
+      return absl::CancelledError("the caller cancelled the request");
+    }
     return absl::DeadlineExceededError("the time budget ran out");
   }
 
@@ -54,6 +55,8 @@ class StopCondition {
   }
 
  private:
+  bool DeadlinePassed() const { return deadline_ != Clock::time_point::max() && Clock::now() >= deadline_; }
+
   Clock::time_point deadline_ = Clock::time_point::max();
   std::function<bool()> cancelled_;
 };

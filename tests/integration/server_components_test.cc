@@ -131,6 +131,16 @@ TEST(CallBudgetTest, EarlierOfDeadlineAndTimeout) {
             steady + seconds(3));
 }
 
+TEST(CallBudgetTest, CancellationAtOrAfterTheGrpcDeadlineIsTheDeadline) {
+  const auto system = std::chrono::system_clock::now();
+  using std::chrono::milliseconds;
+  EXPECT_TRUE(CancelledByCaller(true, system + milliseconds(5), system));
+  EXPECT_FALSE(CancelledByCaller(true, system, system));
+  EXPECT_FALSE(CancelledByCaller(true, system - milliseconds(1), system));
+  EXPECT_FALSE(CancelledByCaller(false, system + milliseconds(5), system));
+  EXPECT_TRUE(CancelledByCaller(true, std::chrono::system_clock::time_point::max(), system));
+}
+
 TEST(CallBudgetTest, TimeoutValidation) {
   google::protobuf::Duration duration;
   api::ViolationCollector violations;
@@ -265,6 +275,47 @@ TEST(RequestValidationTest, PlanDeploymentDefaults) {
   request.clear_robots();
   const absl::Status status = ValidateRequest(request, RequestLimits(), cache).status();
   EXPECT_THAT(Fields(status), ::testing::IsSupersetOf({"speed_mps", "service_time_s", "robots"}));
+}
+
+TEST(RequestValidationTest, SpeedAndServiceTimeHaveADocumentedRange) {
+  // Extremes that passed "finite and >= 0" and then failed the plan validator
+  // as INTERNAL (issue 15, fault 1) are refused as INVALID_ARGUMENT.
+  MapCache cache(1 << 20);
+  const OccupancyGrid grid = Grid(6, 6);
+  relayplan::v1::PlanDeploymentRequest request;
+  *request.mutable_map()->mutable_grid() = api::ToProto(grid.message());
+  request.mutable_base_station()->set_x(0.5);
+  request.mutable_base_station()->set_y(0.5);
+  request.add_goals()->mutable_position()->set_x(2.5);
+  request.add_robots()->mutable_start_position()->set_x(0.5);
+  for (const double speed : {1e-300, 9.99e-4, 100.5, 1e308, -1.0}) {
+    SCOPED_TRACE(speed);
+    request.set_speed_mps(speed);
+    const absl::Status status = ValidateRequest(request, RequestLimits(), cache).status();
+    EXPECT_THAT(status, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("within [0.001, 100]")));
+    EXPECT_THAT(Fields(status), ::testing::ElementsAre("speed_mps"));
+  }
+  request.set_speed_mps(0.0);
+  for (const double service : {1e12, 1e300, 1000000.5, -0.5}) {
+    SCOPED_TRACE(service);
+    request.set_service_time_s(service);
+    const absl::Status status = ValidateRequest(request, RequestLimits(), cache).status();
+    EXPECT_THAT(status, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("within [0, 1e+06]")));
+    EXPECT_THAT(Fields(status), ::testing::ElementsAre("service_time_s"));
+  }
+  // The ends of the ranges are accepted, and 0 speed is the default.
+  for (const auto& [speed, service] : {std::pair{0.001, 1e6}, std::pair{100.0, 0.0}, std::pair{0.0, 5.0}}) {
+    request.set_speed_mps(speed);
+    request.set_service_time_s(service);
+    ASSERT_OK_AND_ASSIGN(PlanDeploymentCall call, ValidateRequest(request, RequestLimits(), cache));
+    EXPECT_EQ(call.mission.speed_mps, speed == 0.0 ? kDefaultSpeedMps : speed);
+    EXPECT_EQ(call.mission.service_time_s, service);
+  }
+  relayplan::v1::AllocateRequest allocate;
+  allocate.set_speed_mps(1e308);
+  allocate.set_service_time_s(1e12);
+  EXPECT_THAT(Fields(ValidateRequest(allocate, RequestLimits(), cache).status()),
+              ::testing::IsSupersetOf({"speed_mps", "service_time_s"}));
 }
 
 TEST(StatusConversionTest, DetailsTravelAsGoogleRpcStatus) {

@@ -1,3 +1,3 @@
 relayplan_cc_test(NAME common_test
-  SRCS allocator_tuning_test.cc
-  DEPS relayplan::allocator_tuning)
+  SRCS allocator_tuning_test.cc stop_condition_test.cc
+  DEPS relayplan::allocator_tuning relayplan::common)
