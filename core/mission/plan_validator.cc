@@ -12,7 +12,9 @@
 namespace relayplan {
 namespace {
 
-constexpr double kTimeTolerance = 1e-6;
+// 1 µs, or 1e-9 of the times compared where they exceed 1000 s: sums of
+// thousands of legs lose more than a microsecond once times are large.
+double TimeTolerance(double magnitude) { return 1e-6 + 1e-9 * std::abs(magnitude); }
 
 double DistanceTolerance(double magnitude) { return 1e-6 * std::abs(magnitude) + 1e-3; }
 
@@ -73,7 +75,7 @@ class Timeline {
   bool StillAt(const Point2& p, double a, double b) const {
     if (!Near(At(a), p) || !Near(At(b), p)) return false;
     for (const Segment& s : plan_.segments) {
-      if (s.end_s <= a + kTimeTolerance || s.start_s >= b - kTimeTolerance) continue;
+      if (s.end_s <= a + TimeTolerance(a) || s.start_s >= b - TimeTolerance(b)) continue;
       for (const Point2& q : s.path)
         if (!Near(q, p)) return false;
     }
@@ -105,10 +107,10 @@ absl::Status CheckSchedule(const OccupancyGrid& grid, const RobotPlan& robot, co
     const Segment& s = robot.segments[i];
     const std::string segment = absl::StrCat(name, " segment ", i);
     if (s.path.empty()) return Violation(segment + " has no points");
-    if (std::abs(s.start_s - time) > kTimeTolerance) {
+    if (std::abs(s.start_s - time) > TimeTolerance(time)) {
       return Violation(absl::StrCat(segment, " starts at ", s.start_s, " s, the previous ended at ", time, " s"));
     }
-    if (s.end_s < s.start_s - kTimeTolerance) return Violation(segment + " ends before it starts");
+    if (s.end_s < s.start_s - TimeTolerance(s.start_s)) return Violation(segment + " ends before it starts");
     if (!Near(s.path.front(), position)) return Violation(segment + " does not start where the robot is");
     if (s.is_leg) {
       if (s.path.size() < 2) return Violation(segment + " is a leg with fewer than two points");
@@ -119,7 +121,8 @@ absl::Status CheckSchedule(const OccupancyGrid& grid, const RobotPlan& robot, co
         }
       }
       const double length = Length(s.path);
-      if (s.end_s - s.start_s < length / options.speed_mps - kTimeTolerance - DistanceTolerance(length) / options.speed_mps) {
+      if (s.end_s - s.start_s <
+          length / options.speed_mps - TimeTolerance(s.end_s) - DistanceTolerance(length) / options.speed_mps) {
         return Violation(absl::StrCat(segment, " covers ", length, " m in ", s.end_s - s.start_s,
                                       " s, faster than the speed allows"));
       }
@@ -174,7 +177,7 @@ absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& m
     if (service.goal < 0 || service.goal >= static_cast<int>(tree.goals.size())) return Violation(name + " names no goal");
     if (service.robot < 0 || service.robot >= static_cast<int>(robots.size())) return Violation(name + " names no robot");
     ++seen[service.goal];
-    if (service.end_s - service.start_s < options.service_time_s - kTimeTolerance) {
+    if (service.end_s - service.start_s < options.service_time_s - TimeTolerance(service.end_s)) {
       return Violation(name + " is shorter than the service time");
     }
     last_end = std::max(last_end, service.end_s);
@@ -212,10 +215,10 @@ absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& m
   for (size_t g = 0; g < seen.size(); ++g) {
     if (seen[g] != 1) return Violation(absl::StrCat("goal ", g, " is served or listed unserved ", seen[g], " times"));
   }
-  if (std::abs(plan.mission_time_s - last_end) > kTimeTolerance) {
+  if (std::abs(plan.mission_time_s - last_end) > TimeTolerance(last_end)) {
     return Violation(absl::StrCat("mission_time_s is ", plan.mission_time_s, ", the last service ends at ", last_end));
   }
-  if (plan.lower_bound_s > plan.mission_time_s + kTimeTolerance) {
+  if (plan.lower_bound_s > plan.mission_time_s + TimeTolerance(plan.mission_time_s)) {
     return Violation("the lower bound exceeds the mission time");
   }
   if (std::abs(plan.total_distance_m - total_distance) > DistanceTolerance(total_distance)) {

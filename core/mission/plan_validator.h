@@ -2,8 +2,9 @@
 // semantics" and "Motion", written apart from the executor (it reads only
 // the grid, the communication model, the tree's goals and the plan).
 //
-// Checks, with tolerances of 1 µs in time and 1e-6 (relative) + 1 mm in
-// distance:
+// Checks, with tolerances of 1 µs + 1e-9 (relative) in time (so 1 µs up to
+// 1000 s of mission, then relative: times of 1e6 s or more carry rounding of
+// many legs) and 1e-6 (relative) + 1 mm in distance:
 // - one schedule per robot, ids and starts as requested; a robot not
 //   4-connected to the BS has no segments;
 // - each schedule starts at time 0 at the robot's start and is contiguous in

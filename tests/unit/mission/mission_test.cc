@@ -262,5 +262,28 @@ TEST(PlanValidatorTest, RejectsBrokenPlans) {
               StatusIs(absl::StatusCode::kFailedPrecondition, _));
 }
 
+TEST(PlanValidatorTest, LargeTimesAreComparedWithARelativeTolerance) {
+  // Services of 1e12 s: the times' rounding is far above 1 µs (issue 15,
+  // fault 1); the planner's plan must still validate, and a service short by
+  // more than the relative tolerance must not.
+  const OccupancyGrid grid = Corridor(30);
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"a", At(grid, 5, 1)}, {"b", At(grid, 12, 1)}, {"c", At(grid, 20, 1)}, {"d", At(grid, 8, 1)}};
+  request.robots = Team(2, request.base_station);
+  request.mission.service_time_s = 1e12;
+  request.mission.speed_mps = 0.37;
+  request.strategy = Strategy::kS1ClusterDistance;
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, cache));
+  ASSERT_EQ(result.plan.services.size(), 4u);
+  EXPECT_GE(result.plan.mission_time_s, 1e12);
+  const LineOfSightModel model = LineOfSightModel::Create(request.range_m).value();
+  Plan shortened = result.plan;
+  shortened.services[0].end_s -= 1e-6 * request.mission.service_time_s;
+  EXPECT_THAT(ValidatePlan(grid, model, result.tree, request.robots, request.mission, shortened),
+              StatusIs(absl::StatusCode::kFailedPrecondition, _));
+}
+
 }  // namespace
 }  // namespace relayplan
