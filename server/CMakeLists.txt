@@ -23,9 +23,9 @@ relayplan_cc_library(NAME http_gateway
 target_include_directories(relayplan_http_gateway SYSTEM PRIVATE ${RELAYPLAN_CIVETWEB_INCLUDE})
 
 relayplan_cc_library(NAME server_runtime
-  HDRS deployment_planner_service.h server_runner.h
-  SRCS deployment_planner_service.cc server_runner.cc
-  DEPS relayplan::server_components gRPC::grpc++ gRPC::grpc++_reflection
+  HDRS deployment_planner_service.h server_runner.h tls_files.h
+  SRCS deployment_planner_service.cc server_runner.cc tls_files.cc
+  DEPS relayplan::server_components gRPC::grpc++ gRPC::grpc++_reflection OpenSSL::SSL OpenSSL::Crypto
   PRIVATE_DEPS relayplan::http_gateway)
 
 add_executable(relayplan-server main.cc)

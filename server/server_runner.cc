@@ -18,6 +18,7 @@
 #include "server/map_cache.h"
 #include "server/planner_adapter.h"
 #include "server/server_metrics.h"
+#include "server/tls_files.h"
 
 namespace relayplan::server {
 namespace {
@@ -44,9 +45,11 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeCredentials(const S
   grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
   RELAYPLAN_ASSIGN_OR_RETURN(pair.cert_chain, ReadFile(options.tls_cert, "--tls_cert"));
   RELAYPLAN_ASSIGN_OR_RETURN(pair.private_key, ReadFile(options.tls_key, "--tls_key"));
+  RELAYPLAN_RETURN_IF_ERROR(CheckTlsKeyPair(pair.cert_chain, pair.private_key));
   ssl.pem_key_cert_pairs.push_back(std::move(pair));
   if (!options.tls_client_ca.empty()) {
     RELAYPLAN_ASSIGN_OR_RETURN(ssl.pem_root_certs, ReadFile(options.tls_client_ca, "--tls_client_ca"));
+    RELAYPLAN_RETURN_IF_ERROR(CheckTlsClientCa(ssl.pem_root_certs));
     ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
   }
   return grpc::SslServerCredentials(ssl);

@@ -58,7 +58,8 @@ struct ServerOptions {
 class PlannerServer {
  public:
   // Builds and starts everything. InvalidArgument for inconsistent options
-  // (e.g. a TLS key without a certificate), NotFound for unreadable files,
+  // (e.g. a TLS key without a certificate, a key that is not the
+  // certificate's, a file with no PEM block), NotFound for unreadable files,
   // Unavailable when a port cannot be bound.
   [[nodiscard]] static absl::StatusOr<std::unique_ptr<PlannerServer>> Start(const ServerOptions& options);
   ~PlannerServer();

@@ -28,6 +28,8 @@ using ::relayplan::testing::ServerProcess;
 using ::testing::Contains;
 using ::testing::HasSubstr;
 using ::testing::Optional;
+using ::testing::Ne;
+using ::testing::Not;
 
 constexpr auto kCallTimeout = std::chrono::seconds(10);
 
@@ -429,6 +431,38 @@ TEST(ServerTlsTest, ServesTlsWithTheGivenCertificate) {
   grpc::Status status;
   Health(*plaintext, "", &status);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ServerTlsTest, KeyOfAnotherCertificateIsReportedAsSuch) {
+  char pattern[] = "/tmp/relayplan-tls-XXXXXX";
+  ASSERT_NE(mkdtemp(pattern), nullptr);
+  const std::string dir = pattern;
+  for (const std::string name : {"a", "b"}) {
+    const std::string command = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost -keyout " +
+                                dir + "/" + name + "-key.pem -out " + dir + "/" + name + "-cert.pem >/dev/null 2>&1";
+    if (std::system(command.c_str()) != 0) GTEST_SKIP() << "openssl is not available";
+  }
+  {
+    ServerProcess server({"--tls_cert=" + dir + "/a-cert.pem", "--tls_key=" + dir + "/b-key.pem"}, false);
+    EXPECT_FALSE(server.ok());
+    EXPECT_THAT(server.WaitForExit(std::chrono::seconds(15)), Optional(Ne(0)));
+    EXPECT_THAT(server.log(), HasSubstr("--tls_key does not match --tls_cert"));
+    EXPECT_THAT(server.log(), Not(HasSubstr("cannot listen")));
+  }
+  {
+    // A certificate given as the key, and a key given as the client CA.
+    ServerProcess server({"--tls_cert=" + dir + "/a-cert.pem", "--tls_key=" + dir + "/a-cert.pem"}, false);
+    EXPECT_THAT(server.WaitForExit(std::chrono::seconds(15)), Optional(Ne(0)));
+    EXPECT_THAT(server.log(), HasSubstr("--tls_key holds no unencrypted PEM private key"));
+  }
+  {
+    ServerProcess server({"--tls_cert=" + dir + "/a-cert.pem", "--tls_key=" + dir + "/a-key.pem",
+                          "--tls_client_ca=" + dir + "/b-key.pem"},
+                         false);
+    EXPECT_THAT(server.WaitForExit(std::chrono::seconds(15)), Optional(Ne(0)));
+    EXPECT_THAT(server.log(), HasSubstr("--tls_client_ca holds no PEM certificate"));
+  }
   std::filesystem::remove_all(dir);
 }
 
