@@ -40,6 +40,10 @@ inline constexpr std::string_view kInvalidArgument = "INVALID_ARGUMENT";
 // The request is beyond a configured limit; metadata "limit" names the flag,
 // "maximum" and "requested" give the numbers.
 inline constexpr std::string_view kLimitExceeded = "LIMIT_EXCEEDED";
+// The response would exceed the server's message limit; metadata "limit"
+// names the flag, "maximum" and "response_bytes" give the numbers. Ask for
+// less per call (fewer goals or robots).
+inline constexpr std::string_view kResponseTooLarge = "RESPONSE_TOO_LARGE";
 // The digest names a grid this replica does not hold; send the grid.
 inline constexpr std::string_view kMapNotCached = "MAP_NOT_CACHED";
 // The tree or order taken back does not fit the map or the request.

@@ -101,34 +101,39 @@ class CallScope {
   std::string digest_;
 };
 
-class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::Service {
+// Every method is served as "streamed unary" so that the handler reads the
+// request itself: bytes that do not parse are answered INVALID_ARGUMENT,
+// logged and counted like any other call (gRPC's own unary handler would
+// answer INTERNAL with an empty message and never call the service).
+class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::StreamedUnaryService {
  public:
   explicit DeploymentPlannerService(ServiceDependencies deps) : deps_(std::move(deps)) {}
 
-  grpc::Status ComputeRelayTree(grpc::ServerContext* context,
-                                const relayplan::v1::ComputeRelayTreeRequest* request,
-                                relayplan::v1::ComputeRelayTreeResponse* response) override {
-    CallScope scope("ComputeRelayTree", *context, *deps_.metrics);
-    return scope.Finish(DoComputeRelayTree(*context, *request, *response, scope));
+  grpc::Status StreamedComputeRelayTree(
+      grpc::ServerContext* context,
+      grpc::ServerUnaryStreamer<relayplan::v1::ComputeRelayTreeRequest, relayplan::v1::ComputeRelayTreeResponse>*
+          stream) override {
+    return Serve("ComputeRelayTree", *context, *stream, &DeploymentPlannerService::DoComputeRelayTree);
   }
 
-  grpc::Status OrderClusters(grpc::ServerContext* context, const relayplan::v1::OrderClustersRequest* request,
-                             relayplan::v1::OrderClustersResponse* response) override {
-    CallScope scope("OrderClusters", *context, *deps_.metrics);
-    return scope.Finish(DoOrderClusters(*context, *request, *response, scope));
+  grpc::Status StreamedOrderClusters(
+      grpc::ServerContext* context,
+      grpc::ServerUnaryStreamer<relayplan::v1::OrderClustersRequest, relayplan::v1::OrderClustersResponse>* stream)
+      override {
+    return Serve("OrderClusters", *context, *stream, &DeploymentPlannerService::DoOrderClusters);
   }
 
-  grpc::Status Allocate(grpc::ServerContext* context, const relayplan::v1::AllocateRequest* request,
-                        relayplan::v1::AllocateResponse* response) override {
-    CallScope scope("Allocate", *context, *deps_.metrics);
-    return scope.Finish(DoAllocate(*context, *request, *response, scope));
+  grpc::Status StreamedAllocate(
+      grpc::ServerContext* context,
+      grpc::ServerUnaryStreamer<relayplan::v1::AllocateRequest, relayplan::v1::AllocateResponse>* stream) override {
+    return Serve("Allocate", *context, *stream, &DeploymentPlannerService::DoAllocate);
   }
 
-  grpc::Status PlanDeployment(grpc::ServerContext* context,
-                              const relayplan::v1::PlanDeploymentRequest* request,
-                              relayplan::v1::PlanDeploymentResponse* response) override {
-    CallScope scope("PlanDeployment", *context, *deps_.metrics);
-    return scope.Finish(DoPlanDeployment(*context, *request, *response, scope));
+  grpc::Status StreamedPlanDeployment(
+      grpc::ServerContext* context,
+      grpc::ServerUnaryStreamer<relayplan::v1::PlanDeploymentRequest, relayplan::v1::PlanDeploymentResponse>* stream)
+      override {
+    return Serve("PlanDeployment", *context, *stream, &DeploymentPlannerService::DoPlanDeployment);
   }
 
  private:
@@ -136,21 +141,48 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
   // record the validate stage, then unless validate_only take a solve slot,
   // build the call's stop condition and run `solve(call, stop, metrics)`;
   // total_ms last.
+  // Reads the request, runs `work` on it, and writes the response: one log
+  // line and one count per call with the code the caller gets.
+  template <typename Request, typename Response>
+  grpc::Status Serve(std::string_view method, grpc::ServerContext& context,
+                     grpc::ServerUnaryStreamer<Request, Response>& stream,
+                     absl::Status (DeploymentPlannerService::*work)(grpc::ServerContext&, const Request&, Response&,
+                                                                    CallScope&)) {
+    CallScope scope(method, context, *deps_.metrics);
+    Request request;
+    if (!stream.Read(&request)) {
+      const std::string name = Request::descriptor()->full_name();
+      return scope.Finish(absl::InvalidArgumentError(
+          context.IsCancelled() ? "the call ended before its request arrived"
+                                : "the request bytes do not parse as a " + name + " message"));
+    }
+    Response response;
+    const grpc::Status status = scope.Finish((this->*work)(context, request, response, scope));
+    if (status.ok()) stream.Write(response);  // false only when the caller has gone
+    return status;
+  }
+
+  // The steps every RPC shares: take a solve slot (validate_only too, before
+  // any grid is decoded, hashed or cached: a refused request touches no
+  // cache), validate the request (limits, fields, map), record the validate
+  // stage, then unless validate_only build the call's stop condition and run
+  // `solve(call, stop, metrics)`; total_ms last, and the response's size
+  // checked against --max_message_bytes before it is sent.
   template <typename Request, typename Response, typename Solve>
   absl::Status Handle(grpc::ServerContext& context, const Request& request, Response& response,
                       CallScope& scope, Solve solve) {
+    RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
     RELAYPLAN_ASSIGN_OR_RETURN(auto call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
     scope.set_digest(call.map.grid->digest());
     relayplan::v1::Metrics& metrics = *response.mutable_metrics();
     AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
              call.map.cache_hit ? 0 : 1);
     if (!call.validate_only) {
-      RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
       const StopCondition stop = MakeStopCondition(context, call.timeout);
       RELAYPLAN_RETURN_IF_ERROR(solve(call, stop, metrics));
     }
     metrics.set_total_ms(MillisecondsSince(scope.start()));
-    return absl::OkStatus();
+    return CheckResponseSize(response.ByteSizeLong(), deps_.max_response_bytes);
   }
 
   absl::Status DoComputeRelayTree(grpc::ServerContext& context,

@@ -1,6 +1,13 @@
-// The relayplan.v1.DeploymentPlanner service: thin handlers (validate ->
-// FromProto -> Planner -> ToProto -> ToGrpcStatus), per-call budget, solve
-// slots, metrics and one log line per call.
+// The relayplan.v1.DeploymentPlanner service: thin handlers (admit -> validate
+// -> FromProto -> Planner -> ToProto -> size check -> ToGrpcStatus), per-call
+// budget, solve slots, metrics and one log line per call.
+//
+// Every call, validate_only included, first takes a solve slot
+// (RESOURCE_EXHAUSTED + RetryInfo when none is free), so no grid is decoded,
+// hashed or cached for a refused request. Request bytes that do not parse are
+// INVALID_ARGUMENT; a response larger than max_response_bytes is
+// INVALID_ARGUMENT with ErrorInfo RESPONSE_TOO_LARGE (the transport would
+// otherwise fail it as a bare RESOURCE_EXHAUSTED, which reads as "retry").
 //
 // Each call gets a request id: the client's `x-request-id` metadata when it is
 // 1..128 printable ASCII characters, a fresh one otherwise; it is sent back in
@@ -11,6 +18,7 @@
 #ifndef RELAYPLAN_SERVER_DEPLOYMENT_PLANNER_SERVICE_H_
 #define RELAYPLAN_SERVER_DEPLOYMENT_PLANNER_SERVICE_H_
 
+#include <cstdint>
 #include <memory>
 
 #include "server/concurrency_limiter.h"
@@ -33,6 +41,9 @@ struct ServiceDependencies {
   ConcurrencyLimiter* limiter = nullptr;
   const Planner* planner = nullptr;
   ServerMetrics* metrics = nullptr;
+  // Responses above this many serialized bytes are refused before sending
+  // (--max_message_bytes; see CheckResponseSize in request_limits.h).
+  int64_t max_response_bytes = int64_t{64} << 20;
 };
 
 [[nodiscard]] std::unique_ptr<grpc::Service> MakeDeploymentPlannerService(ServiceDependencies dependencies);

@@ -30,7 +30,8 @@ ABSL_FLAG(int64_t, max_cells, int64_t{16} << 20,
 ABSL_FLAG(int64_t, max_goals, 10000, "Most goals in one request (LIMIT_EXCEEDED beyond).");
 ABSL_FLAG(int64_t, max_robots, 1000, "Most robots in one request (LIMIT_EXCEEDED beyond).");
 ABSL_FLAG(int64_t, max_message_bytes, int64_t{64} << 20,
-          "Largest request or response message, bytes (gRPC answers RESOURCE_EXHAUSTED beyond).");
+          "Largest request or response message, bytes. A larger request: RESOURCE_EXHAUSTED from gRPC; a larger "
+          "response: INVALID_ARGUMENT with reason RESPONSE_TOO_LARGE, before it is sent.");
 ABSL_FLAG(int, max_concurrent_solves, 0,
           "Solves running at once; more get RESOURCE_EXHAUSTED with RetryInfo. 0: one per hardware thread.");
 ABSL_FLAG(int64_t, retry_delay_ms, 250, "The retry delay RetryInfo suggests when the server is saturated, ms.");

@@ -7,6 +7,7 @@
 #ifndef RELAYPLAN_SERVER_REQUEST_LIMITS_H_
 #define RELAYPLAN_SERVER_REQUEST_LIMITS_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
 
@@ -25,6 +26,14 @@ struct RequestLimits {
 // dashes, e.g. "max_goals").
 [[nodiscard]] absl::Status CheckLimit(std::string_view field, std::string_view limit, int64_t requested,
                                       int64_t maximum);
+
+// OK when a response of `response_bytes` (serialized) fits in
+// `max_message_bytes` (--max_message_bytes); else INVALID_ARGUMENT with
+// ErrorInfo RESPONSE_TOO_LARGE, metadata "limit" = "max_message_bytes",
+// "maximum" and "response_bytes", and a message saying how to get a smaller
+// one. Checked before sending: the transport would fail the call with a bare
+// RESOURCE_EXHAUSTED, which clients read as "busy, retry".
+[[nodiscard]] absl::Status CheckResponseSize(size_t response_bytes, int64_t max_message_bytes);
 
 }  // namespace relayplan::server
 

@@ -81,7 +81,8 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
     server->metrics_->SetFieldCacheStatsSource([planner] { return planner->field_cache_stats(); });
   }
   server->service_ = MakeDeploymentPlannerService(ServiceDependencies{
-      options.limits, server->map_cache_.get(), server->limiter_.get(), server->planner_.get(), server->metrics_.get()});
+      options.limits, server->map_cache_.get(), server->limiter_.get(), server->planner_.get(), server->metrics_.get(),
+      options.max_message_bytes});
 
   grpc::EnableDefaultHealthCheckService(true);
   if (options.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();

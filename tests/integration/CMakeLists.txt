@@ -24,7 +24,7 @@ relayplan_cc_test(NAME planning_integration_test
   TIMEOUT 240)
 target_compile_definitions(planning_integration_test PRIVATE
   RELAYPLAN_SERVER_BINARY="$<TARGET_FILE:relayplan-server>"
-  $<$<BOOL:${RELAYPLAN_SANITIZE}>:RELAYPLAN_SANITIZED=1>)
+  $<$<OR:$<BOOL:${RELAYPLAN_SANITIZE}>,$<BOOL:${RELAYPLAN_TSAN}>>:RELAYPLAN_SANITIZED=1>)
 add_dependencies(planning_integration_test relayplan-server)
 
 # A non-C++ client: Debian's python3-grpcio (/usr/bin/python3, not a pyenv
@@ -34,3 +34,10 @@ add_test(NAME python_client_test
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py
           $<TARGET_FILE:relayplan-server> ${PROJECT_SOURCE_DIR}/proto)
 set_tests_properties(python_client_test PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# Admission, unparsable bytes and oversized responses through an in-process
+# gRPC server on 127.0.0.1 (issue 15).
+relayplan_cc_test(NAME server_hardening_test
+  SRCS server_hardening_test.cc
+  DEPS relayplan::server_runtime relayplan::api relayplan::proto gRPC::grpc++
+  LABELS integration)
