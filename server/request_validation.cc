@@ -104,6 +104,20 @@ double NonNegativeOrDefault(double value, double fallback, std::string_view path
   return value == 0.0 ? fallback : value;
 }
 
+// 0 gives `fallback`; otherwise `value` must be finite and within
+// [minimum, maximum] (in `unit`).
+double InRangeOrDefault(double value, double fallback, double minimum, double maximum, std::string_view path,
+                        std::string_view unit, ViolationCollector& violations) {
+  if (value == 0.0 && fallback != 0.0) return fallback;
+  if (!std::isfinite(value) || value < minimum || value > maximum) {
+    violations.Add(std::string(path), absl::StrCat("must be ", fallback != 0.0 ? "0 (the default) or " : "",
+                                                   "within [", minimum, ", ", maximum, "] ",
+                                                   absl::string_view(unit.data(), unit.size()), ", got ", value));
+    return fallback;
+  }
+  return value;
+}
+
 void CheckBaseStation(const Point2& base_station, const OccupancyGrid& grid, ViolationCollector& violations) {
   const std::optional<Cell> cell = grid.WorldToCell(base_station);
   if (!cell.has_value()) {
@@ -213,10 +227,11 @@ absl::StatusOr<AllocateCall> ValidateRequest(const relayplan::v1::AllocateReques
   if (!request.has_order()) violations.Add("order", "is required: the order OrderClusters returned for this tree");
   if (request.robots_size() == 0) violations.Add("robots", "at least one robot is required");
   if (auto robots = api::FromProto(request.robots(), "robots", violations)) call.robots = std::move(*robots);
-  call.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
-                                                "metres per second", violations);
+  call.mission.speed_mps = InRangeOrDefault(request.speed_mps(), kDefaultSpeedMps, kMinSpeedMps, kMaxSpeedMps,
+                                            "speed_mps", "metres per second", violations);
   call.mission.service_time_s =
-      NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
+      InRangeOrDefault(request.service_time_s(), 0.0, 0.0, kMaxServiceTimeS, "service_time_s", "seconds",
+                       violations);
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   std::optional<ClusterOrder> order;
@@ -251,10 +266,11 @@ absl::StatusOr<PlanDeploymentCall> ValidateRequest(const relayplan::v1::PlanDepl
   call.strategy = CheckStrategy(request.strategy(), /*auto_allowed=*/true, violations);
   call.inputs.comm_range_m =
       NonNegativeOrDefault(request.comm_range_m(), kDefaultCommRangeM, "comm_range_m", "metres", violations);
-  call.mission.speed_mps = NonNegativeOrDefault(request.speed_mps(), kDefaultSpeedMps, "speed_mps",
-                                                "metres per second", violations);
+  call.mission.speed_mps = InRangeOrDefault(request.speed_mps(), kDefaultSpeedMps, kMinSpeedMps, kMaxSpeedMps,
+                                            "speed_mps", "metres per second", violations);
   call.mission.service_time_s =
-      NonNegativeOrDefault(request.service_time_s(), 0.0, "service_time_s", "seconds", violations);
+      InRangeOrDefault(request.service_time_s(), 0.0, 0.0, kMaxServiceTimeS, "service_time_s", "seconds",
+                       violations);
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());

@@ -37,6 +37,14 @@ namespace relayplan::server {
 
 inline constexpr double kDefaultCommRangeM = 10.0;
 inline constexpr double kDefaultSpeedMps = 0.2;
+// The documented ranges of speed_mps and service_time_s (INVALID_ARGUMENT
+// outside; 0 still means the default speed). They keep every mission time
+// far below where a plan's times lose the precision its validator needs
+// (issue 15, fault 1): 1 mm/s .. 100 m/s, and at most 10^6 s (11.6 days) per
+// service.
+inline constexpr double kMinSpeedMps = 1e-3;
+inline constexpr double kMaxSpeedMps = 100.0;
+inline constexpr double kMaxServiceTimeS = 1e6;
 
 struct ResolvedMap {
   // The grid with the request's blocking rule.
