@@ -19,7 +19,12 @@ function(relayplan_cc_library)
 endfunction()
 
 function(relayplan_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  # Errors with GCC, the project's compiler; clang (the fuzz build) only warns.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  else()
+    target_compile_options(${target} PRIVATE -Wall -Wextra)
+  endif()
 endfunction()
 
 # relayplan_cc_test(NAME name SRCS ... DEPS ... [LABELS ...])

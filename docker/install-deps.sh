@@ -4,6 +4,7 @@
 # without touching apt. Usage: docker/install-deps.sh [build|runtime|test]
 #   build   (default) compilers, libraries and headers to build everything
 #   test    build + the tools the test suite drives (python grpc client, ccache,
+#           clang + libFuzzer for tests/fuzz,
 #           nginx for the map-affinity test of deploy/)
 #   runtime the shared libraries the server binary needs (used by the container)
 set -euo pipefail
@@ -20,7 +21,7 @@ build_packages=(
 )
 test_packages=(
   python3 python3-grpcio python3-grpc-tools python3-protobuf openssl procps
-  nginx
+  nginx clang libclang-rt-14-dev
 )
 runtime_packages=(
   libgrpc++1.51 libprotobuf32 libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0
