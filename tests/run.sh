@@ -4,15 +4,21 @@
 #   tests/run.sh              normal build in build/
 #   tests/run.sh --sanitize   ASan+UBSan build of the tests in build-asan/
 #                             (benchmarks left out)
+#   tests/run.sh --tsan       ThreadSanitizer build of the unit and integration
+#                             tests in build-tsan/ (benchmarks left out;
+#                             suppressions for uninstrumented libraries in
+#                             tests/tsan.supp)
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$top"
 
 sanitize=0
+tsan=0
 for arg in "$@"; do
   case "$arg" in
     --sanitize) sanitize=1 ;;
-    *) echo "usage: $0 [--sanitize]" >&2; exit 2 ;;
+    --tsan) tsan=1 ;;
+    *) echo "usage: $0 [--sanitize | --tsan]" >&2; exit 2 ;;
   esac
 done
 
@@ -24,7 +30,14 @@ export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$top}"
 export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 
 jobs="$(nproc)"
-if [ "$sanitize" -eq 1 ]; then
+if [ "$tsan" -eq 1 ]; then
+  build_dir="${RELAYPLAN_BUILD_DIR:-build-tsan}"
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DRELAYPLAN_TSAN=ON -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
+  ninja -C "$build_dir" -j "$jobs"
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$top/tests/tsan.supp"
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --label-exclude benchmark
+elif [ "$sanitize" -eq 1 ]; then
   build_dir="${RELAYPLAN_BUILD_DIR:-build-asan}"
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DRELAYPLAN_SANITIZE=ON -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
