@@ -35,6 +35,18 @@ add_test(NAME python_client_test
           $<TARGET_FILE:relayplan-server> ${PROJECT_SOURCE_DIR}/proto)
 set_tests_properties(python_client_test PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77)
 
+# Load: 8 clients x 50 mixed requests through the real server (label "load";
+# ctest -L load runs it alone; RELAYPLAN_LOAD_CLIENTS / _REQUESTS scale it).
+relayplan_cc_test(NAME load_test
+  SRCS load_test.cc
+  DEPS relayplan::api relayplan::proto relayplan::grid gRPC::grpc++
+  LABELS "integration;load"
+  TIMEOUT 600)
+target_compile_definitions(load_test PRIVATE
+  RELAYPLAN_SERVER_BINARY="$<TARGET_FILE:relayplan-server>"
+  $<$<OR:$<BOOL:${RELAYPLAN_SANITIZE}>,$<BOOL:${RELAYPLAN_TSAN}>>:RELAYPLAN_SANITIZED=1>)
+add_dependencies(load_test relayplan-server)
+
 # Admission, unparsable bytes and oversized responses through an in-process
 # gRPC server on 127.0.0.1 (issue 15).
 relayplan_cc_test(NAME server_hardening_test
