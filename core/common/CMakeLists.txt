@@ -5,3 +5,9 @@ relayplan_cc_library(NAME common
 relayplan_cc_library(NAME allocator_tuning
   HDRS allocator_tuning.h
   SRCS allocator_tuning.cc)
+
+relayplan_cc_library(NAME memory_budget
+  HDRS memory_budget.h
+  SRCS memory_budget.cc
+  DEPS absl::status
+  PRIVATE_DEPS absl::strings)

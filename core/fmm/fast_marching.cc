@@ -510,6 +510,60 @@ uint8_t DescentStep(float v, const float (&n)[8]) {
 
 }  // namespace
 
+namespace fmm_internal {
+
+// The descent step (descent_internal code) of every frozen cell of a field,
+// read from its window. Cells not frozen, blocked or unreachable have none.
+class DescentSteps {
+ public:
+  explicit DescentSteps(const FastMarcher& field) : field_(field), blocked_(field.domain_->padded_blocked().data()) {
+    const int64_t pw = field.padded_width_;
+    const int64_t ww = field.window_width_;
+    for (int k = 0; k < 8; ++k) {
+      step_local_[k] = descent_internal::kSteps[k].dy * ww + descent_internal::kSteps[k].dx;
+      step_padded_[k] = descent_internal::kSteps[k].dy * pw + descent_internal::kSteps[k].dx;
+    }
+  }
+
+  // True when padded cell p (inside the window's interior, not blocked) is
+  // frozen at a finite value; then *code is its step.
+  bool CodeOf(int64_t p, int64_t local, uint8_t* code) const {
+    const float v = Value(local);
+    if (!(v < kInfiniteDistance) || !(field_.complete_ || field_.BucketOf(v) < field_.current_bucket_)) return false;
+    *code = descent_internal::kSourceCode;
+    if (v > 0.0f) {
+      float n[8];
+      for (int k = 0; k < 8; ++k) n[k] = blocked_[p + step_padded_[k]] ? kInfiniteDistance : Value(local + step_local_[k]);
+      const int64_t pw = field_.padded_width_;
+      for (int k = 4; k < 8; ++k) {  // no corner cutting
+        if (blocked_[p + descent_internal::kSteps[k].dx] || blocked_[p + descent_internal::kSteps[k].dy * pw]) {
+          n[k] = kInfiniteDistance;
+        }
+      }
+      *code = DescentStep(v, n);
+    }
+    return true;
+  }
+  // Local index of padded cell p, which must lie in the window's interior.
+  int64_t Local(int64_t p) const {
+    return (p / field_.padded_width_ - field_.row_begin_) * field_.window_width_ +
+           (p % field_.padded_width_ - field_.col_begin_);
+  }
+  bool Blocked(int64_t p) const { return blocked_[p] != 0; }
+
+ private:
+  float Value(int64_t local) const {
+    const float v = std::fabs(field_.values_[static_cast<size_t>(local)]);
+    return v == kImpassableValue ? kInfiniteDistance : v;
+  }
+  const FastMarcher& field_;
+  const uint8_t* blocked_;
+  int64_t step_local_[8];
+  int64_t step_padded_[8];
+};
+
+}  // namespace fmm_internal
+
 DescentMap DescentMap::Build(const FastMarcher& field) {
   using namespace descent_internal;
   const SpeedGrid& domain = field.domain();
@@ -517,20 +571,9 @@ DescentMap DescentMap::Build(const FastMarcher& field) {
   map.width_ = domain.width();
   map.height_ = domain.height();
   map.codes_.assign(static_cast<size_t>((int64_t{map.width_} * map.height_ + 1) / 2), 0xff);
+  const fmm_internal::DescentSteps steps(field);
   const int64_t pw = field.padded_width_;
   const int64_t ww = field.window_width_;
-  const uint8_t* blocked = domain.padded_blocked().data();
-  const float* t = field.values_.data();
-  const auto value = [&](int64_t local) {
-    const float v = std::fabs(t[local]);
-    return v == kImpassableValue ? kInfiniteDistance : v;
-  };
-  int64_t step_local[8];
-  int64_t step_padded[8];
-  for (int k = 0; k < 8; ++k) {
-    step_local[k] = kSteps[k].dy * ww + kSteps[k].dx;
-    step_padded[k] = kSteps[k].dy * pw + kSteps[k].dx;
-  }
   // In-map cells of the window's interior (their 8 neighbours are stored).
   const int r0 = std::max(1, field.row_begin_ + (field.row_begin_ > 0));
   const int r1 = std::min(field.padded_height_ - 1, field.row_end_ - (field.row_end_ < field.padded_height_));
@@ -539,19 +582,10 @@ DescentMap DescentMap::Build(const FastMarcher& field) {
   for (int r = r0; r < r1; ++r) {
     for (int c = c0; c < c1; ++c) {
       const int64_t p = r * pw + c;
-      if (blocked[p]) continue;
+      if (steps.Blocked(p)) continue;
       const int64_t local = (r - field.row_begin_) * ww + (c - field.col_begin_);
-      const float v = value(local);
-      if (!(v < kInfiniteDistance) || !(field.complete_ || field.BucketOf(v) < field.current_bucket_)) continue;
-      uint8_t code = kSourceCode;
-      if (v > 0.0f) {
-        float n[8];
-        for (int k = 0; k < 8; ++k) n[k] = blocked[p + step_padded[k]] ? kInfiniteDistance : value(local + step_local[k]);
-        for (int k = 4; k < 8; ++k) {  // no corner cutting
-          if (blocked[p + kSteps[k].dx] || blocked[p + kSteps[k].dy * pw]) n[k] = kInfiniteDistance;
-        }
-        code = DescentStep(v, n);
-      }
+      uint8_t code = 0;
+      if (!steps.CodeOf(p, local, &code)) continue;
       const int64_t cell = int64_t{r - 1} * map.width_ + (c - 1);
       uint8_t& byte = map.codes_[static_cast<size_t>(cell >> 1)];
       const int shift = static_cast<int>(cell & 1) * 4;
@@ -559,6 +593,99 @@ DescentMap DescentMap::Build(const FastMarcher& field) {
     }
   }
   return map;
+}
+
+absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::Span<const CellIndex> starts,
+                                               std::vector<int32_t>* scratch) {
+  using namespace descent_internal;
+  const SpeedGrid& domain = field.domain();
+  const int64_t cells = int64_t{domain.width()} * domain.height();
+  if (scratch != nullptr && static_cast<int64_t>(scratch->size()) != cells) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the scratch has ", scratch->size(), " cells, the map ", cells));
+  }
+  DescentTree tree;
+  tree.width_ = domain.width();
+  tree.height_ = domain.height();
+  tree.starts_.assign(starts.begin(), starts.end());
+  std::sort(tree.starts_.begin(), tree.starts_.end());
+  tree.starts_.erase(std::unique(tree.starts_.begin(), tree.starts_.end()), tree.starts_.end());
+  for (const CellIndex s : tree.starts_) {
+    if (s < 0 || s >= cells) {
+      return absl::InvalidArgumentError(absl::StrCat("start cell index ", s, " is outside the ", domain.width(),
+                                                     " x ", domain.height(), " map"));
+    }
+    if (!field.IsFrozen(s)) {
+      return absl::FailedPreconditionError(absl::StrCat("start cell (", s % domain.width(), ", ",
+                                                        s / domain.width(), ") is not frozen yet"));
+    }
+  }
+  std::vector<int32_t> own;
+  if (scratch == nullptr) {
+    own.assign(static_cast<size_t>(cells), 0);
+    scratch = &own;
+  }
+  // scratch[cell]: 0 for a cell not on the tree yet, else 1 + its node id;
+  // a segment's nodes are numbered consecutively from node_base (its start
+  // cell is node_base + 0).
+  std::vector<int32_t>& node_of = *scratch;
+  std::vector<int64_t> node_base;
+  std::vector<CellIndex> visited;
+  const fmm_internal::DescentSteps steps(field);
+  const int w = domain.width();
+  const auto padded = [&](CellIndex c) { return domain.Padded(c); };
+  const auto locate = [&](int32_t node) {
+    const auto it = std::upper_bound(node_base.begin(), node_base.end(), int64_t{node}) - 1;
+    const auto segment = static_cast<int32_t>(it - node_base.begin());
+    return Location{segment, static_cast<int32_t>(node - *it)};
+  };
+  std::vector<uint8_t> codes;  // one a byte while building
+  int64_t next_node = 0;
+  tree.locations_.resize(tree.starts_.size());
+  for (size_t i = 0; i < tree.starts_.size(); ++i) {
+    const CellIndex start = tree.starts_[i];
+    if (node_of[static_cast<size_t>(start)] != 0) {
+      tree.locations_[i] = locate(node_of[static_cast<size_t>(start)] - 1);
+      continue;
+    }
+    int64_t p = padded(start);
+    uint8_t code = 0;
+    if (steps.Blocked(p) || !steps.CodeOf(p, steps.Local(p), &code)) continue;  // not covered
+    const auto segment = static_cast<int32_t>(tree.segments_.size());
+    Segment seg;
+    seg.first_code = static_cast<int64_t>(codes.size());
+    tree.segments_.push_back(seg);
+    node_base.push_back(next_node);
+    tree.locations_[i] = Location{segment, 0};
+    node_of[static_cast<size_t>(start)] = static_cast<int32_t>(++next_node);
+    visited.push_back(start);
+    CellIndex c = start;
+    int32_t length = 0;
+    while (code != kSourceCode) {
+      if (code > 8 || length > cells) return absl::InternalError("a descent found no lower neighbour");
+      const Step& step = kSteps[code - 1];
+      c += step.dy * w + step.dx;
+      codes.push_back(code);
+      ++length;
+      const int32_t seen = node_of[static_cast<size_t>(c)];
+      if (seen != 0) {
+        const Location at = locate(seen - 1);
+        tree.segments_[static_cast<size_t>(segment)].next_segment = at.segment;
+        tree.segments_[static_cast<size_t>(segment)].next_offset = at.offset;
+        break;
+      }
+      node_of[static_cast<size_t>(c)] = static_cast<int32_t>(++next_node);
+      visited.push_back(c);
+      p = padded(c);
+      if (!steps.CodeOf(p, steps.Local(p), &code)) return absl::InternalError("a descent left the frozen cells");
+    }
+    tree.segments_[static_cast<size_t>(segment)].steps = length;
+  }
+  for (const CellIndex c : visited) node_of[static_cast<size_t>(c)] = 0;
+  tree.tree_cells_ = static_cast<int64_t>(visited.size());
+  tree.codes_.assign((codes.size() + 1) / 2, 0);
+  for (size_t k = 0; k < codes.size(); ++k) tree.codes_[k >> 1] |= static_cast<uint8_t>(codes[k] << ((k & 1) * 4));
+  return tree;
 }
 
 // ---------------------------------------------------------------------------

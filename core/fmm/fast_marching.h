@@ -88,6 +88,10 @@
 
 namespace relayplan {
 
+namespace fmm_internal {
+class DescentSteps;  // fast_marching.cc: reads a field's window for path_descent.h
+}
+
 // See the file comment. Tests check these on the default map, random
 // obstacle maps and obstacle-free grids.
 inline constexpr double kFastMarchingRelativeErrorBound = 2e-5;
@@ -155,7 +159,9 @@ class FastMarcher {
   [[nodiscard]] static absl::StatusOr<FastMarcher> Create(std::shared_ptr<const SpeedGrid> domain,
                                                           absl::Span<const CellIndex> sources);
 
-  friend class DescentMap;  // reads the window directly (path_descent.h)
+  friend class DescentMap;  // read the window directly (path_descent.h)
+  friend class DescentTree;
+  friend class fmm_internal::DescentSteps;
 
   FastMarcher(FastMarcher&&) noexcept = default;
   FastMarcher& operator=(FastMarcher&&) noexcept = default;

@@ -332,6 +332,13 @@ std::shared_ptr<const DescentMap> Field::MakeDescentMap() const {
   return map;
 }
 
+absl::StatusOr<DescentTree> Field::MakeDescentTree(absl::Span<const CellIndex> starts,
+                                                  std::vector<int32_t>* scratch) const {
+  std::unique_lock<std::mutex> march_lock(mutex_, std::defer_lock);
+  if (!complete()) march_lock.lock();  // the march may not advance while the tree is built
+  return DescentTree::Build(marcher_, starts, scratch);
+}
+
 absl::StatusOr<GridPath> Field::DescendFrom(const OccupancyGrid& grid, CellIndex start, const StopCondition& stop) {
   if (grid.digest() != key_.map_digest || grid.blocking_rule() != key_.blocking_rule) {
     return absl::InvalidArgumentError("the grid is not the map this field was computed on (digest or blocking rule)");

@@ -124,6 +124,12 @@ class Field {
   // map (the field keeps it, and counts its bytes as its own).
   [[nodiscard]] std::shared_ptr<const DescentMap> MakeDescentMap() const;
 
+  // The descent tree of this field from `starts` (DescentTree::Build,
+  // path_descent.h; not kept). FailedPrecondition when a start is not frozen
+  // yet (EnsureFrozen first); InvalidArgument as DescentTree::Build.
+  [[nodiscard]] absl::StatusOr<DescentTree> MakeDescentTree(absl::Span<const CellIndex> starts,
+                                                            std::vector<int32_t>* scratch = nullptr) const;
+
   // Heap bytes held now (values, front, queue and the kept descent map; not
   // the shared domain).
   int64_t bytes_held() const { return bytes_.load(std::memory_order_relaxed); }

@@ -1,5 +1,6 @@
 #include "core/fmm/path_descent.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -110,6 +111,51 @@ absl::StatusOr<GridPath> DescentMap::DescendFrom(const OccupancyGrid& grid, Cell
     const CellIndex next = grid.Index(c);
     path.cells.push_back(next);
     code = Code(next);
+  }
+  FinishPath(grid, path);
+  return path;
+}
+
+int64_t DescentTree::bytes() const {
+  return static_cast<int64_t>(starts_.capacity() * sizeof(CellIndex) + locations_.capacity() * sizeof(Location) +
+                              segments_.capacity() * sizeof(Segment) + codes_.capacity());
+}
+
+absl::StatusOr<GridPath> DescentTree::DescendFrom(const OccupancyGrid& grid, CellIndex start) const {
+  using namespace descent_internal;
+  if (grid.width() != width_ || grid.height() != height_) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the descent tree is ", width_, " x ", height_, ", the map ", grid.width(), " x ", grid.height()));
+  }
+  if (start < 0 || start >= grid.cell_count()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("start cell index ", start, " is outside the ", grid.width(), " x ", grid.height(), " map"));
+  }
+  const auto it = std::lower_bound(starts_.begin(), starts_.end(), start);
+  const Cell start_cell = grid.CellOf(start);
+  if (it == starts_.end() || *it != start || locations_[static_cast<size_t>(it - starts_.begin())].segment < 0) {
+    return absl::NotFoundError(absl::StrCat("start cell (", start_cell.x, ", ", start_cell.y,
+                                            ") is not a start of the tree, or blocked or not connected to the source"));
+  }
+  Location at = locations_[static_cast<size_t>(it - starts_.begin())];
+  GridPath path;
+  path.cells.push_back(start);
+  Cell c = start_cell;
+  const int64_t max_steps = int64_t{grid.cell_count()} + 1;
+  while (true) {
+    const Segment& segment = segments_[static_cast<size_t>(at.segment)];
+    for (int64_t k = at.offset; k < segment.steps; ++k) {
+      const uint8_t code = Code(segment.first_code + k);
+      if (code == kSourceCode || code > 8) return absl::InternalError("the descent tree's steps are broken");
+      const Step& step = kSteps[code - 1];
+      c = Cell{c.x + step.dx, c.y + step.dy};
+      path.cells.push_back(grid.Index(c));
+    }
+    if (segment.next_segment < 0) break;
+    if (static_cast<int64_t>(path.cells.size()) > max_steps) {
+      return absl::InternalError("the descent tree's steps do not reach the source");
+    }
+    at = Location{segment.next_segment, segment.next_offset};
   }
   FinishPath(grid, path);
   return path;

@@ -95,6 +95,66 @@ class DescentMap {
   std::vector<uint8_t> codes_;
 };
 
+// The descents of one field from a given set of start cells only (the
+// travel table's points), precomputed: the union of their paths is a tree
+// rooted at the source, stored as segments of 4-bit steps. A path that runs
+// into a cell an earlier path visited continues along that path, so each
+// tree cell is stored once, whatever the number of starts. Descending it gives
+// exactly DescendPath's (and DescentMap's) path from each start.
+//
+// Size: half a byte per tree cell plus 24 bytes per segment and 12 per start
+// (large scenario, 5 700 points on 2000 x 2000: about 0.2 MB a tree, against
+// 2 MB for a DescentMap). Building costs 8 neighbour reads per tree cell
+// instead of per reached cell. Immutable and thread-safe.
+class DescentTree {
+ public:
+  // An empty tree (covers no start).
+  DescentTree() = default;
+
+  // The tree of the descents of `field` from `starts` (row-major cells, any
+  // order, repeats allowed). `scratch`, when given, is width*height zeros on
+  // entry and is left so (it saves allocating that much per build).
+  // InvalidArgument when a start is outside the map or `scratch` has another
+  // size; FailedPrecondition when a start is not frozen yet.
+  // Thread safety: as DescendPath.
+  [[nodiscard]] static absl::StatusOr<DescentTree> Build(const FastMarcher& field,
+                                                         absl::Span<const CellIndex> starts,
+                                                         std::vector<int32_t>* scratch = nullptr);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Cells on the tree (each start and every cell its descent visits, once).
+  int64_t tree_cells() const { return tree_cells_; }
+  // Heap bytes held.
+  int64_t bytes() const;
+
+  // DescendPath's path from `start`. InvalidArgument when the map has another
+  // size or `start` is outside it; NotFound when `start` was not one of the
+  // starts, or is blocked or unreachable; Internal when the steps do not
+  // reach the source (a broken invariant).
+  [[nodiscard]] absl::StatusOr<GridPath> DescendFrom(const OccupancyGrid& grid, CellIndex start) const;
+
+ private:
+  struct Segment {
+    int64_t first_code = 0;     // index of its first step in codes_
+    int32_t steps = 0;          // steps stored (cells after the first)
+    int32_t next_segment = -1;  // the segment its last cell lies on; -1: the last cell is the source
+    int32_t next_offset = 0;    // that cell's offset (steps from the start) on next_segment
+  };
+  struct Location {
+    int32_t segment = -1;  // -1: not covered (blocked or unreachable)
+    int32_t offset = 0;
+  };
+  uint8_t Code(int64_t index) const { return (codes_[static_cast<size_t>(index >> 1)] >> ((index & 1) * 4)) & 0xf; }
+  int width_ = 0;
+  int height_ = 0;
+  int64_t tree_cells_ = 0;
+  std::vector<CellIndex> starts_;     // ascending, unique
+  std::vector<Location> locations_;   // per start
+  std::vector<Segment> segments_;
+  std::vector<uint8_t> codes_;        // 4-bit steps (descent_internal codes), two a byte
+};
+
 // Length of a polyline, metres (0 for fewer than two points).
 [[nodiscard]] double PathLength(absl::Span<const Point2> points);
 

@@ -4,5 +4,6 @@ relayplan_cc_library(NAME mission
   HDRS plan.h executor.h lower_bound.h plan_validator.h travel_table.h
   SRCS executor.cc lower_bound.cc plan_validator.cc travel_table.cc
   DEPS relayplan::relay relayplan::order relayplan::allocate relayplan::fmm relayplan::comm relayplan::grid
-       relayplan::common Eigen3::Eigen absl::status absl::statusor absl::span absl::flat_hash_map
+       relayplan::common relayplan::memory_budget Eigen3::Eigen absl::status absl::statusor absl::span
+       absl::flat_hash_map
   PRIVATE_DEPS absl::strings)

@@ -8,12 +8,25 @@
 // target of a trip is a point, so the executor (executor.h) costs every trip
 // from this table, and the cluster costs (CD, CMD, CWD) are entries of it.
 // Each anchor's uniform-speed field (fast_marching.h; values in metres) is
-// marched once until every point is frozen and may then leave the cache: the
-// table keeps anchors × points floats and, per anchor, the field's descent
-// map (path_descent.h, 4 bits a cell), which gives the path from any point
-// to the anchor exactly as the field would. The large scenario: 165 × 5 700
-// floats (4 MB) and 165 × 2 MB of descents, instead of 165 complete 16 MB
-// fields.
+// marched once until every point is frozen and then dropped: the table keeps
+// anchors × points floats and, per anchor, the field's descent tree from the
+// points (path_descent.h: the union of their paths, 4 bits a tree cell),
+// which gives the path from any point to the anchor exactly as the field
+// would. The large scenario: 165 × 5 700 floats (4 MB) and 165 trees of
+// about 0.2 MB, instead of 165 complete 16 MB fields.
+//
+// The marches use the cache's fields when the cache can hold every anchor's
+// field at once (a small map: a warm request reuses them); otherwise each
+// march is private to the build and freed as soon as its row and tree are
+// read, since a least-recently-used cache that cannot hold them all would
+// only evict everything else to keep none of them. Either way the values are
+// the same (a partial field's frozen values equal a complete one's).
+//
+// Memory: what the build holds at once — the matrix, the trees, the marches
+// in flight (one per thread) and a scratch of 4 bytes a cell per thread — is
+// counted against TravelTableOptions::max_bytes; a table that cannot fit is
+// refused before any march (the matrix, marches and scratch are known up
+// front) or as soon as the trees built so far pass the bound.
 //
 // Distance(a, p) is the anchor's field at the point: the first-order FMM
 // distance from a to p (+infinity when p is not reachable from a), exactly
@@ -33,6 +46,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "core/common/geometry.h"
+#include "core/common/memory_budget.h"
 #include "core/common/stop_condition.h"
 #include "core/fmm/field_cache.h"
 #include "core/fmm/path_descent.h"
@@ -40,6 +54,13 @@
 #include "core/relay/relay_tree.h"
 
 namespace relayplan {
+
+struct TravelTableOptions {
+  int threads = 1;  // marches run on this many threads (at least 1)
+  // Upper bound, in bytes, on what the build holds at once (see the file
+  // comment); 0: no bound.
+  int64_t max_bytes = 0;
+};
 
 class TravelTable {
  public:
@@ -63,30 +84,44 @@ class TravelTable {
     return distance_[static_cast<size_t>(anchor_row_.at(anchor)) * points_.size() + point_column_.at(point)];
   }
 
-  // The descent of `anchor`'s field: DescendFrom(grid, point) is the path
-  // from a point to the anchor. Precondition: IsAnchor(anchor).
-  const DescentMap& Descent(CellIndex anchor) const { return *descents_[anchor_row_.at(anchor)]; }
+  // The descent of `anchor`'s field from the points: DescendFrom(grid,
+  // point) is the path from a point to the anchor (NotFound for a cell that
+  // is not a point). Precondition: IsAnchor(anchor).
+  const DescentTree& Descent(CellIndex anchor) const { return descents_[anchor_row_.at(anchor)]; }
 
   // Heap bytes held (the matrix, the descents and the two indices).
   int64_t bytes() const;
 
  private:
   friend absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const RelayTree& tree,
-                                                        FieldCache& cache, int threads, const StopCondition& stop);
+                                                        FieldCache& cache, const TravelTableOptions& options,
+                                                        const StopCondition& stop);
   std::string map_digest_;
   std::vector<CellIndex> anchors_;
   std::vector<CellIndex> points_;
   absl::flat_hash_map<CellIndex, int> anchor_row_;
   absl::flat_hash_map<CellIndex, int> point_column_;
   std::vector<float> distance_;  // anchors × points, row-major
-  std::vector<std::shared_ptr<const DescentMap>> descents_;  // per anchor row
+  std::vector<DescentTree> descents_;  // per anchor row
 };
 
-// Builds the table of `tree` from the uniform fields of `cache` (each
-// anchor's field marched until every point is frozen; cached fields are
-// reused), on `threads` threads (at least 1).
+// The bytes a table of `anchors` × `points` on `grid` holds before its trees
+// (the matrix and indices, and per thread a march and the scratch): the part
+// ComputeTravelTable checks against the bound before it marches.
+[[nodiscard]] int64_t TravelTableFixedBytes(const OccupancyGrid& grid, int64_t anchors, int64_t points,
+                                            const TravelTableOptions& options);
+
+// Builds the table of `tree` (each anchor's uniform field marched until
+// every point is frozen; the cache's fields when it can hold them all, see
+// the file comment).
 // InvalidArgument when the tree was made for another map or a cell is
-// outside it or blocked; DeadlineExceeded / Cancelled from `stop`.
+// outside it or blocked, and also (message "request_memory_bytes: …",
+// MemoryBudgetOf of memory_budget.h gives the numbers) when the table does
+// not fit options.max_bytes; DeadlineExceeded / Cancelled from `stop`.
+[[nodiscard]] absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const RelayTree& tree,
+                                                             FieldCache& cache, const TravelTableOptions& options,
+                                                             const StopCondition& stop = StopCondition());
+// The same with no memory bound, on `threads` threads.
 [[nodiscard]] absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const RelayTree& tree,
                                                              FieldCache& cache, int threads,
                                                              const StopCondition& stop = StopCondition());

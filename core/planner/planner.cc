@@ -38,6 +38,13 @@ class StageTimer {
   FieldCacheStats before_;
 };
 
+TravelTableOptions TableOptions(const PlanRequest& request) {
+  TravelTableOptions options;
+  options.threads = request.threads;
+  options.max_bytes = request.memory_budget_bytes;
+  return options;
+}
+
 struct StrategyRun {
   absl::Status status = absl::UnknownError("not run");
   ClusterOrder order;
@@ -134,7 +141,7 @@ absl::StatusOr<PlanResult> PlanFromTree(const OccupancyGrid& grid, RelayTree tre
   std::optional<TravelTable> own_table;
   if (table == nullptr) {
     StageTimer timer("travel_table", cache, &result.timings);
-    RELAYPLAN_ASSIGN_OR_RETURN(own_table, ComputeTravelTable(grid, result.tree, cache, request.threads, stop));
+    RELAYPLAN_ASSIGN_OR_RETURN(own_table, ComputeTravelTable(grid, result.tree, cache, TableOptions(request), stop));
     table = &*own_table;
   }
   if (request.strategy) {
@@ -210,7 +217,7 @@ absl::StatusOr<PlanResult> PlanDeployment(const OccupancyGrid& grid, const PlanR
   TravelTable table;
   {
     StageTimer timer("cluster_costs", cache, &timings);
-    RELAYPLAN_ASSIGN_OR_RETURN(table, ComputeTravelTable(grid, tree, cache, request.threads, stop));
+    RELAYPLAN_ASSIGN_OR_RETURN(table, ComputeTravelTable(grid, tree, cache, TableOptions(request), stop));
     RELAYPLAN_ASSIGN_OR_RETURN(costs, ClusterCostsFromTravelTable(tree, table));
   }
   RELAYPLAN_ASSIGN_OR_RETURN(PlanResult result,

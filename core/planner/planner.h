@@ -64,6 +64,10 @@ struct PlanRequest {
   std::chrono::nanoseconds tour_budget = kDefaultTourBudget;
   // Run AUTO's strategies on this many threads (at least 1).
   int threads = 2;
+  // Bound, in bytes, on the per-request buffers outside the field cache (the
+  // travel table, travel_table.h); 0: none. A request that cannot fit is
+  // InvalidArgument "request_memory_bytes: …" (memory_budget.h).
+  int64_t memory_budget_bytes = 0;
 };
 
 // What one strategy produced inside AUTO.

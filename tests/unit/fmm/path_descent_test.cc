@@ -115,6 +115,83 @@ TEST(DescentMapTest, GivesDescendPathsPathsOnCompleteAndPartialFields) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("10 x 10")));
 }
 
+TEST(DescentTreeTest, StoresEachCellOfTheUnionOnceOnALine) {
+  // A 6 x 1 corridor, source at x = 0: the descents from x = 5 and x = 2
+  // share cells 2..0, so the tree holds the six cells once.
+  const OccupancyGrid grid = testing::EmptyGrid(6, 1, 0.5);
+  const FastMarcher m = Solved(grid, 0);
+  ASSERT_OK_AND_ASSIGN(const DescentTree tree, DescentTree::Build(m, {2, 5, 2}));
+  EXPECT_EQ(tree.tree_cells(), 6);
+  ASSERT_OK_AND_ASSIGN(const GridPath far, tree.DescendFrom(grid, 5));
+  EXPECT_EQ(far.cells, (std::vector<CellIndex>{5, 4, 3, 2, 1, 0}));
+  EXPECT_DOUBLE_EQ(far.length_m, 2.5);
+  ASSERT_OK_AND_ASSIGN(const GridPath near, tree.DescendFrom(grid, 2));
+  EXPECT_EQ(near.cells, (std::vector<CellIndex>{2, 1, 0}));
+  // Starting on the source, and a cell that was not a start.
+  ASSERT_OK_AND_ASSIGN(const DescentTree at_source, DescentTree::Build(m, {0}));
+  ASSERT_OK_AND_ASSIGN(const GridPath here, at_source.DescendFrom(grid, 0));
+  EXPECT_EQ(here.cells, std::vector<CellIndex>{0});
+  EXPECT_THAT(tree.DescendFrom(grid, 3), StatusIs(absl::StatusCode::kNotFound, HasSubstr("not a start")));
+  EXPECT_THAT(tree.DescendFrom(grid, 6), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("outside")));
+  EXPECT_THAT(tree.DescendFrom(testing::EmptyGrid(7, 1, 0.5), 2),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("6 x 1")));
+  EXPECT_THAT(DescentTree::Build(m, {6}), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("outside")));
+  std::vector<int32_t> wrong(5, 0);
+  EXPECT_THAT(DescentTree::Build(m, {1}, &wrong), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("scratch")));
+  EXPECT_THAT(DescentTree().DescendFrom(grid, 1), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("0 x 0")));
+}
+
+TEST(DescentTreeTest, GivesDescendPathsPathsAndLeavesTheScratchClean) {
+  for (uint32_t seed = 1; seed <= 6; ++seed) {
+    const OccupancyGrid grid = testing::RandomObstacleGrid(150, 110, 0.1, seed, 0.25, 6);
+    CellIndex source = 7000 + static_cast<CellIndex>(seed) * 900;
+    while (grid.IsBlocked(source)) ++source;
+    const FastMarcher complete = Solved(grid, source);
+    ASSERT_OK_AND_ASSIGN(FastMarcher partial, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
+    std::vector<CellIndex> starts;
+    for (CellIndex start = seed; start < grid.cell_count(); start += 29) starts.push_back(start);
+    std::vector<CellIndex> near;  // frozen in the partial field
+    std::vector<std::pair<float, CellIndex>> reached;  // part of the way out: the median start
+    for (const CellIndex c : starts) {
+      if (std::isfinite(complete.Value(c))) reached.push_back({complete.Value(c), c});
+    }
+    std::nth_element(reached.begin(), reached.begin() + reached.size() / 2, reached.end());
+    ASSERT_OK(partial.EnsureFrozen({reached[reached.size() / 2].second}));
+    for (const CellIndex s : starts) {
+      if (partial.IsFrozen(s)) near.push_back(s);
+    }
+    std::vector<int32_t> scratch(static_cast<size_t>(grid.cell_count()), 0);
+    for (const auto& [field, set] : {std::pair<const FastMarcher*, const std::vector<CellIndex>*>{&complete, &starts},
+                                     {&partial, &near}}) {
+      ASSERT_OK_AND_ASSIGN(const DescentTree tree, DescentTree::Build(*field, *set, &scratch));
+      EXPECT_TRUE(std::all_of(scratch.begin(), scratch.end(), [](int32_t v) { return v == 0; }));
+      int64_t path_cells = 0;
+      std::vector<uint8_t> on_tree(static_cast<size_t>(grid.cell_count()), 0);
+      for (const CellIndex start : *set) {
+        absl::StatusOr<GridPath> from_tree = tree.DescendFrom(grid, start);
+        if (grid.IsBlocked(start) || std::isinf(field->Value(start))) {
+          EXPECT_THAT(from_tree, StatusIs(absl::StatusCode::kNotFound, HasSubstr("not connected")));
+          continue;
+        }
+        ASSERT_OK_AND_ASSIGN(const GridPath expected, DescendPath(grid, *field, start));
+        ASSERT_OK(from_tree);
+        ASSERT_EQ(from_tree->cells, expected.cells) << "seed " << seed << " start " << start;
+        EXPECT_EQ(from_tree->length_m, expected.length_m);
+        for (const CellIndex c : expected.cells) on_tree[static_cast<size_t>(c)] = 1;
+        path_cells += static_cast<int64_t>(expected.cells.size());
+      }
+      // Each cell of the union once.
+      EXPECT_EQ(tree.tree_cells(), std::count(on_tree.begin(), on_tree.end(), 1));
+      EXPECT_LT(tree.tree_cells(), path_cells);
+      EXPECT_GT(set->size(), 100u);
+    }
+    // A start the partial march has not frozen.
+    CellIndex far = 0;
+    while (grid.IsBlocked(far) || partial.IsFrozen(far)) ++far;
+    EXPECT_THAT(DescentTree::Build(partial, {far}), StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("not frozen")));
+  }
+}
+
 TEST(PathDescentTest, NoCornerCuttingPastADiagonalGap) {
   // Two blocked cells touching at a corner: the descent may not squeeze between them.
   const OccupancyGrid grid = testing::MakeGrid(20, 20, 0.2, [](int x, int y) {
