@@ -99,7 +99,7 @@ relayplan_cc_library(NAME proto
 # The relay tree and plan value types are used header-only; the order's
 # strategy names and GraphOrder come from relayplan::order, the planner's
 # StageTiming and StrategyOutcome from relayplan::planner's header.
-set(RELAYPLAN_API_CORE_DEPS relayplan::common relayplan::grid relayplan::order relayplan::planner)
+set(RELAYPLAN_API_CORE_DEPS relayplan::common relayplan::memory_budget relayplan::grid relayplan::order relayplan::planner)
 relayplan_cc_library(NAME api
   HDRS api/field_violations.h api/fleet_conversion.h api/grid_conversion.h api/relay_tree_conversion.h
        api/order_conversion.h api/plan_conversion.h api/strategy.h api/json.h

@@ -35,6 +35,10 @@ ABSL_FLAG(int, max_concurrent_solves, 0,
           "Solves running at once; more get RESOURCE_EXHAUSTED with RetryInfo. 0: one per hardware thread.");
 ABSL_FLAG(int64_t, retry_delay_ms, 250, "The retry delay RetryInfo suggests when the server is saturated, ms.");
 ABSL_FLAG(int64_t, cache_bytes, int64_t{512} << 20, "Bound on the planning core's field cache (FMM fields), bytes.");
+ABSL_FLAG(int64_t, request_memory_bytes, int64_t{256} << 20,
+          "Bound on one request's buffers outside the field cache (the travel table's distances and descent trees, "
+          "its marches and scratch), bytes; a request beyond it is INVALID_ARGUMENT with reason LIMIT_EXCEEDED. "
+          "0: no bound.");
 ABSL_FLAG(int64_t, map_cache_bytes, int64_t{256} << 20,
           "Bound on the map cache (grids by digest, for the digest handshake), bytes; LRU.");
 ABSL_FLAG(double, drain_delay_s, 1.0,
@@ -109,6 +113,7 @@ int main(int argc, char** argv) {
   options.retry_delay = std::chrono::milliseconds(absl::GetFlag(FLAGS_retry_delay_ms));
   options.cache_bytes = absl::GetFlag(FLAGS_cache_bytes);
   options.map_cache_bytes = absl::GetFlag(FLAGS_map_cache_bytes);
+  options.request_memory_bytes = absl::GetFlag(FLAGS_request_memory_bytes);
   options.drain_delay = Seconds(absl::GetFlag(FLAGS_drain_delay_s));
   options.drain_grace = Seconds(absl::GetFlag(FLAGS_drain_grace_s));
   options.tls_cert = absl::GetFlag(FLAGS_tls_cert);

@@ -72,7 +72,7 @@ absl::StatusOr<PrunedTree> Planner::PruneAndCost(const OccupancyGrid& grid, cons
   }
   const StageClock clock("cluster_costs", *field_cache_);
   RELAYPLAN_ASSIGN_OR_RETURN(pruned.table, ComputeTravelTable(grid, pruned.tree, *field_cache_,
-                                                              options_.threads_per_request, stop));
+                                                              TableOptions(), stop));
   RELAYPLAN_ASSIGN_OR_RETURN(pruned.costs, ClusterCostsFromTravelTable(pruned.tree, pruned.table));
   clock.Finish(pruned.timings);
   return pruned;
@@ -131,6 +131,7 @@ absl::StatusOr<PlanResult> Planner::PlanDeployment(const OccupancyGrid& grid, co
   request.mission = mission;
   request.tour_budget = options_.tour_budget;
   request.threads = options_.threads_per_request;
+  request.memory_budget_bytes = options_.request_memory_bytes;
   return relayplan::PlanDeployment(grid, request, *field_cache_, stop);
 }
 

@@ -58,6 +58,11 @@ struct PlannerOptions {
   std::chrono::nanoseconds tour_budget = kDefaultTourBudget;
   // Threads one request uses for cluster costs and AUTO's strategies.
   int threads_per_request = 2;
+  // Bound on one request's buffers outside the field cache (the travel
+  // table: PlanRequest::memory_budget_bytes), bytes; 0: none. Beyond it the
+  // stages return InvalidArgument "request_memory_bytes: …"
+  // (core/common/memory_budget.h), LIMIT_EXCEEDED on the wire.
+  int64_t request_memory_bytes = 0;
 };
 
 struct RelayTreeInputs {
@@ -124,6 +129,10 @@ class Planner {
   [[nodiscard]] FieldCacheStats field_cache_stats() const;
 
  private:
+  // The travel table's threads and memory bound.
+  TravelTableOptions TableOptions() const {
+    return TravelTableOptions{options_.threads_per_request, options_.request_memory_bytes};
+  }
   // ValidateMissionInput, team pruning and the costs of the pruned tree.
   [[nodiscard]] absl::StatusOr<PrunedTree> PruneAndCost(const OccupancyGrid& grid, const RelayTree& tree,
                                                         const std::vector<Robot>& robots,

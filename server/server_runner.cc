@@ -67,7 +67,10 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
   int solves = options.max_concurrent_solves;
   if (solves <= 0) solves = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   server->limiter_ = std::make_unique<ConcurrencyLimiter>(solves, options.retry_delay);
-  server->planner_ = std::make_unique<Planner>(PlannerOptions{options.cache_bytes});
+  PlannerOptions planner_options;
+  planner_options.field_cache_bytes = options.cache_bytes;
+  planner_options.request_memory_bytes = options.request_memory_bytes;
+  server->planner_ = std::make_unique<Planner>(planner_options);
   server->metrics_ = std::make_unique<ServerMetrics>();
   {
     ConcurrencyLimiter* limiter = server->limiter_.get();

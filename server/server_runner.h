@@ -44,6 +44,8 @@ struct ServerOptions {
   std::chrono::milliseconds retry_delay{250};
   int64_t cache_bytes = int64_t{512} << 20;      // the core's field cache
   int64_t map_cache_bytes = int64_t{256} << 20;  // grids by digest
+  // One request's buffers outside the caches (PlannerOptions); 0: no bound.
+  int64_t request_memory_bytes = int64_t{256} << 20;
   std::chrono::milliseconds drain_delay{1000};
   std::chrono::milliseconds drain_grace{10000};
   std::string tls_cert;       // PEM file; with tls_key enables TLS

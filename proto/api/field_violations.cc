@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/memory_budget.h"
 #include "google/rpc/error_details.pb.h"
 #include "proto/status_details.h"
 
@@ -100,6 +101,13 @@ std::string ProtoFieldPath(std::string path) {
 
 absl::Status WithFieldViolation(const absl::Status& status, std::string_view prefix) {
   if (status.code() != absl::StatusCode::kInvalidArgument) return status;
+  if (const std::optional<MemoryBudgetExcess> excess = MemoryBudgetOf(status)) {
+    return ErrorWithInfo(absl::StatusCode::kInvalidArgument, std::string(status.message()),
+                         error_reason::kLimitExceeded,
+                         {{"limit", std::string(kMemoryBudgetName)},
+                          {"maximum", absl::StrCat(excess->budget)},
+                          {"requested", absl::StrCat(excess->needed)}});
+  }
   if (GetDetail<google::rpc::BadRequest>(status).has_value()) return status;
   const std::string_view message(status.message().data(), status.message().size());
   const size_t length = LeadingFieldPath(message);

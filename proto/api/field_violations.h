@@ -59,7 +59,10 @@ class ViolationCollector {
 // a status into the wire form: one BadRequest field violation with the proto
 // path (`prefix` joined in front; core's "robots[i].start" becomes
 // "robots[i].start_position", "order.graph.parent[i]" "order.graph[i].parent"),
-// keeping the message. Any other status, or one that already carries a
+// keeping the message. A per-request memory budget refusal
+// (core/common/memory_budget.h) becomes INVALID_ARGUMENT with ErrorInfo
+// LIMIT_EXCEEDED, metadata limit "request_memory_bytes", "maximum" and
+// "requested" (bytes). Any other status, or one that already carries a
 // BadRequest, comes back unchanged.
 [[nodiscard]] absl::Status WithFieldViolation(const absl::Status& status, std::string_view prefix = "");
 template <typename T>

@@ -383,6 +383,66 @@ TEST_F(ServerTest, LogLinesAreJsonWithRequestIds) {
   EXPECT_THAT(log, ::testing::Not(HasSubstr("has space")));
 }
 
+// Issue 15, fault 2: the travel table's buffers count against
+// --request_memory_bytes. A 300 x 300 free grid with goals spread over it
+// needs about 1.2 MB before its descent trees (a march and a scratch of 4
+// bytes a cell per thread): 1 MB refuses it, the default plans it.
+relayplan::v1::PlanDeploymentRequest SpreadPlanRequest() {
+  relayplan::v1::PlanDeploymentRequest request;
+  *request.mutable_map()->mutable_grid() = FreeGrid(300, 300);
+  request.mutable_base_station()->set_x(30.1);
+  request.mutable_base_station()->set_y(30.1);
+  for (int i = 0; i < 12; ++i) {
+    auto* goal = request.add_goals();
+    std::string id = "g";
+    id += std::to_string(i);
+    goal->set_id(id);
+    goal->mutable_position()->set_x(2.1 + 4.9 * i);
+    goal->mutable_position()->set_y(57.9 - 4.7 * i);
+  }
+  for (int r = 0; r < 8; ++r) {
+    auto* robot = request.add_robots();
+    std::string id = "r";
+    id += std::to_string(r);
+    robot->set_id(id);
+    *robot->mutable_start_position() = request.base_station();
+  }
+  request.set_strategy(relayplan::v1::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS);
+  return request;
+}
+
+TEST(ServerMemoryBudgetTest, TravelTableBeyondTheBudgetIsLimitExceeded) {
+  ServerProcess server({"--request_memory_bytes=1000000"}, /*metrics=*/false);
+  ASSERT_TRUE(server.ok()) << server.log();
+  auto stub = relayplan::v1::DeploymentPlanner::NewStub(
+      grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
+  relayplan::v1::PlanDeploymentResponse response;
+  auto context = Context();
+  const grpc::Status status = stub->PlanDeployment(context.get(), SpreadPlanRequest(), &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_THAT(status.error_message(), HasSubstr("request_memory_bytes: the travel table"));
+  const auto info = ErrorInfoOf(status);
+  ASSERT_TRUE(info.has_value());
+  EXPECT_EQ(info->reason(), "LIMIT_EXCEEDED");
+  EXPECT_EQ(info->metadata().at("limit"), "request_memory_bytes");
+  EXPECT_EQ(info->metadata().at("maximum"), "1000000");
+  EXPECT_GT(std::stoll(info->metadata().at("requested")), 1000000);
+  EXPECT_EQ(Health(*grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()), ""),
+            grpc::health::v1::HealthCheckResponse::SERVING);
+}
+
+TEST(ServerMemoryBudgetTest, TheDefaultBudgetPlansTheSameRequest) {
+  ServerProcess server({}, /*metrics=*/false);
+  ASSERT_TRUE(server.ok()) << server.log();
+  auto stub = relayplan::v1::DeploymentPlanner::NewStub(
+      grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials()));
+  relayplan::v1::PlanDeploymentResponse response;
+  auto context = Context();
+  const grpc::Status status = stub->PlanDeployment(context.get(), SpreadPlanRequest(), &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_GT(response.plan().mission_time_s(), 0.0);
+}
+
 TEST(ServerDrainTest, SigtermReportsNotServingThenExitsZero) {
   ServerProcess server({"--drain_delay_s=0.3", "--drain_grace_s=1"}, /*metrics=*/false);
   ASSERT_TRUE(server.ok()) << server.log();

@@ -119,5 +119,68 @@ TEST(TravelTableTest, DeadlineIsReported) {
   EXPECT_THAT(ComputeTravelTable(grid, tree, fresh, 2, past), StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
 }
 
+TEST(TravelTableTest, PrivateMarchesGiveTheCachedMarchesTableAndPaths) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache tree_cache;
+  const RelayTree tree = DefaultTree(200, tree_cache);
+  FieldCache roomy;                                  // holds every anchor's field: the cache's fields
+  FieldCache tight(FieldCacheOptions{1 << 20});      // cannot: private marches
+  ASSERT_OK_AND_ASSIGN(const TravelTable cached, ComputeTravelTable(grid, tree, roomy, 2));
+  EXPECT_GT(roomy.stats().misses, static_cast<int64_t>(cached.anchors().size()) - 1);
+  ASSERT_OK_AND_ASSIGN(const TravelTable own, ComputeTravelTable(grid, tree, tight, 2));
+  EXPECT_EQ(tight.stats().misses, 0);
+  for (const CellIndex anchor : cached.anchors()) {
+    ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field, roomy.GetCompleteField(grid, anchor, SpeedKind::kUniform));
+    for (const CellIndex point : cached.points()) {
+      ASSERT_EQ(own.Distance(anchor, point), cached.Distance(anchor, point));
+      ASSERT_OK_AND_ASSIGN(const GridPath expected, field->DescendFrom(grid, point));
+      ASSERT_OK_AND_ASSIGN(const GridPath a, cached.Descent(anchor).DescendFrom(grid, point));
+      ASSERT_OK_AND_ASSIGN(const GridPath b, own.Descent(anchor).DescendFrom(grid, point));
+      ASSERT_EQ(a.cells, expected.cells);
+      ASSERT_EQ(b.cells, expected.cells);
+    }
+  }
+  // A cell that is not a point has no descent in the table.
+  CellIndex other = 0;
+  while (grid.IsBlocked(other) || cached.IsPoint(other)) ++other;
+  EXPECT_THAT(cached.Descent(cached.anchors()[0]).DescendFrom(grid, other),
+              StatusIs(absl::StatusCode::kNotFound, HasSubstr("not a start")));
+}
+
+TEST(TravelTableTest, MemoryBudgetRefusesBeforeMarchingOrOnceTheTreesPassIt) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  const RelayTree tree = DefaultTree(200, cache);
+  TravelTableOptions options;
+  options.threads = 2;
+  const auto anchors = static_cast<int64_t>(TravelTable::AnchorsOf(tree).size());
+  const auto points = static_cast<int64_t>(TravelTable::PointsOf(tree).size());
+  const int64_t fixed = TravelTableFixedBytes(grid, anchors, points, options);
+  // The matrix and, per thread, a padded march and a scratch of 4 bytes a cell.
+  EXPECT_GE(fixed, anchors * points * 4 + 2 * (int64_t{231} * 330 * 4 + grid.cell_count() * 4));
+
+  FieldCache fresh;
+  options.max_bytes = fixed - 1;
+  absl::StatusOr<TravelTable> refused = ComputeTravelTable(grid, tree, fresh, options);
+  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("request_memory_bytes: the travel table")));
+  const std::optional<MemoryBudgetExcess> excess = MemoryBudgetOf(refused.status());
+  ASSERT_TRUE(excess.has_value());
+  EXPECT_EQ(excess->needed, fixed);
+  EXPECT_EQ(excess->budget, fixed - 1);
+  EXPECT_EQ(fresh.stats().misses + fresh.stats().domain_misses, 0);  // nothing marched
+
+  options.max_bytes = fixed + 1;  // the trees do not fit
+  refused = ComputeTravelTable(grid, tree, fresh, options);
+  EXPECT_THAT(refused, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("descent trees")));
+  ASSERT_TRUE(MemoryBudgetOf(refused.status()).has_value());
+  EXPECT_GT(MemoryBudgetOf(refused.status())->needed, fixed + 1);
+
+  options.max_bytes = 0;  // no bound
+  ASSERT_OK_AND_ASSIGN(const TravelTable table, ComputeTravelTable(grid, tree, fresh, options));
+  options.max_bytes = fixed + table.bytes();
+  EXPECT_OK(ComputeTravelTable(grid, tree, fresh, options));
+  EXPECT_EQ(MemoryBudgetOf(absl::InvalidArgumentError("x")), std::nullopt);
+}
+
 }  // namespace
 }  // namespace relayplan
