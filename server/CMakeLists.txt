@@ -26,7 +26,7 @@ relayplan_cc_library(NAME server_runtime
   HDRS deployment_planner_service.h server_runner.h
   SRCS deployment_planner_service.cc server_runner.cc
   DEPS relayplan::server_components gRPC::grpc++ gRPC::grpc++_reflection
-  PRIVATE_DEPS relayplan::http_gateway)
+  PRIVATE_DEPS relayplan::http_gateway relayplan::allocator_tuning)
 
 add_executable(relayplan-server main.cc)
 target_link_libraries(relayplan-server PRIVATE relayplan::server_runtime relayplan::allocator_tuning absl::flags absl::flags_parse

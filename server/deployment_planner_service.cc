@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "absl/strings/str_format.h"
+#include "core/common/allocator_tuning.h"
 #include "core/common/status_macros.h"
 #include "grpcpp/grpcpp.h"
 #include "proto/api/field_violations.h"
@@ -68,8 +69,11 @@ class CallScope {
     context_.AddInitialMetadata("x-request-id", request_id_);
   }
 
-  // Records the outcome and converts it.
+  // Records the outcome and converts it; gives a large request's freed
+  // memory back to the system (allocator_tuning.h).
   grpc::Status Finish(const absl::Status& status) {
+    constexpr int64_t kFreedBytesKept = int64_t{64} << 20;
+    ReturnFreedMemoryAbove(kFreedBytesKept);
     const double ms = MillisecondsSince(start_);
     const std::string_view code = StatusCodeName(status.code());
     metrics_.RecordRpc(method_, code, ms / 1000.0);

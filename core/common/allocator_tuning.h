@@ -1,5 +1,7 @@
 // Process-wide allocator settings for the planning binaries (server,
-// relayctl, benchmarks). Not for libraries: only a program's main calls this.
+// relayctl, benchmarks). KeepFreedMemoryForReuse is not for libraries: only a
+// program's main calls it; the server calls ReturnFreedMemoryAbove after
+// each planning call.
 //
 // Planning allocates and frees field buffers of 0.3–16 MB per request. With
 // glibc's defaults, freeing them returns the pages to the kernel (heap-top
@@ -18,6 +20,8 @@
 #ifndef RELAYPLAN_CORE_COMMON_ALLOCATOR_TUNING_H_
 #define RELAYPLAN_CORE_COMMON_ALLOCATOR_TUNING_H_
 
+#include <cstdint>
+
 namespace relayplan {
 
 // The environment variables by which an operator tunes glibc's allocator;
@@ -31,6 +35,15 @@ inline constexpr const char* kAllocatorEnvironmentVariables[] = {
 // the operator's allocator settings are present, or the allocator refused
 // (a sanitizer's allocator does); the program works either way.
 bool KeepFreedMemoryForReuse();
+
+// Gives freed heap memory back to the operating system (malloc_trim) when
+// the heap holds more than `keep_bytes` of it and the resident set grew by
+// more than `keep_bytes` since the last trim, so that one large request does
+// not leave the process at its peak for good (issue 15, fault 2); below that
+// the memory stays for reuse as KeepFreedMemoryForReuse intends. Returns true
+// when it trimmed. Cost: a walk of the heap's free lists (microseconds to a
+// few milliseconds). Thread-safe.
+bool ReturnFreedMemoryAbove(int64_t keep_bytes);
 
 }  // namespace relayplan
 
