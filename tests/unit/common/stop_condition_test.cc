@@ -11,6 +11,7 @@ namespace relayplan {
 namespace {
 
 using ::relayplan::testing::StatusIs;
+using ::testing::HasSubstr;
 using Clock = StopCondition::Clock;
 
 TEST(StopConditionTest, NeverStopsByDefault) {
@@ -22,7 +23,7 @@ TEST(StopConditionTest, NeverStopsByDefault) {
 TEST(StopConditionTest, CancellationBeforeTheDeadlineIsCancelled) {
   const StopCondition stop(Clock::now() + std::chrono::hours(1), [] { return true; });
   EXPECT_TRUE(stop.ShouldStop());
-  EXPECT_THAT(stop.Status(), StatusIs(absl::StatusCode::kCancelled));
+  EXPECT_THAT(stop.Status(), StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled")));
 }
 
 TEST(StopConditionTest, DeadlineIsCheckedBeforeCancellation) {
@@ -30,7 +31,7 @@ TEST(StopConditionTest, DeadlineIsCheckedBeforeCancellation) {
   // the cause is the deadline (issue 15, fault 6).
   const StopCondition stop(Clock::now() - std::chrono::milliseconds(1), [] { return true; });
   EXPECT_TRUE(stop.ShouldStop());
-  EXPECT_THAT(stop.Status(), StatusIs(absl::StatusCode::kDeadlineExceeded));
+  EXPECT_THAT(stop.Status(), StatusIs(absl::StatusCode::kDeadlineExceeded, HasSubstr("time budget")));
 }
 
 TEST(StopConditionTest, DeadlineWithoutCancellation) {
@@ -40,7 +41,7 @@ TEST(StopConditionTest, DeadlineWithoutCancellation) {
     return false;
   });
   EXPECT_TRUE(stop.ShouldStop());
-  EXPECT_THAT(stop.Status(), StatusIs(absl::StatusCode::kDeadlineExceeded));
+  EXPECT_THAT(stop.Status(), StatusIs(absl::StatusCode::kDeadlineExceeded, HasSubstr("time budget")));
 }
 
 TEST(StopConditionTest, NarrowedKeepsTheEarlierDeadlineAndTheCallback) {
@@ -48,7 +49,7 @@ TEST(StopConditionTest, NarrowedKeepsTheEarlierDeadlineAndTheCallback) {
   const StopCondition stop(far, [] { return true; });
   const StopCondition narrowed = stop.Narrowed(std::chrono::hours(2));
   EXPECT_EQ(narrowed.deadline(), far);
-  EXPECT_THAT(narrowed.Status(), StatusIs(absl::StatusCode::kCancelled));
+  EXPECT_THAT(narrowed.Status(), StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled")));
   EXPECT_LT(stop.Narrowed(std::chrono::seconds(1)).deadline(), far);
 }
 
