@@ -155,10 +155,9 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
     CallScope scope(method, context, *deps_.metrics);
     Request request;
     if (!stream.Read(&request)) {
-      const std::string name = Request::descriptor()->full_name();
-      return scope.Finish(absl::InvalidArgumentError(
-          context.IsCancelled() ? "the call ended before its request arrived"
-                                : "the request bytes do not parse as a " + name + " message"));
+      if (context.IsCancelled()) return scope.Finish(absl::CancelledError("the call ended before its request arrived"));
+      return scope.Finish(absl::InvalidArgumentError("the request bytes do not parse as a " +
+                                                     Request::descriptor()->full_name() + " message"));
     }
     Response response;
     const grpc::Status status = scope.Finish((this->*work)(context, request, response, scope));
