@@ -30,21 +30,22 @@ export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$top}"
 export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 
 jobs="$(nproc)"
-if [ "$tsan" -eq 1 ]; then
-  build_dir="${RELAYPLAN_BUILD_DIR:-build-tsan}"
+# A sanitizer build of the tests (benchmarks left out) in $1 with CMake
+# option $2, run with the environment the caller exported.
+sanitized_suite() {
+  local build_dir="${RELAYPLAN_BUILD_DIR:-$1}"
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DRELAYPLAN_TSAN=ON -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
+    -D"$2"=ON -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
   ninja -C "$build_dir" -j "$jobs"
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$top/tests/tsan.supp"
   ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --label-exclude benchmark
+}
+if [ "$tsan" -eq 1 ]; then
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$top/tests/tsan.supp"
+  sanitized_suite build-tsan RELAYPLAN_TSAN
 elif [ "$sanitize" -eq 1 ]; then
-  build_dir="${RELAYPLAN_BUILD_DIR:-build-asan}"
-  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DRELAYPLAN_SANITIZE=ON -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
-  ninja -C "$build_dir" -j "$jobs"
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --label-exclude benchmark
+  sanitized_suite build-asan RELAYPLAN_SANITIZE
 else
   build_dir="${RELAYPLAN_BUILD_DIR:-build}"
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -256,15 +256,20 @@ TEST(RequestValidationTest, TreeOfAnotherMapAndBadStrategies) {
   EXPECT_OK(ValidateRequest(request, RequestLimits(), cache));
 }
 
-TEST(RequestValidationTest, PlanDeploymentDefaults) {
-  MapCache cache(1 << 20);
-  const OccupancyGrid grid = Grid(6, 6);
+// One goal, one robot, on an open 6 x 6 grid sent in full.
+relayplan::v1::PlanDeploymentRequest MinimalPlanRequest() {
   relayplan::v1::PlanDeploymentRequest request;
-  *request.mutable_map()->mutable_grid() = api::ToProto(grid.message());
+  *request.mutable_map()->mutable_grid() = api::ToProto(Grid(6, 6).message());
   request.mutable_base_station()->set_x(0.5);
   request.mutable_base_station()->set_y(0.5);
   request.add_goals()->mutable_position()->set_x(2.5);
   request.add_robots()->mutable_start_position()->set_x(0.5);
+  return request;
+}
+
+TEST(RequestValidationTest, PlanDeploymentDefaults) {
+  MapCache cache(1 << 20);
+  relayplan::v1::PlanDeploymentRequest request = MinimalPlanRequest();
   ASSERT_OK_AND_ASSIGN(PlanDeploymentCall call, ValidateRequest(request, RequestLimits(), cache));
   EXPECT_FALSE(call.strategy.has_value());  // AUTO
   EXPECT_EQ(call.mission.speed_mps, kDefaultSpeedMps);
@@ -281,13 +286,7 @@ TEST(RequestValidationTest, SpeedAndServiceTimeHaveADocumentedRange) {
   // Extremes that passed "finite and >= 0" and then failed the plan validator
   // as INTERNAL (issue 15, fault 1) are refused as INVALID_ARGUMENT.
   MapCache cache(1 << 20);
-  const OccupancyGrid grid = Grid(6, 6);
-  relayplan::v1::PlanDeploymentRequest request;
-  *request.mutable_map()->mutable_grid() = api::ToProto(grid.message());
-  request.mutable_base_station()->set_x(0.5);
-  request.mutable_base_station()->set_y(0.5);
-  request.add_goals()->mutable_position()->set_x(2.5);
-  request.add_robots()->mutable_start_position()->set_x(0.5);
+  relayplan::v1::PlanDeploymentRequest request = MinimalPlanRequest();
   for (const double speed : {1e-300, 9.99e-4, 100.5, 1e308, -1.0}) {
     SCOPED_TRACE(speed);
     request.set_speed_mps(speed);
