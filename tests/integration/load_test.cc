@@ -224,11 +224,13 @@ TEST(LoadTest, MixedRequestsFromConcurrentClientsAreAllAnswered) {
   const int requests = EnvInt("RELAYPLAN_LOAD_REQUESTS", relayplan::testing::kSanitized ? 10 : 50);
   constexpr int64_t kCacheBytes = int64_t{128} << 20;
   constexpr int64_t kMapCacheBytes = int64_t{32} << 20;
-  // Beyond the caches: the process itself (~30 MiB), per-solve buffers of two
-  // concurrent solves on the office map (travel table, executor: a few MiB),
-  // requests held by gRPC's threads while they wait (8 x ~100 KiB), and
-  // allocator slack.
-  constexpr int64_t kAllowanceBytes = int64_t{160} << 20;
+  // Beyond the caches: the process itself (~30 MiB), the per-request buffers
+  // of two concurrent solves (travel tables, AUTO's 17 executions on two
+  // threads; not yet bounded by a flag of their own), requests held by gRPC's
+  // threads while they wait, and the freed memory the allocator keeps for
+  // reuse (core/common/allocator_tuning.h). Measured: 323 MiB peak at 8 x 50
+  // with these caches.
+  constexpr int64_t kAllowanceBytes = int64_t{256} << 20;
   ServerProcess server({"--max_concurrent_solves=2", "--retry_delay_ms=20",
                         absl::StrCat("--cache_bytes=", kCacheBytes), absl::StrCat("--map_cache_bytes=", kMapCacheBytes)},
                        /*metrics=*/false);

@@ -199,10 +199,11 @@ TEST_F(HardenedServerTest, UnparsableRequestBytesAreInvalidArgument) {
 }
 
 TEST_F(HardenedServerTest, ResponseOverTheMessageLimitSaysSoBeforeSending) {
-  constexpr int64_t kLimit = 8192;
-  Start(kLimit);
+  // A limit just above the request: its plan (tree, order, schedules with
+  // paths) is larger than the request, and is refused before sending.
   const relayplan::v1::PlanDeploymentRequest request = RoomPlan(60, Room(2));
-  ASSERT_LT(request.ByteSizeLong(), static_cast<size_t>(kLimit));
+  const int64_t kLimit = static_cast<int64_t>(request.ByteSizeLong()) + 512;
+  Start(kLimit);
   relayplan::v1::PlanDeploymentResponse response;
   const grpc::Status status = stub_->PlanDeployment(Context().get(), request, &response);
   ASSERT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
@@ -218,7 +219,7 @@ TEST_F(HardenedServerTest, ResponseOverTheMessageLimitSaysSoBeforeSending) {
               HasSubstr("relayplan_rpc_requests_total{code=\"INVALID_ARGUMENT\",method=\"PlanDeployment\"} 1"));
 
   // The same request with fewer goals fits and is answered.
-  const relayplan::v1::PlanDeploymentRequest small = RoomPlan(2, Room(2));
+  const relayplan::v1::PlanDeploymentRequest small = RoomPlan(1, Room(2));
   EXPECT_TRUE(stub_->PlanDeployment(Context().get(), small, &response).ok());
 }
 
