@@ -224,15 +224,16 @@ TEST(LoadTest, MixedRequestsFromConcurrentClientsAreAllAnswered) {
   const int requests = EnvInt("RELAYPLAN_LOAD_REQUESTS", relayplan::testing::kSanitized ? 10 : 50);
   constexpr int64_t kCacheBytes = int64_t{128} << 20;
   constexpr int64_t kMapCacheBytes = int64_t{32} << 20;
-  // Beyond the caches: the process itself (~30 MiB), the per-request buffers
-  // of two concurrent solves (travel tables, AUTO's 17 executions on two
-  // threads; not yet bounded by a flag of their own), requests held by gRPC's
-  // threads while they wait, and the freed memory the allocator keeps for
-  // reuse (core/common/allocator_tuning.h). Measured: 323 MiB peak at 8 x 50
-  // with these caches.
-  constexpr int64_t kAllowanceBytes = int64_t{256} << 20;
-  ServerProcess server({"--max_concurrent_solves=2", "--retry_delay_ms=20",
-                        absl::StrCat("--cache_bytes=", kCacheBytes), absl::StrCat("--map_cache_bytes=", kMapCacheBytes)},
+  constexpr int kSolves = 2;
+  constexpr int64_t kRequestMemoryBytes = int64_t{64} << 20;  // per solve (--request_memory_bytes)
+  // Beyond the caches and the per-request budgets: the process itself
+  // (~30 MiB), buffers outside the budget (AUTO's executions, responses),
+  // requests held by gRPC's threads while they wait, and the freed memory the
+  // allocator keeps for reuse (core/common/allocator_tuning.h).
+  constexpr int64_t kAllowanceBytes = int64_t{128} << 20;
+  ServerProcess server({absl::StrCat("--max_concurrent_solves=", kSolves), "--retry_delay_ms=20",
+                        absl::StrCat("--cache_bytes=", kCacheBytes), absl::StrCat("--map_cache_bytes=", kMapCacheBytes),
+                        absl::StrCat("--request_memory_bytes=", kRequestMemoryBytes)},
                        /*metrics=*/false);
   ASSERT_TRUE(server.ok()) << server.log();
   const grpc::ChannelArguments arguments = [] {
@@ -260,13 +261,15 @@ TEST(LoadTest, MixedRequestsFromConcurrentClientsAreAllAnswered) {
   EXPECT_TRUE(tally.lost.empty()) << tally.lost.size() << " lost, first: " << tally.lost.front();
   EXPECT_EQ(tally.latencies_ms.size(), static_cast<size_t>(clients) * requests);
   ASSERT_GT(peak_rss, 0);
-  EXPECT_LE(peak_rss, kCacheBytes + kMapCacheBytes + kAllowanceBytes);
+  EXPECT_LE(peak_rss, kCacheBytes + kMapCacheBytes + kSolves * kRequestMemoryBytes + kAllowanceBytes);
   std::printf("load: %d clients x %d requests in %.1f s: p50 %.1f ms, p99 %.1f ms, max %.1f ms; %lld calls, "
-              "%lld retries after RESOURCE_EXHAUSTED; server peak RSS %.1f MiB (caches %lld + %lld MiB)\n",
+              "%lld retries after RESOURCE_EXHAUSTED; server peak RSS %.1f MiB (caches %lld + %lld MiB, %d x %lld MiB "
+              "request budget)\n",
               clients, requests, seconds, Percentile(tally.latencies_ms, 0.5), Percentile(tally.latencies_ms, 0.99),
               Percentile(tally.latencies_ms, 1.0), static_cast<long long>(tally.calls.load()),
               static_cast<long long>(tally.retries.load()), peak_rss / 1048576.0,
-              static_cast<long long>(kCacheBytes >> 20), static_cast<long long>(kMapCacheBytes >> 20));
+              static_cast<long long>(kCacheBytes >> 20), static_cast<long long>(kMapCacheBytes >> 20), kSolves,
+              static_cast<long long>(kRequestMemoryBytes >> 20));
 }
 
 }  // namespace
