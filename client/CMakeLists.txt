@@ -6,6 +6,9 @@
 #   relayplan::picture  SVG / PNG pictures of maps, fields, trees and plans
 #                       (wire messages + libpng; no core, no gRPC)
 #   relayplan::relayctl_lib  relayctl's pieces (flags, inputs, output)
+#   relayplan::eval     the evaluation runner (issue 12): the paper's Sect. 6
+#                       grid in-process through the core facade, one CSV row
+#                       per run (core + yaml-cpp; no proto, no gRPC)
 #   relayctl            the CLI (DESIGN.md "The CLI contract"); --local runs the
 #                       server's service in-process (relayplan::server_runtime)
 #                       behind an in-process channel, through relayplan::client
@@ -27,6 +30,13 @@ relayplan_cc_library(NAME relayctl_lib
   DEPS relayplan::api relayplan::proto relayplan::grid relayplan::common absl::status absl::statusor
        absl::strings
   PRIVATE_DEPS absl::str_format Threads::Threads)
+
+relayplan_cc_library(NAME eval
+  HDRS eval_runner.h
+  SRCS eval_runner.cc
+  DEPS relayplan::common relayplan::order absl::status absl::statusor
+  PRIVATE_DEPS relayplan::planner relayplan::mission relayplan::relay relayplan::comm relayplan::fmm
+               relayplan::grid yaml-cpp absl::strings absl::str_format Threads::Threads)
 
 add_executable(relayctl relayctl.cc)
 target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::api

@@ -30,11 +30,16 @@ ABSL_FLAG(int64_t, max_cells, int64_t{16} << 20,
 ABSL_FLAG(int64_t, max_goals, 10000, "Most goals in one request (LIMIT_EXCEEDED beyond).");
 ABSL_FLAG(int64_t, max_robots, 1000, "Most robots in one request (LIMIT_EXCEEDED beyond).");
 ABSL_FLAG(int64_t, max_message_bytes, int64_t{64} << 20,
-          "Largest request or response message, bytes (gRPC answers RESOURCE_EXHAUSTED beyond).");
+          "Largest request or response message, bytes. A larger request: RESOURCE_EXHAUSTED from gRPC; a larger "
+          "response: INVALID_ARGUMENT with reason RESPONSE_TOO_LARGE, before it is sent.");
 ABSL_FLAG(int, max_concurrent_solves, 0,
           "Solves running at once; more get RESOURCE_EXHAUSTED with RetryInfo. 0: one per hardware thread.");
 ABSL_FLAG(int64_t, retry_delay_ms, 250, "The retry delay RetryInfo suggests when the server is saturated, ms.");
 ABSL_FLAG(int64_t, cache_bytes, int64_t{512} << 20, "Bound on the planning core's field cache (FMM fields), bytes.");
+ABSL_FLAG(int64_t, request_memory_bytes, int64_t{256} << 20,
+          "Bound on one request's buffers outside the field cache (the travel table's distances and descent trees, "
+          "its marches and scratch), bytes; a request beyond it is INVALID_ARGUMENT with reason LIMIT_EXCEEDED. "
+          "0: no bound.");
 ABSL_FLAG(int64_t, map_cache_bytes, int64_t{256} << 20,
           "Bound on the map cache (grids by digest, for the digest handshake), bytes; LRU.");
 ABSL_FLAG(double, drain_delay_s, 1.0,
@@ -46,6 +51,11 @@ ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain; with --tls_key serv
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert.");
 ABSL_FLAG(std::string, tls_client_ca, "",
           "PEM CA bundle; when given, clients must present a certificate it signed (mutual TLS).");
+ABSL_FLAG(std::string, http_listen, "",
+          "HTTP/JSON address HOST:PORT for POST /v1/<rpc> (the google.api.http routes); empty turns it off; port 0 "
+          "picks a free port (see --http_port_file).");
+ABSL_FLAG(std::string, http_port_file, "", "If set, write the bound HTTP/JSON port (one decimal line) to this file.");
+ABSL_FLAG(int, http_threads, 8, "HTTP/JSON requests served at once (each waits for its gRPC call).");
 ABSL_FLAG(bool, reflection, false, "Serve grpc.reflection.v1alpha server reflection.");
 ABSL_FLAG(bool, log_json, false, "Log JSON lines instead of text.");
 
@@ -76,7 +86,7 @@ int main(int argc, char** argv) {
       "(relayplan.v1.DeploymentPlanner, grpc.health.v1, optional reflection and Prometheus metrics).\n"
       "SIGTERM or SIGINT drains: health NOT_SERVING, --drain_delay_s, then --drain_grace_s for in-flight calls, "
       "exit 0.\n"
-      "Usage: relayplan-server [--listen HOST:PORT] [--metrics_listen HOST:PORT] [flags]");
+      "Usage: relayplan-server [--listen HOST:PORT] [--http_listen HOST:PORT] [--metrics_listen HOST:PORT] [flags]");
   // --help lists this file's flags (absl would look for a file named after
   // the program).
   absl::FlagsUsageConfig usage;
@@ -104,12 +114,15 @@ int main(int argc, char** argv) {
   options.retry_delay = std::chrono::milliseconds(absl::GetFlag(FLAGS_retry_delay_ms));
   options.cache_bytes = absl::GetFlag(FLAGS_cache_bytes);
   options.map_cache_bytes = absl::GetFlag(FLAGS_map_cache_bytes);
+  options.request_memory_bytes = absl::GetFlag(FLAGS_request_memory_bytes);
   options.drain_delay = Seconds(absl::GetFlag(FLAGS_drain_delay_s));
   options.drain_grace = Seconds(absl::GetFlag(FLAGS_drain_grace_s));
   options.tls_cert = absl::GetFlag(FLAGS_tls_cert);
   options.tls_key = absl::GetFlag(FLAGS_tls_key);
   options.tls_client_ca = absl::GetFlag(FLAGS_tls_client_ca);
   options.reflection = absl::GetFlag(FLAGS_reflection);
+  options.http_listen = absl::GetFlag(FLAGS_http_listen);
+  options.http_threads = absl::GetFlag(FLAGS_http_threads);
 
   auto server = relayplan::server::PlannerServer::Start(options);
   if (!server.ok()) {
@@ -127,10 +140,17 @@ int main(int argc, char** argv) {
     relayplan::server::LogEvent("start_failed").Add("error", "cannot write --metrics_port_file " + metrics_port_file).Error();
     return 1;
   }
+  const std::string http_port_file = absl::GetFlag(FLAGS_http_port_file);
+  if (!http_port_file.empty() && (*server)->http_port() != 0 &&
+      !WritePortFile(http_port_file, (*server)->http_port())) {
+    relayplan::server::LogEvent("start_failed").Add("error", "cannot write --http_port_file " + http_port_file).Error();
+    return 1;
+  }
   relayplan::server::LogEvent("serving")
       .Add("listen", options.listen)
       .Add("port", (*server)->port())
       .Add("metrics_port", (*server)->metrics_port())
+      .Add("http_port", (*server)->http_port())
       .Add("tls", !options.tls_cert.empty())
       .Add("mutual_tls", !options.tls_client_ca.empty())
       .Add("reflection", options.reflection)

@@ -14,9 +14,11 @@
 #include "grpcpp/impl/service_type.h"
 #include "server/concurrency_limiter.h"
 #include "server/deployment_planner_service.h"
+#include "server/http_gateway.h"
 #include "server/json_log.h"
 #include "server/map_cache.h"
 #include "server/server_metrics.h"
+#include "server/tls_files.h"
 
 namespace relayplan::server {
 namespace {
@@ -43,9 +45,11 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeCredentials(const S
   grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
   RELAYPLAN_ASSIGN_OR_RETURN(pair.cert_chain, ReadFile(options.tls_cert, "--tls_cert"));
   RELAYPLAN_ASSIGN_OR_RETURN(pair.private_key, ReadFile(options.tls_key, "--tls_key"));
+  RELAYPLAN_RETURN_IF_ERROR(CheckTlsKeyPair(pair.cert_chain, pair.private_key));
   ssl.pem_key_cert_pairs.push_back(std::move(pair));
   if (!options.tls_client_ca.empty()) {
     RELAYPLAN_ASSIGN_OR_RETURN(ssl.pem_root_certs, ReadFile(options.tls_client_ca, "--tls_client_ca"));
+    RELAYPLAN_RETURN_IF_ERROR(CheckTlsClientCa(ssl.pem_root_certs));
     ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
   }
   return grpc::SslServerCredentials(ssl);
@@ -68,6 +72,7 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
   server->limiter_ = std::make_unique<ConcurrencyLimiter>(solves, options.retry_delay);
   PipelineOptions pipeline;
   pipeline.field_cache_bytes = options.cache_bytes;
+  pipeline.request_memory_bytes = options.request_memory_bytes;
   server->pipeline_ = std::make_unique<Pipeline>(pipeline);
   server->metrics_ = std::make_unique<ServerMetrics>();
   {
@@ -82,7 +87,8 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
     });
   }
   server->service_ = MakeDeploymentPlannerService(ServiceDependencies{
-      options.limits, server->map_cache_.get(), server->limiter_.get(), server->pipeline_.get(), server->metrics_.get()});
+      options.limits, server->map_cache_.get(), server->limiter_.get(), server->pipeline_.get(), server->metrics_.get(),
+      options.max_message_bytes});
 
   grpc::EnableDefaultHealthCheckService(true);
   if (options.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -114,10 +120,29 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
     }
     server->metrics_port_ = *metrics_port;
   }
+
+  if (!options.http_listen.empty()) {
+    grpc::ChannelArguments arguments;
+    arguments.SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes));
+    arguments.SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes));
+    HttpGatewayOptions http;
+    http.listen = options.http_listen;
+    http.max_message_bytes = options.max_message_bytes;
+    http.threads = options.http_threads;
+    absl::StatusOr<std::unique_ptr<HttpGateway>> gateway =
+        HttpGateway::Start(http, server->server_->InProcessChannel(arguments));
+    if (!gateway.ok()) {
+      server->server_->Shutdown();
+      return gateway.status();
+    }
+    server->http_ = *std::move(gateway);
+    server->http_port_ = server->http_->port();
+  }
   return server;
 }
 
 PlannerServer::~PlannerServer() {
+  if (http_ != nullptr) http_->Stop();  // its handlers finish their in-process calls first
   if (server_ != nullptr) {
     server_->Shutdown(std::chrono::system_clock::now());
     server_->Wait();
@@ -136,6 +161,7 @@ void PlannerServer::Drain() {
   std::this_thread::sleep_for(options_.drain_delay);
   const auto start = std::chrono::steady_clock::now();
   server_->Shutdown(std::chrono::system_clock::now() + options_.drain_grace);
+  if (http_ != nullptr) http_->Stop();
   LogEvent("drain_end")
       .Add("shutdown_ms",
            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count())

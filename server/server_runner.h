@@ -7,7 +7,8 @@
 //   Drain(): health NOT_SERVING (watchers see it at once) -> wait
 //   drain_delay (load balancers and probes notice) -> Shutdown(now + grace):
 //   no new calls, in-flight calls get until the deadline, then everything
-//   still open (e.g. health Watch streams) is cancelled -> Wait() returns.
+//   still open (e.g. health Watch streams) is cancelled -> the HTTP gateway
+//   stops -> Wait() returns.
 //
 // Thread safety: Drain may be called from any thread, once; Wait from one.
 #ifndef RELAYPLAN_SERVER_SERVER_RUNNER_H_
@@ -34,6 +35,7 @@ class Pipeline;
 namespace relayplan::server {
 
 class ConcurrencyLimiter;
+class HttpGateway;
 class MapCache;
 class ServerMetrics;
 
@@ -47,18 +49,24 @@ struct ServerOptions {
   std::chrono::milliseconds retry_delay{250};
   int64_t cache_bytes = int64_t{512} << 20;      // the core's field cache
   int64_t map_cache_bytes = int64_t{256} << 20;  // grids by digest
+  // One request's buffers outside the caches (PipelineOptions); 0: no bound.
+  int64_t request_memory_bytes = int64_t{256} << 20;
   std::chrono::milliseconds drain_delay{1000};
   std::chrono::milliseconds drain_grace{10000};
   std::string tls_cert;       // PEM file; with tls_key enables TLS
   std::string tls_key;        // PEM file
   std::string tls_client_ca;  // PEM file; enables mutual TLS
   bool reflection = false;
+  // HTTP/JSON gateway (server/http_gateway.h) HOST:PORT; empty: off.
+  std::string http_listen;
+  int http_threads = 8;
 };
 
 class PlannerServer {
  public:
   // Builds and starts everything. InvalidArgument for inconsistent options
-  // (e.g. a TLS key without a certificate), NotFound for unreadable files,
+  // (e.g. a TLS key without a certificate, a key that is not the
+  // certificate's, a file with no PEM block), NotFound for unreadable files,
   // Unavailable when a port cannot be bound.
   [[nodiscard]] static absl::StatusOr<std::unique_ptr<PlannerServer>> Start(const ServerOptions& options);
   ~PlannerServer();
@@ -67,6 +75,8 @@ class PlannerServer {
   [[nodiscard]] int port() const { return port_; }
   // The bound metrics port, or 0 when metrics are off.
   [[nodiscard]] int metrics_port() const { return metrics_port_; }
+  // The bound HTTP/JSON port, or 0 when the gateway is off.
+  [[nodiscard]] int http_port() const { return http_port_; }
 
   // The drain sequence above; returns when Shutdown has finished.
   void Drain();
@@ -87,8 +97,10 @@ class PlannerServer {
   std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<grpc::Service> service_;
   std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<HttpGateway> http_;  // forwards to server_ in-process
   int port_ = 0;
   int metrics_port_ = 0;
+  int http_port_ = 0;
 };
 
 }  // namespace relayplan::server

@@ -4,29 +4,48 @@
 #   tests/run.sh              normal build in build/
 #   tests/run.sh --sanitize   ASan+UBSan build of the tests in build-asan/
 #                             (benchmarks left out)
+#   tests/run.sh --tsan       ThreadSanitizer build of the unit and integration
+#                             tests in build-tsan/ (benchmarks left out;
+#                             suppressions for uninstrumented libraries in
+#                             tests/tsan.supp)
 set -euo pipefail
 top="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$top"
 
 sanitize=0
+tsan=0
 for arg in "$@"; do
   case "$arg" in
     --sanitize) sanitize=1 ;;
-    *) echo "usage: $0 [--sanitize]" >&2; exit 2 ;;
+    --tsan) tsan=1 ;;
+    *) echo "usage: $0 [--sanitize | --tsan]" >&2; exit 2 ;;
   esac
 done
 
 bash docker/install-deps.sh test
 
+# ccache keys on paths relative to the checkout, so a fresh clone in another
+# folder (CI) reuses what earlier builds of the same sources compiled.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$top}"
+export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
+
 jobs="$(nproc)"
-if [ "$sanitize" -eq 1 ]; then
-  build_dir="${RELAYPLAN_BUILD_DIR:-build-asan}"
+# A sanitizer build of the tests (benchmarks left out) in $1 with CMake
+# option $2, run with the environment the caller exported.
+sanitized_suite() {
+  local build_dir="${RELAYPLAN_BUILD_DIR:-$1}"
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DRELAYPLAN_SANITIZE=ON -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
+    -D"$2"=ON -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
   ninja -C "$build_dir" -j "$jobs"
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --label-exclude benchmark
+}
+if [ "$tsan" -eq 1 ]; then
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$top/tests/tsan.supp"
+  sanitized_suite build-tsan RELAYPLAN_TSAN
+elif [ "$sanitize" -eq 1 ]; then
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --label-exclude benchmark
+  sanitized_suite build-asan RELAYPLAN_SANITIZE
 else
   build_dir="${RELAYPLAN_BUILD_DIR:-build}"
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -110,7 +110,7 @@ absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitAndCost(const OccupancyGrid& g
   if (admitted.team.tree.clusters.empty()) return admitted;
   StageTimer timer(kStageClusterCosts, [this] { return Counts(); }, &timings);
   RELAYPLAN_ASSIGN_OR_RETURN(admitted.table,
-                             ComputeTravelTable(grid, admitted.team.tree, *cache_, options_.threads, stop));
+                             ComputeTravelTable(grid, admitted.team.tree, *cache_, TableOptions(), stop));
   RELAYPLAN_ASSIGN_OR_RETURN(admitted.team.costs, ClusterCostsFromTravelTable(admitted.team.tree, admitted.table));
   return admitted;
 }
@@ -192,7 +192,7 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   std::optional<TravelTable> own_table;
   if (table == nullptr) {
     StageTimer timer(kStageClusterCosts, [this] { return Counts(); }, &result.timings);
-    RELAYPLAN_ASSIGN_OR_RETURN(own_table, ComputeTravelTable(grid, result.tree, *cache_, options_.threads, stop));
+    RELAYPLAN_ASSIGN_OR_RETURN(own_table, ComputeTravelTable(grid, result.tree, *cache_, TableOptions(), stop));
     table = &*own_table;
   }
   // One strategy on the admitted team: order, execute, restate for the whole

@@ -75,6 +75,10 @@ struct PipelineOptions {
   std::chrono::nanoseconds tour_budget = kDefaultTourBudget;
   // Threads one call uses for the travel table and AUTO's strategies (>= 1).
   int threads = 2;
+  // Bound, in bytes, on one call's buffers outside the field cache (the
+  // travel table, travel_table.h); 0: none. A call that cannot fit is
+  // InvalidArgument "request_memory_bytes: …" (core/common/memory_budget.h).
+  int64_t request_memory_bytes = 0;
 };
 
 struct TreeRequest {
@@ -189,6 +193,9 @@ class Pipeline {
                                                       std::vector<StageTiming>& timings,
                                                       const StopCondition& stop) const;
   [[nodiscard]] CacheCounts Counts() const;
+  [[nodiscard]] TravelTableOptions TableOptions() const {
+    return TravelTableOptions{options_.threads, options_.request_memory_bytes};
+  }
 
   PipelineOptions options_;
   std::unique_ptr<FieldCache> own_cache_;

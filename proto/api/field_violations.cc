@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/memory_budget.h"
 #include "google/rpc/error_details.pb.h"
 #include "proto/status_details.h"
 
@@ -95,6 +96,14 @@ std::string ProtoFieldPath(const InputField& where, std::string_view prefix) {
 }
 
 absl::Status WithFieldViolation(const absl::Status& status, std::string_view prefix) {
+  if (status.code() != absl::StatusCode::kInvalidArgument) return status;
+  if (const std::optional<MemoryBudgetExcess> excess = MemoryBudgetOf(status)) {
+    return ErrorWithInfo(absl::StatusCode::kInvalidArgument, std::string(status.message()),
+                         error_reason::kLimitExceeded,
+                         {{"limit", std::string(kMemoryBudgetName)},
+                          {"maximum", absl::StrCat(excess->budget)},
+                          {"requested", absl::StrCat(excess->needed)}});
+  }
   const std::optional<InputField> where = GetBadInput(status);
   if (!where.has_value()) return status;
   if (GetDetail<google::rpc::BadRequest>(status).has_value()) return status;

@@ -63,8 +63,11 @@ class ViolationCollector {
 
 // The wire form of a core status: InvalidArgument carrying a BadInput value
 // becomes one BadRequest field violation at ProtoFieldPath (the description
-// is the message after core's own field name). Any other status, or one that
-// already carries a BadRequest, comes back unchanged.
+// is the message after core's own field name). A per-request memory budget
+// refusal (core/common/memory_budget.h) becomes INVALID_ARGUMENT with
+// ErrorInfo LIMIT_EXCEEDED, metadata limit "request_memory_bytes", "maximum"
+// and "requested" (bytes). Any other status, or one that already carries a
+// BadRequest, comes back unchanged.
 [[nodiscard]] absl::Status WithFieldViolation(const absl::Status& status, std::string_view prefix = "");
 template <typename T>
 [[nodiscard]] absl::StatusOr<T> WithFieldViolation(absl::StatusOr<T> result, std::string_view prefix = "") {

@@ -1,12 +1,15 @@
 // Relay-tree construction (issue targets: default scenario, BS centre, range
 // 10 m, uniform random reachable goals; fields computed inside each iteration
-// with a cold cache). Counters: clusters, relays, relays per served goal.
-#include <algorithm>
+// with a cold cache). Counters: clusters, relays (robots the clusters need,
+// summed), relays per served goal, relay posts (distinct cells of chains and
+// x_mc), shared posts (posts on two or more clusters' chain or x_mc) and
+// their share of the posts.
 #include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "benchmark/benchmark.h"
 #include "core/comm/line_of_sight_model.h"
@@ -30,14 +33,24 @@ std::vector<Goal> MakeGoals(const std::vector<Point2>& positions) {
 void ReportTree(benchmark::State& state, const RelayTree& tree) {
   int relays = 0;
   int served = 0;
+  absl::flat_hash_map<CellIndex, int> clusters_on_post;
   for (const Cluster& c : tree.clusters) {
     relays += c.relays_required();
     served += static_cast<int>(c.goals.size());
+    if (c.at_base_station) continue;
+    for (const GridPosition& p : c.chain) ++clusters_on_post[p.index];
+    ++clusters_on_post[c.x_mc.index];
   }
+  int shared = 0;
+  for (const auto& [post, clusters] : clusters_on_post) shared += clusters > 1 ? 1 : 0;
+  const auto posts = static_cast<double>(clusters_on_post.size());
   state.counters["clusters"] = static_cast<double>(tree.clusters.size());
   state.counters["relays"] = relays;
   state.counters["relays_per_served_goal"] = served > 0 ? static_cast<double>(relays) / served : 0.0;
   state.counters["clusters_per_goal"] = static_cast<double>(tree.clusters.size()) / tree.goals.size();
+  state.counters["relay_posts"] = posts;
+  state.counters["shared_posts"] = shared;
+  state.counters["shared_post_share"] = posts > 0 ? shared / posts : 0.0;
 }
 
 void RunCold(benchmark::State& state, const OccupancyGrid& grid, const Point2& bs, int goal_count) {
@@ -98,24 +111,6 @@ void BM_RelayTreeGridSide(benchmark::State& state) {
 }
 BENCHMARK(BM_RelayTreeGridSide)->Arg(500)->Arg(1000)->Arg(1414)->Arg(2000)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// NearestFreeToCentre within the largest 4-connected free component: SLAM
-// maps can have a small pocket at their centre (uos_avz does), which would
-// put every goal in BS range.
-Point2 CentreOfLargestComponent(const OccupancyGrid& grid) {
-  std::vector<uint8_t> seen(static_cast<size_t>(grid.cell_count()), 0);
-  std::vector<CellIndex> largest;
-  for (CellIndex c = 0; c < grid.cell_count(); ++c) {
-    if (grid.IsBlocked(c) || seen[static_cast<size_t>(c)] != 0) continue;
-    std::vector<CellIndex> component = ReachableFreeCells(grid, grid.CellCentre(c));
-    for (const CellIndex i : component) seen[static_cast<size_t>(i)] = 1;
-    if (component.size() > largest.size()) largest = std::move(component);
-  }
-  OccupancyMessage only_largest = grid.message();  // same geometry, the rest blocked
-  std::fill(only_largest.data.begin(), only_largest.data.end(), int8_t{100});
-  for (const CellIndex i : largest) only_largest.data[static_cast<size_t>(i)] = 0;
-  return NearestFreeToCentre(OccupancyGrid::Create(std::move(only_largest)).value());
-}
-
 void BM_RelayTreeSharedMap(benchmark::State& state, const std::string& relative) {
   const char* source = std::getenv("RELAYPLAN_SOURCE_DIR");
   const std::string path = std::string(source ? source : ".") + "/../shared/maps/" + relative;
@@ -125,7 +120,7 @@ void BM_RelayTreeSharedMap(benchmark::State& state, const std::string& relative)
     return;
   }
   const OccupancyGrid grid = OccupancyGrid::Create(*std::move(message)).value();
-  RunCold(state, grid, CentreOfLargestComponent(grid), 200);
+  RunCold(state, grid, NearestFreeToCentreOfLargestComponent(grid), 200);
 }
 BENCHMARK_CAPTURE(BM_RelayTreeSharedMap, willow, std::string("willow_garage/willow-2010-02-18-0.10.yaml"))
     ->Unit(benchmark::kMillisecond);

@@ -89,15 +89,16 @@ TEST(MissionTest, CorridorNeedingTwoRelaysAndThreeRobots) {
   EXPECT_EQ(result.tree.clusters[0].relays_required(), 2);
   ASSERT_EQ(result.plan.services.size(), 1u);
   const Service& service = result.plan.services[0];
-  // Relays reach x = 5 and x = 15 at 25 s and 75 s; the visitor reaches the
+  // x_mc at 15 (10 m short of the goal), its one relay 10 m out from the BS:
+  // relays reach x = 10 and x = 15 at 50 s and 75 s; the visitor reaches the
   // goal 25 m away at 125 s and serves at once.
   EXPECT_DOUBLE_EQ(service.start_s, 125.0);
   EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 125.0);
   ASSERT_EQ(service.chain.size(), 2u);
-  EXPECT_EQ(service.chain[0].position, At(grid, 5, 1));
+  EXPECT_EQ(service.chain[0].position, At(grid, 10, 1));
   EXPECT_EQ(service.chain[1].position, At(grid, 15, 1));
   EXPECT_EQ(result.plan.relays_used, 2);
-  EXPECT_DOUBLE_EQ(result.plan.total_distance_m, 5.0 + 15.0 + 25.0);
+  EXPECT_DOUBLE_EQ(result.plan.total_distance_m, 10.0 + 15.0 + 25.0);
 }
 
 TEST(MissionTest, RelaysComeFirstAndServicesLastTheServiceTime) {
@@ -107,7 +108,7 @@ TEST(MissionTest, RelaysComeFirstAndServicesLastTheServiceTime) {
   request.base_station = At(grid, 0, 1);
   request.goals = {{"g", At(grid, 25, 1)}};
   // The robot near the goal is also the nearest to x_mc (15), so relay
-  // priority sends it there (9 m, 45 s), one BS robot to x = 5 (25 s), and the
+  // priority sends it there (9 m, 45 s), one BS robot to x = 10 (50 s), and the
   // other BS robot visits the goal (25 m, 125 s).
   request.robots = Team(2, request.base_station);
   request.robots.push_back({"near", At(grid, 24, 1)});
@@ -257,6 +258,29 @@ TEST(PlanValidatorTest, RejectsBrokenPlans) {
   Plan lost = result.plan;
   lost.services.clear();
   EXPECT_THAT(ValidatePlan(grid, model, result.tree, request.robots, request.mission, lost),
+              StatusIs(absl::StatusCode::kFailedPrecondition, _));
+}
+
+TEST(PlanValidatorTest, LargeTimesAreComparedWithARelativeTolerance) {
+  // Services of 1e12 s: the times' rounding is far above 1 µs (issue 15,
+  // fault 1); the planner's plan must still validate, and a service short by
+  // more than the relative tolerance must not.
+  const OccupancyGrid grid = Corridor(30);
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"a", At(grid, 5, 1)}, {"b", At(grid, 12, 1)}, {"c", At(grid, 20, 1)}, {"d", At(grid, 8, 1)}};
+  request.robots = Team(2, request.base_station);
+  request.mission.service_time_s = 1e12;
+  request.mission.speed_mps = 0.37;
+  request.strategy = Strategy::kS1ClusterDistance;
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, cache));
+  ASSERT_EQ(result.plan.services.size(), 4u);
+  EXPECT_GE(result.plan.mission_time_s, 1e12);
+  const LineOfSightModel model = LineOfSightModel::Create(request.range_m).value();
+  Plan shortened = result.plan;
+  shortened.services[0].end_s -= 1e-6 * request.mission.service_time_s;
+  EXPECT_THAT(ValidatePlan(grid, model, result.tree, request.robots, request.mission, shortened),
               StatusIs(absl::StatusCode::kFailedPrecondition, _));
 }
 
