@@ -4,6 +4,7 @@
 // large scenario. Counters: mission time, stage milliseconds.
 #include <sys/resource.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -15,6 +16,8 @@
 #include "core/planner/planner.h"
 #include "core/relay/relay_tree_builder.h"
 #include "core/comm/line_of_sight_model.h"
+#include "core/common/parallel_for.h"
+#include "core/mission/travel_table.h"
 
 namespace relayplan {
 namespace {
@@ -105,11 +108,52 @@ void BM_ClusterCostMatrix(benchmark::State& state) {
 }
 BENCHMARK(BM_ClusterCostMatrix)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_LargeScenario(benchmark::State& state) {
-  static const OccupancyGrid grid = MakeLargeScenarioGrid(1);
+double CpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
+}
+
+// The floor the travel table is measured against: one breadth-first pass
+// (4-neighbour hop counts over the free cells) from each anchor, on the
+// table's two threads. Returns wall milliseconds.
+double BreadthFirstFloorMs(const OccupancyGrid& grid, absl::Span<const CellIndex> sources, int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  (void)ParallelFor(static_cast<int>(sources.size()), threads, [&](int i) -> absl::Status {
+    const int w = grid.width();
+    const int h = grid.height();
+    std::vector<int32_t> hops(static_cast<size_t>(grid.cell_count()), -1);
+    std::vector<CellIndex> queue;
+    queue.reserve(static_cast<size_t>(grid.cell_count()));
+    hops[static_cast<size_t>(sources[i])] = 0;
+    queue.push_back(sources[i]);
+    const std::vector<uint8_t>& blocked = grid.blocked_mask();
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const CellIndex c = queue[head];
+      const int x = c % w;
+      const int y = c / w;
+      const int32_t next = hops[static_cast<size_t>(c)] + 1;
+      const auto visit = [&](CellIndex n) {
+        if (blocked[static_cast<size_t>(n)] == 0 && hops[static_cast<size_t>(n)] < 0) {
+          hops[static_cast<size_t>(n)] = next;
+          queue.push_back(n);
+        }
+      };
+      if (x > 0) visit(c - 1);
+      if (x + 1 < w) visit(c + 1);
+      if (y > 0) visit(c - w);
+      if (y + 1 < h) visit(c + w);
+    }
+    benchmark::DoNotOptimize(hops.data());
+    return absl::OkStatus();
+  });
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The large scenario on a grid (a crop of the large grid, or all of it).
+void LargeScenario(benchmark::State& state, const OccupancyGrid& grid, int goals, int robots) {
   const Point2 bs = NearestFreeToCentre(grid);
-  const int goals = Smoke() ? 50 : static_cast<int>(state.range(0));
-  const int robots = Smoke() ? 20 : static_cast<int>(state.range(1));
   PlanRequest request;
   request.base_station = bs;
   const std::vector<Point2> positions = RandomReachableGoals(grid, bs, goals, 1);
@@ -117,19 +161,61 @@ void BM_LargeScenario(benchmark::State& state) {
   for (int r = 0; r < robots; ++r) request.robots.push_back({absl::StrCat("r", r), bs});
   request.strategy = Strategy::kC1RelayLevelLowestChains;
   PlanResult result;
+  double cpu_s = 0.0;
   for (auto _ : state) {
     FieldCache cache;  // the default bound, as the server uses
+    const double cpu_before = CpuSeconds();
     Plan(state, grid, request, cache, &result);
+    cpu_s = CpuSeconds() - cpu_before;
   }
   Report(state, result);
+  state.counters["cpu_s"] = cpu_s;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   state.counters["peak_rss_mib"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  const std::vector<CellIndex> anchors = TravelTable::AnchorsOf(result.tree);
+  const double bfs_ms = BreadthFirstFloorMs(grid, anchors, request.threads);
+  state.counters["bfs_floor_ms"] = bfs_ms;
+  for (const StageTiming& t : result.timings) {
+    if (t.stage == "cluster_costs") state.counters["table_over_bfs"] = t.milliseconds / bfs_ms;
+  }
+}
+
+void BM_LargeScenario(benchmark::State& state) {
+  static const OccupancyGrid grid = MakeLargeScenarioGrid(1);
+  LargeScenario(state, grid, Smoke() ? 50 : static_cast<int>(state.range(0)),
+                Smoke() ? 20 : static_cast<int>(state.range(1)));
 }
 BENCHMARK(BM_LargeScenario)
     ->Args({1000, 50})
     ->Args({2000, 100})
     ->Args({5000, 200})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+// Growth with grid side: square crops (side state.range(0)) of the large
+// grid's top-left corner, 1000 goals and 50 robots.
+void BM_LargeScenarioCrop(benchmark::State& state) {
+  static const OccupancyGrid large = MakeLargeScenarioGrid(1);
+  const int side = Smoke() ? 300 : static_cast<int>(state.range(0));
+  OccupancyMessage message;
+  message.width = side;
+  message.height = side;
+  message.resolution = large.resolution();
+  message.data.resize(static_cast<size_t>(side) * side);
+  for (int y = 0; y < side; ++y) {
+    for (int x = 0; x < side; ++x) {
+      message.data[static_cast<size_t>(y) * side + x] = large.IsBlocked(large.Index(x, y)) ? 100 : 0;
+    }
+  }
+  const OccupancyGrid crop = OccupancyGrid::Create(std::move(message)).value();
+  LargeScenario(state, crop, Smoke() ? 50 : 1000, Smoke() ? 20 : 50);
+}
+BENCHMARK(BM_LargeScenarioCrop)
+    ->Arg(500)
+    ->Arg(1000)
+    ->Arg(1414)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);
