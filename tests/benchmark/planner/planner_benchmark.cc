@@ -15,6 +15,7 @@
 #include "core/grid/scenarios.h"
 #include "core/planner/planner.h"
 #include "core/relay/relay_tree_builder.h"
+#include "tests/benchmark/large_scenario_crop.h"
 #include "core/comm/line_of_sight_model.h"
 #include "core/common/parallel_for.h"
 #include "core/mission/travel_table.h"
@@ -197,19 +198,8 @@ BENCHMARK(BM_LargeScenario)
 // Growth with grid side: square crops (side state.range(0)) of the large
 // grid's top-left corner, 1000 goals and 50 robots.
 void BM_LargeScenarioCrop(benchmark::State& state) {
-  static const OccupancyGrid large = MakeLargeScenarioGrid(1);
   const int side = Smoke() ? 300 : static_cast<int>(state.range(0));
-  OccupancyMessage message;
-  message.width = side;
-  message.height = side;
-  message.resolution = large.resolution();
-  message.data.resize(static_cast<size_t>(side) * side);
-  for (int y = 0; y < side; ++y) {
-    for (int x = 0; x < side; ++x) {
-      message.data[static_cast<size_t>(y) * side + x] = large.IsBlocked(large.Index(x, y)) ? 100 : 0;
-    }
-  }
-  const OccupancyGrid crop = OccupancyGrid::Create(std::move(message)).value();
+  const OccupancyGrid crop = benchmarking::LargeScenarioCrop(side);
   LargeScenario(state, crop, Smoke() ? 50 : 1000, Smoke() ? 20 : 50);
 }
 BENCHMARK(BM_LargeScenarioCrop)

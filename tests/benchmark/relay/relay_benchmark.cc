@@ -17,6 +17,7 @@
 #include "core/grid/map_loader.h"
 #include "core/grid/scenarios.h"
 #include "core/relay/relay_tree_builder.h"
+#include "tests/benchmark/large_scenario_crop.h"
 
 namespace relayplan {
 namespace {
@@ -87,22 +88,7 @@ void BM_RelayTreeLarge(benchmark::State& state) {
 }
 BENCHMARK(BM_RelayTreeLarge)->Arg(500)->Arg(1000)->Arg(2000)->Arg(5000)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// Growth with grid size: the top-left side x side cells of the large
-// scenario's grid (same obstacle density and resolution), 1000 goals.
-OccupancyGrid LargeScenarioCrop(int side) {
-  static const OccupancyGrid large = MakeLargeScenarioGrid(1);
-  OccupancyMessage message;
-  message.width = side;
-  message.height = side;
-  message.resolution = large.resolution();
-  message.data.resize(static_cast<size_t>(side) * side);
-  for (int y = 0; y < side; ++y) {
-    for (int x = 0; x < side; ++x) {
-      message.data[static_cast<size_t>(y) * side + x] = large.IsBlocked(large.Index(x, y)) ? 100 : 0;
-    }
-  }
-  return OccupancyGrid::Create(std::move(message)).value();
-}
+using benchmarking::LargeScenarioCrop;
 
 void BM_RelayTreeGridSide(benchmark::State& state) {
   const int side = Smoke() ? 250 : static_cast<int>(state.range(0));
