@@ -7,6 +7,9 @@
 //   mission_s          mission time
 //   bound_s            the plan's lower bound (lower_bound.h)
 //   mission_per_bound  mission time / lower bound
+//   mission_per_reach_bound  mission time / the bound without its span term
+//                      (max(reach, serving), the bound until 2026-12)
+//   span_share         instances where the span term is the bound
 //   served_share       served goals / goals
 //   tree_relays_per_served_goal  relay robots the planned clusters need, per served goal
 //   relays_used_per_served_goal  relay positions filled over the mission, per served goal
@@ -20,6 +23,7 @@
 #include "benchmark/benchmark.h"
 #include "core/fmm/field_cache.h"
 #include "core/grid/scenarios.h"
+#include "core/mission/lower_bound.h"
 #include "core/planner/planner.h"
 
 namespace relayplan {
@@ -49,12 +53,14 @@ struct Means {
   double mission_s = 0.0;
   double bound_s = 0.0;
   double mission_per_bound = 0.0;
+  double mission_per_reach_bound = 0.0;
+  double span_share = 0.0;
   double served_share = 0.0;
   double tree_relays_per_served_goal = 0.0;
   double relays_used_per_served_goal = 0.0;
 };
 
-void Add(const PlanResult& result, size_t goals, Means& sum) {
+void Add(const PlanResult& result, const PlanRequest& request, Means& sum) {
   const Plan& plan = result.plan;
   const auto served = static_cast<double>(plan.services.size());
   int tree_relays = 0;
@@ -62,7 +68,11 @@ void Add(const PlanResult& result, size_t goals, Means& sum) {
   sum.mission_s += plan.mission_time_s;
   sum.bound_s += plan.lower_bound_s;
   sum.mission_per_bound += plan.lower_bound_s > 0 ? plan.mission_time_s / plan.lower_bound_s : 0.0;
-  sum.served_share += served / static_cast<double>(goals);
+  sum.served_share += served / static_cast<double>(request.goals.size());
+  const LowerBoundTerms terms = PlanLowerBoundTerms(DefaultMap(), result.tree, plan, request.mission);
+  const double reach_bound = std::max(terms.reach_s, terms.serving_s);
+  sum.mission_per_reach_bound += reach_bound > 0 ? plan.mission_time_s / reach_bound : 0.0;
+  sum.span_share += terms.span_s > reach_bound ? 1.0 : 0.0;
   sum.tree_relays_per_served_goal += served > 0 ? tree_relays / served : 0.0;
   sum.relays_used_per_served_goal += served > 0 ? plan.relays_used / served : 0.0;
 }
@@ -85,13 +95,15 @@ void RunGrid(benchmark::State& state, std::optional<Strategy> strategy) {
         state.SkipWithError(std::string(result.status().message()).c_str());
         return;
       }
-      Add(*result, request.goals.size(), sum);
+      Add(*result, request, sum);
     }
   }
   const double n = std::max(seeds, 1);
   state.counters["mission_s"] = sum.mission_s / n;
   state.counters["bound_s"] = sum.bound_s / n;
   state.counters["mission_per_bound"] = sum.mission_per_bound / n;
+  state.counters["mission_per_reach_bound"] = sum.mission_per_reach_bound / n;
+  state.counters["span_share"] = sum.span_share / n;
   state.counters["served_share"] = sum.served_share / n;
   state.counters["tree_relays_per_served_goal"] = sum.tree_relays_per_served_goal / n;
   state.counters["relays_used_per_served_goal"] = sum.relays_used_per_served_goal / n;

@@ -4,3 +4,6 @@ relayplan_cc_test(NAME mission_test
 relayplan_cc_test(NAME travel_table_test
   SRCS travel_table_test.cc
   DEPS relayplan::planner relayplan::mission relayplan::relay relayplan::comm relayplan::grid)
+relayplan_cc_test(NAME lower_bound_test
+  SRCS lower_bound_test.cc
+  DEPS relayplan::planner relayplan::mission relayplan::grid)

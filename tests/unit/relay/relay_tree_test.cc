@@ -18,6 +18,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/paths.h"
+#include "tests/testing/random_maps.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan {
@@ -415,18 +416,7 @@ int ExpectPropertiesHold(FieldCache& cache, const OccupancyGrid& grid, const Rel
 TEST(RelayTreePropertyTest, RandomMaps) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 30; ++trial) {
-    OccupancyMessage message;
-    message.width = 20 + static_cast<int>(rng() % 40);
-    message.height = 20 + static_cast<int>(rng() % 40);
-    message.resolution = 0.5;
-    message.data.assign(static_cast<size_t>(message.width) * message.height, 0);
-    const int blocks = static_cast<int>(rng() % 30);
-    for (int b = 0; b < blocks; ++b) {
-      const int x0 = static_cast<int>(rng() % message.width), y0 = static_cast<int>(rng() % message.height);
-      const int w = 1 + static_cast<int>(rng() % 8), h = 1 + static_cast<int>(rng() % 8);
-      for (int y = y0; y < std::min(message.height, y0 + h); ++y)
-        for (int x = x0; x < std::min(message.width, x0 + w); ++x) message.data[y * message.width + x] = 100;
-    }
+    const OccupancyMessage message = testing::RandomBlockMap(rng, 30);
     ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(message));
     std::vector<CellIndex> free;
     for (CellIndex c = 0; c < grid.cell_count(); ++c)
