@@ -14,6 +14,7 @@
 //   tree_relays_per_served_goal  relay robots the planned clusters need, per served goal
 //   relays_used_per_served_goal  relay positions filled over the mission, per served goal
 // The time is the planning time of all seeds (fields included, cold cache).
+// BM_LowerBoundTerms times the bound alone.
 #include <algorithm>
 #include <cstdlib>
 #include <string>
@@ -122,6 +123,26 @@ BENCHMARK(BM_GridAuto)->Apply(GridArgs);
 
 void BM_GridC1(benchmark::State& state) { RunGrid(state, Strategy::kC1RelayLevelLowestChains); }
 BENCHMARK(BM_GridC1)->Apply(GridArgs);
+
+// The bound's cost alone: the terms for goals at random reachable cells of
+// the embedded map and 50 robots at the BS (Prim's O(C²) dominates).
+void BM_LowerBoundTerms(benchmark::State& state) {
+  const Point2 bs = DefaultBaseStation("centre").value();
+  const int goals = Smoke() ? 100 : static_cast<int>(state.range(0));
+  std::vector<CellIndex> cells;
+  for (const Point2& p : RandomReachableGoals(DefaultMap(), bs, goals, 1)) {
+    cells.push_back(DefaultMap().Index(*DefaultMap().WorldToCell(p)));
+  }
+  const std::vector<Point2> starts(50, bs);
+  LowerBoundTerms terms;
+  for (auto _ : state) {
+    terms = ComputeLowerBoundTerms(DefaultMap(), starts, cells, MissionOptions());
+    benchmark::DoNotOptimize(terms);
+  }
+  state.counters["span_s"] = terms.span_s;
+  state.counters["reach_s"] = terms.reach_s;
+}
+BENCHMARK(BM_LowerBoundTerms)->Arg(500)->Arg(2000)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace relayplan
