@@ -19,7 +19,13 @@ CC=clang CXX=clang++ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelW
   -DRELAYPLAN_FUZZ=ON -DRELAYPLAN_BUILD_TESTS=OFF -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
 fuzzers=()
 for target in $targets; do fuzzers+=("fuzz_$target"); done
-ninja -C "$build_dir" -j "$(nproc)" "${fuzzers[@]}"
+ninja -C "$build_dir" -j "$(nproc)" "${fuzzers[@]}" fuzz_request_seeds
+# The request seeds are written by fuzz_request_seeds (valid requests of each
+# RPC on a small hand-built map) when the corpus holds none yet.
+if [ -z "$(ls -A tests/fuzz/corpus/request 2>/dev/null)" ]; then
+  mkdir -p tests/fuzz/corpus/request
+  "$build_dir/fuzz_request_seeds" tests/fuzz/corpus/request
+fi
 
 findings="$build_dir/findings"
 mkdir -p "$findings"
