@@ -23,20 +23,19 @@ relayplan_cc_library(NAME picture
   DEPS relayplan::proto_generated absl::status absl::statusor absl::span
   PRIVATE_DEPS PNG::PNG absl::strings absl::str_format)
 
-relayplan_cc_library(NAME relayctl_lib
-  HDRS cli_flags.h cli_inputs.h local_planner.h progress.h cli_output.h
-  SRCS cli_flags.cc cli_inputs.cc local_planner.cc progress.cc cli_output.cc
-  DEPS relayplan::api relayplan::proto relayplan::grid relayplan::common absl::status absl::statusor
-       absl::strings
-  PRIVATE_DEPS relayplan::planner relayplan::mission relayplan::order relayplan::relay relayplan::comm
-               relayplan::fmm absl::str_format Threads::Threads)
-
 relayplan_cc_library(NAME eval
   HDRS eval_runner.h
   SRCS eval_runner.cc
-  DEPS relayplan::common relayplan::order absl::status absl::statusor
-  PRIVATE_DEPS relayplan::planner relayplan::mission relayplan::relay relayplan::comm relayplan::fmm
-               relayplan::grid yaml-cpp absl::strings absl::str_format Threads::Threads)
+  DEPS relayplan::common relayplan::comm relayplan::grid relayplan::order absl::status absl::statusor
+  PRIVATE_DEPS relayplan::planner relayplan::mission relayplan::relay relayplan::fmm yaml-cpp absl::strings absl::str_format Threads::Threads)
+
+relayplan_cc_library(NAME relayctl_lib
+  HDRS cli_flags.h cli_inputs.h local_planner.h progress.h cli_output.h eval_command.h
+  SRCS cli_flags.cc cli_inputs.cc local_planner.cc progress.cc cli_output.cc eval_command.cc
+  DEPS relayplan::eval relayplan::api relayplan::proto relayplan::grid relayplan::common absl::status absl::statusor
+       absl::strings
+  PRIVATE_DEPS relayplan::planner relayplan::mission relayplan::order relayplan::relay relayplan::comm
+               relayplan::fmm absl::str_format Threads::Threads)
 
 add_executable(relayctl relayctl.cc)
 target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::api

@@ -170,9 +170,30 @@ struct LoadedEvalMap {
   const OccupancyGrid* grid = nullptr;
   std::optional<OccupancyGrid> owned;
   std::vector<std::pair<std::string, Point2>> base_stations;
+  // Per base station, LineOfSightHops (shared with later runs of the process).
+  std::vector<std::shared_ptr<const std::vector<int32_t>>> hops;
 };
 
-absl::StatusOr<std::unique_ptr<LoadedEvalMap>> LoadEvalMap(const EvalMap& map, const std::string& field) {
+// LineOfSightHops memoised per (map digest, BS, range) for the process: the
+// breadth-first search costs about as much as a relay tree, and tests and
+// restarts ask for the same maps again.
+std::shared_ptr<const std::vector<int32_t>> CachedHops(const OccupancyGrid& grid, const Point2& bs, double range_m) {
+  static std::mutex mutex;
+  static auto* cache = new std::map<std::string, std::shared_ptr<const std::vector<int32_t>>>();
+  const std::string key = absl::StrCat(grid.digest(), "/", static_cast<int>(grid.blocking_rule()), "/",
+                                       absl::StrFormat("%.17g,%.17g,%.17g", bs.x, bs.y, range_m));
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (const auto found = cache->find(key); found != cache->end()) return found->second;
+  }
+  const LineOfSightModel model = *LineOfSightModel::Create(range_m);
+  auto hops = std::make_shared<const std::vector<int32_t>>(LineOfSightHops(grid, model, bs));
+  std::lock_guard<std::mutex> lock(mutex);
+  return cache->emplace(key, std::move(hops)).first->second;
+}
+
+absl::StatusOr<std::unique_ptr<LoadedEvalMap>> LoadEvalMap(const EvalMap& map, const std::string& field,
+                                                           double range_m) {
   auto loaded = std::make_unique<LoadedEvalMap>();
   loaded->name = map.name;
   if (map.file == "default") {
@@ -202,6 +223,10 @@ absl::StatusOr<std::unique_ptr<LoadedEvalMap>> LoadEvalMap(const EvalMap& map, c
       return absl::InvalidArgumentError(absl::StrCat(field, ".base_stations[", b, "]: '", name,
                                                      "' is not a base station of a map file (expected 'centre')"));
     }
+  }
+  RELAYPLAN_RETURN_IF_ERROR(LineOfSightModel::Create(range_m).status());
+  for (const auto& [name, bs] : loaded->base_stations) {
+    loaded->hops.push_back(CachedHops(*loaded->grid, bs, range_m));
   }
   return loaded;
 }
@@ -312,6 +337,26 @@ std::vector<std::string> RunOne(const Instance& instance, PlanRequest request, c
   }
   const int served = static_cast<int>(plan.services.size());
   const int goals = static_cast<int>(request.goals.size());
+  const std::vector<int32_t>& hops = *instance.map->hops[instance.base_station];
+  auto hops_of = [&](int goal) {
+    const CellIndex cell = result->tree.goal_cells[goal];
+    return cell >= 0 && cell < static_cast<CellIndex>(hops.size()) ? hops[cell] : -1;
+  };
+  int hop_bound = 0;
+  for (int g = 0; g < goals; ++g) {
+    const int h = hops_of(g);
+    hop_bound += h >= 0 && h <= instance.robots ? 1 : 0;
+  }
+  std::vector<int> robots_of_goal(result->tree.goals.size(), 0);
+  for (const Cluster& cluster : result->tree.clusters) {
+    for (const int g : cluster.goals) robots_of_goal[g] = cluster.relays_required() + 1;
+  }
+  double hops_sum = 0.0;
+  double robots_sum = 0.0;
+  for (const Service& service : plan.services) {
+    hops_sum += hops_of(service.goal);
+    robots_sum += robots_of_goal[service.goal];
+  }
 
   row.push_back(std::string(StrategyShortName(result->strategy)));
   row.push_back("OK");
@@ -324,6 +369,9 @@ std::vector<std::string> RunOne(const Instance& instance, PlanRequest request, c
   row.push_back(absl::StrCat(tree_relays));
   row.push_back(absl::StrCat(max_relays));
   row.push_back(absl::StrCat(goals_at_bs));
+  row.push_back(absl::StrCat(hop_bound));
+  row.push_back(Number(served > 0 ? hops_sum / served : 0.0, 3));
+  row.push_back(Number(served > 0 ? robots_sum / served : 0.0, 3));
   row.push_back(absl::StrCat(plan.relays_used));
   row.push_back(Number(plan.total_distance_m, 3));
   row.push_back(valid.ok() ? "yes" : "no");
@@ -345,6 +393,38 @@ std::string FormatDuration(double seconds) {
 }
 
 }  // namespace
+
+std::vector<int32_t> LineOfSightHops(const OccupancyGrid& grid, const CommunicationModel& model,
+                                     const Point2& base_station) {
+  const std::vector<CellIndex> reachable_cells = ReachableFreeCells(grid, base_station);
+  if (reachable_cells.empty()) return {};
+  std::vector<uint8_t> reachable(static_cast<size_t>(grid.cell_count()), 0);
+  for (const CellIndex c : reachable_cells) reachable[static_cast<size_t>(c)] = 1;
+  std::vector<int32_t> hops(static_cast<size_t>(grid.cell_count()), -1);
+  const CellIndex bs = grid.Index(*grid.WorldToCell(base_station));
+  hops[static_cast<size_t>(bs)] = 0;
+  std::vector<CellIndex> layer{bs};
+  std::vector<CellIndex> next;
+  std::vector<CellRun> runs;
+  for (int32_t hop = 1; !layer.empty(); ++hop) {
+    next.clear();
+    for (const CellIndex from : layer) {
+      model.LinkedRuns(grid, from, &runs);
+      for (const CellRun& run : runs) {
+        const CellIndex step = RunStep(grid, run);
+        for (int32_t k = 0; k < run.length; ++k) {
+          const size_t cell = static_cast<size_t>(run.first + k * step);
+          if (reachable[cell] != 0 && hops[cell] < 0) {
+            hops[cell] = hop;
+            next.push_back(static_cast<CellIndex>(cell));
+          }
+        }
+      }
+    }
+    layer.swap(next);
+  }
+  return hops;
+}
 
 std::string_view ExecutionModeName(ExecutionMode mode) {
   return mode == ExecutionMode::kPipelined ? "pipelined" : "paper";
@@ -544,7 +624,8 @@ const std::vector<std::string>& CsvColumns() {
       "map", "bs", "robots", "goals", "seed", "strategy", "execution",
       // the instance and the outcome
       "bs_x", "bs_y", "chosen", "status", "mission_time_s", "lower_bound_s", "goals_served", "goals_served_pct",
-      "unserved_team_too_small", "clusters", "tree_relays", "max_cluster_relays", "goals_at_bs", "relays_used",
+      "unserved_team_too_small", "clusters", "tree_relays", "max_cluster_relays", "goals_at_bs",
+      "hop_bound_served", "served_goal_hops_mean", "served_goal_robots_mean", "relays_used",
       "total_distance_m", "valid",
       // wall times
       "relay_tree_ms", "cluster_costs_ms", "execute_ms", "validate_ms", "total_ms", "stages", "error"};
@@ -588,7 +669,11 @@ absl::StatusOr<std::vector<std::string>> SplitCsvLine(std::string_view line) {
 std::string ProgressText(const EvalProgress& progress) {
   const double elapsed = std::chrono::duration<double>(progress.elapsed).count();
   const double share = progress.work_total > 0 ? static_cast<double>(progress.work_done) / progress.work_total : 1.0;
-  std::string text = absl::StrFormat("%d/%d rows, %.1f %%", progress.rows_done, progress.rows_total, 100.0 * share);
+  constexpr int kBarWidth = 20;
+  const int filled = std::clamp(static_cast<int>(share * kBarWidth), 0, kBarWidth);
+  std::string text = absl::StrFormat("[%s%s] %d/%d rows, %.1f %%", std::string(filled, '#'),
+                                     std::string(kBarWidth - filled, '.'), progress.rows_done, progress.rows_total,
+                                     100.0 * share);
   if (progress.rows_skipped > 0) absl::StrAppend(&text, ", ", progress.rows_skipped, " already done");
   if (progress.rows_failed > 0) absl::StrAppend(&text, ", ", progress.rows_failed, " failed");
   absl::StrAppend(&text, ", elapsed ", FormatDuration(elapsed));
@@ -614,13 +699,13 @@ absl::StatusOr<EvalSummary> RunEvaluation(const EvalConfig& config, const std::s
     for (const Strategy s : AllStrategies()) strategies.emplace_back(s);
     strategies.emplace_back(std::nullopt);
   }
+  RELAYPLAN_ASSIGN_OR_RETURN(const std::set<std::string> done, PrepareOutput(out_path));
   std::vector<std::unique_ptr<LoadedEvalMap>> maps;
   for (size_t i = 0; i < config.maps.size(); ++i) {
     RELAYPLAN_ASSIGN_OR_RETURN(std::unique_ptr<LoadedEvalMap> map,
-                               LoadEvalMap(config.maps[i], absl::StrCat("maps[", i, "]")));
+                               LoadEvalMap(config.maps[i], absl::StrCat("maps[", i, "]"), config.range_m));
     maps.push_back(std::move(map));
   }
-  RELAYPLAN_ASSIGN_OR_RETURN(const std::set<std::string> done, PrepareOutput(out_path));
 
   EvalSummary summary;
   summary.out_path = out_path;

@@ -33,6 +33,13 @@
 //                        (Cluster::relays_required)
 //   max_cluster_relays   the largest relays_required among those clusters
 //   goals_at_bs          goals of cluster 0 (linked to the BS, no relays)
+//   hop_bound_served     goals g with LineOfSightHops(g) <= robots: no plan of
+//                        any planner serves more (a served goal needs a robot
+//                        on it and a standing chain of hops(g) - 1 relays)
+//   served_goal_hops_mean   mean LineOfSightHops over the served goals (the
+//                        fewest robots each would need on its own)
+//   served_goal_robots_mean mean over the served goals of their cluster's
+//                        relays_required + 1 (what this plan's tree asks)
 //   relays_used          relay positions filled over the mission (Plan)
 //   total_distance_m     metres driven by all robots
 //   valid                yes | no (ValidatePlan's verdict on the returned plan)
@@ -68,7 +75,9 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/comm/communication_model.h"
 #include "core/common/stop_condition.h"
+#include "core/grid/occupancy_grid.h"
 #include "core/order/strategy.h"
 
 namespace relayplan::eval {
@@ -139,6 +148,15 @@ struct EvalConfig {
 // InvalidArgument naming the first bad field ("robots[2]: must be positive").
 [[nodiscard]] absl::Status ValidateConfig(const EvalConfig& config);
 
+// Per cell of `grid` (row-major): the fewest line-of-sight hops from the BS's
+// cell to it under `model`, every hop between free cells 4-connected to the
+// BS (0 the BS's cell, 1 linked to it, ...; -1 for cells not reached). A
+// goal g needs at least hops(g) robots: hops(g) - 1 standing relays and its
+// visitor. Breadth-first over LinkedCells: O(reachable cells x coverage
+// area). Empty when the BS is outside the map or blocked.
+[[nodiscard]] std::vector<int32_t> LineOfSightHops(const OccupancyGrid& grid, const CommunicationModel& model,
+                                                   const Point2& base_station);
+
 // The key columns, then the rest; kCsvHeader is them joined with commas.
 inline constexpr int kKeyColumns = 7;
 [[nodiscard]] const std::vector<std::string>& CsvColumns();
@@ -159,7 +177,8 @@ struct EvalProgress {
   int64_t work_total = 0;
   std::chrono::steady_clock::duration elapsed{};
 };
-// "1234/4320 rows, 28.6 %, 3 failed, elapsed 4m05s, ETA 10m12s".
+// "[#####...............] 1234/4320 rows, 28.6 %, 3 failed, elapsed 4m05s,
+// ETA 10m12s" (the bar and the share count work, not rows).
 [[nodiscard]] std::string ProgressText(const EvalProgress& progress);
 
 struct EvalSummary {

@@ -27,6 +27,7 @@
 #include "client/cli_inputs.h"
 #include "client/cli_output.h"
 #include "client/deployment_planner_client.h"
+#include "client/eval_command.h"
 #include "client/local_planner.h"
 #include "client/picture.h"
 #include "client/progress.h"
@@ -83,6 +84,7 @@ usage: relayctl COMMAND [FLAGS]   (relayctl COMMAND --help for details)
   plan        (map flags) --bs ... (goals) (robots) [--strategy S1..C9|auto] [--range-m R]
               [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE]
   health      [--server HOST:PORT] [--service NAME]
+  eval        --out FILE.csv [--config FILE.yaml] [grid flags]   the paper's Sect. 6 grid, in-process
 
 map flags:   --map FILE (.yaml ROS map_server, .map MovingAI with --resolution M) | --default-map
              [--unknown-is-free]
@@ -687,6 +689,7 @@ std::vector<Command> Commands() {
        "relayctl health [--server HOST:PORT] [--service NAME] [--timeout-s T] [--json]\n"
        "  grpc.health.v1 Check; exit 0 when SERVING, 1 otherwise\n",
        RunHealth},
+      {"eval", EvalCommandFlags(), EvalCommandHelp(), RunEvalCommand},
   };
 }
 

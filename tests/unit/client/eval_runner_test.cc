@@ -15,6 +15,8 @@
 #include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "core/comm/line_of_sight_model.h"
+#include "core/grid/occupancy_grid.h"
 #include "tests/testing/paths.h"
 #include "tests/testing/status_matchers.h"
 
@@ -81,7 +83,7 @@ TEST(EvalCsvTest, HeaderNamesTheKeyFirstAndEveryColumnTheHeaderDocuments) {
   EXPECT_EQ(CsvHeader(),
             "map,bs,robots,goals,seed,strategy,execution,bs_x,bs_y,chosen,status,mission_time_s,lower_bound_s,"
             "goals_served,goals_served_pct,unserved_team_too_small,clusters,tree_relays,max_cluster_relays,"
-            "goals_at_bs,relays_used,total_distance_m,valid,relay_tree_ms,cluster_costs_ms,execute_ms,validate_ms,"
+            "goals_at_bs,hop_bound_served,served_goal_hops_mean,served_goal_robots_mean,relays_used,total_distance_m,valid,relay_tree_ms,cluster_costs_ms,execute_ms,validate_ms,"
             "total_ms,stages,error");
   EXPECT_EQ(kKeyColumns, 7);
   EXPECT_EQ(CsvColumns()[kKeyColumns - 1], "execution");
@@ -168,11 +170,44 @@ TEST(EvalProgressTest, ExtrapolatesTheWorkDone) {
   progress.work_done = 250;
   progress.work_total = 1000;
   progress.elapsed = std::chrono::seconds(65);
-  EXPECT_EQ(ProgressText(progress), "10/40 rows, 25.0 %, 5 already done, 1 failed, elapsed 1m05s, ETA 3m15s");
+  EXPECT_EQ(ProgressText(progress), "[#####...............] 10/40 rows, 25.0 %, 5 already done, 1 failed, elapsed 1m05s, ETA 3m15s");
   progress.work_done = 1000;
   progress.rows_done = 40;
   progress.elapsed = std::chrono::seconds(7300);
-  EXPECT_EQ(ProgressText(progress), "40/40 rows, 100.0 %, 5 already done, 1 failed, elapsed 2h01m");
+  EXPECT_EQ(ProgressText(progress), "[####################] 40/40 rows, 100.0 %, 5 already done, 1 failed, elapsed 2h01m");
+}
+
+OccupancyGrid SmallGrid(int width, int height, const std::vector<int8_t>& data) {
+  OccupancyMessage message;
+  message.width = width;
+  message.height = height;
+  message.resolution = 1.0;
+  message.data = data;
+  return *OccupancyGrid::Create(message);
+}
+
+TEST(LineOfSightHopsTest, CountsHopsAlongACorridorAndRoundACorner) {
+  // A straight corridor 25 x 1, range 10 m at 1 m cells: cell x needs
+  // ceil(x / 10) hops from the BS at x = 0.
+  const OccupancyGrid line = SmallGrid(25, 1, std::vector<int8_t>(25, 0));
+  const LineOfSightModel model = *LineOfSightModel::Create(10.0);
+  const std::vector<int32_t> hops = LineOfSightHops(line, model, Point2{0.5, 0.5});
+  ASSERT_EQ(hops.size(), 25u);
+  for (int x = 0; x < 25; ++x) EXPECT_EQ(hops[x], (x + 9) / 10) << x;
+
+  // An L: row 0 free (x 0-5), column 5 free (y 0-5), the rest blocked. Range
+  // 10: the top of the column is out of line of sight from (0, 0) but seen
+  // from the corner (5, 0).
+  std::vector<int8_t> data(36, 100);
+  for (int x = 0; x < 6; ++x) data[x] = 0;
+  for (int y = 0; y < 6; ++y) data[y * 6 + 5] = 0;
+  const OccupancyGrid l_shape = SmallGrid(6, 6, data);
+  const std::vector<int32_t> l_hops = LineOfSightHops(l_shape, model, Point2{0.5, 0.5});
+  EXPECT_EQ(l_hops[0], 0);
+  EXPECT_EQ(l_hops[5], 1);       // (5, 0), same row
+  EXPECT_EQ(l_hops[5 * 6 + 5], 2);  // (5, 5), round the corner
+  EXPECT_EQ(l_hops[6], -1);      // blocked
+  EXPECT_TRUE(LineOfSightHops(l_shape, model, Point2{2.5, 2.5}).empty());  // BS on a blocked cell
 }
 
 TEST(EvalRunnerTest, RefusesAnotherHeaderAndUnavailableModes) {
@@ -212,6 +247,10 @@ void CheckGrid(const std::vector<Row>& rows, size_t expected_rows) {
     EXPECT_EQ(std::stoi(row.at("goals_served")) + std::stoi(row.at("unserved_team_too_small")),
               std::stoi(row.at("goals")))
         << InstanceKey(row);
+    // No plan serves more than the hop bound; the tree's chains need at
+    // least the hops of each goal.
+    EXPECT_LE(std::stoi(row.at("goals_served")), std::stoi(row.at("hop_bound_served"))) << InstanceKey(row);
+    EXPECT_LE(std::stod(row.at("served_goal_hops_mean")), std::stod(row.at("served_goal_robots_mean")) + 1e-9);
     EXPECT_TRUE(keys.insert(InstanceKey(row) + "/" + row.at("strategy")).second) << "duplicate row";
     by_instance[InstanceKey(row)].push_back(&row);
   }
