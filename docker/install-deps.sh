@@ -5,7 +5,8 @@
 #   build   (default) compilers, libraries and headers to build everything
 #   test    build + the tools the test suite drives (python grpc client, ccache,
 #           clang + libFuzzer for tests/fuzz,
-#           nginx for the map-affinity test of deploy/)
+#           nginx for the map-affinity test of deploy/, matplotlib for the
+#           evaluation plots of tests/eval/plot.py)
 #   runtime the shared libraries the server binary needs (used by the container)
 set -euo pipefail
 
@@ -21,7 +22,7 @@ build_packages=(
 )
 test_packages=(
   python3 python3-grpcio python3-grpc-tools python3-protobuf openssl procps
-  nginx clang libclang-rt-14-dev
+  nginx clang libclang-rt-14-dev python3-matplotlib
 )
 runtime_packages=(
   libgrpc++1.51 libprotobuf32 libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0

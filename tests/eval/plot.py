@@ -1,0 +1,322 @@
+#!/usr/bin/python3
+"""Figures and tables of the evaluation runner's CSV (relayctl eval).
+
+Usage (from the repository top):
+  /usr/bin/python3 tests/eval/plot.py RESULTS.csv [MORE.csv ...] --out tests/eval/figures
+
+Writes, for every map in the CSV files:
+  fig5_<map>_<execution>.png  mean mission time per strategy like the paper's
+                              Fig. 5: rows BS (extreme, centre, ...), columns
+                              goals, one line per team size (mean over seeds)
+  served_<map>.png            share of goals served per team size (the paper
+                              reports 50 % / 90 % with 5 robots)
+and summary.md: Table 2 (computation times), strategy ranks, concurrent vs
+sequential, AUTO's gain over C1 and S1, mission / lower bound, relays per goal,
+PIPELINED over PAPER when both modes are present.
+
+Needs Debian's python3-matplotlib (docker/install-deps.sh test). Rows whose
+status is not OK or whose plan failed validation are counted and left out.
+"""
+import argparse
+import collections
+import csv
+import os
+import statistics
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+STRATEGIES = [f"S{i}" for i in range(1, 9)] + [f"C{i}" for i in range(1, 10)]
+SEQUENTIAL = STRATEGIES[:8]
+CONCURRENT = STRATEGIES[8:]
+BS_ORDER = {"extreme": 0, "centre": 1}
+# The paper's Table 2 (seconds) and its served shares with 5 robots.
+PAPER_RELAY = {100: 1.72, 200: 2.67, 500: 5.67}
+PAPER_ALLOCATION = {100: [0.23, 0.62, 0.8, 1.52], 200: [0.4, 1.01, 1.28, 2.23], 500: [0.96, 2.14, 2.6, 4.1]}
+PAPER_SERVED_5 = {"extreme": 50.0, "centre": 90.0}
+
+
+def read_rows(paths):
+    rows, bad = [], 0
+    for path in paths:
+        with open(path, newline="") as f:
+            for row in csv.DictReader(f):
+                if row["status"] != "OK" or row["valid"] != "yes":
+                    bad += 1
+                    continue
+                for key in ("robots", "goals", "seed", "goals_served", "clusters", "tree_relays", "relays_used"):
+                    row[key] = int(row[key])
+                for key in ("mission_time_s", "lower_bound_s", "goals_served_pct", "relay_tree_ms",
+                            "cluster_costs_ms", "execute_ms", "total_ms"):
+                    row[key] = float(row[key])
+                rows.append(row)
+    return rows, bad
+
+
+def mean(values):
+    return statistics.fmean(values) if values else float("nan")
+
+
+def cell_means(rows):
+    """(map, execution, bs, robots, goals) -> strategy -> mean mission time over seeds."""
+    times = collections.defaultdict(lambda: collections.defaultdict(list))
+    for r in rows:
+        times[(r["map"], r["execution"], r["bs"], r["robots"], r["goals"])][r["strategy"]].append(r["mission_time_s"])
+    return {cell: {s: mean(v) for s, v in by.items()} for cell, by in times.items()}
+
+
+def sorted_bs(values):
+    return sorted(values, key=lambda b: (BS_ORDER.get(b, 9), b))
+
+
+def plot_fig5(rows, means, out_dir):
+    written = []
+    for (map_name, execution) in sorted({(r["map"], r["execution"]) for r in rows}):
+        sub = [r for r in rows if r["map"] == map_name and r["execution"] == execution]
+        bss = sorted_bs({r["bs"] for r in sub})
+        goals = sorted({r["goals"] for r in sub})
+        robots = sorted({r["robots"] for r in sub})
+        seeds = len({r["seed"] for r in sub})
+        fig, axes = plt.subplots(len(bss), len(goals), figsize=(4.2 * len(goals), 3.0 * len(bss)), squeeze=False,
+                                 sharex=True)
+        x = list(range(len(STRATEGIES) + 1))
+        for i, bs in enumerate(bss):
+            for j, g in enumerate(goals):
+                ax = axes[i][j]
+                for n in robots:
+                    cell = means.get((map_name, execution, bs, n, g), {})
+                    y = [cell.get(s, float("nan")) / 3600.0 for s in STRATEGIES + ["AUTO"]]
+                    served = mean([r["goals_served_pct"] for r in sub
+                                   if r["bs"] == bs and r["goals"] == g and r["robots"] == n])
+                    full = served >= 99.999
+                    label = f"{n} robots" + ("" if full else f" ({served:.0f} % served)")
+                    ax.plot(x, y, marker="o", markersize=3, linewidth=1.2, linestyle="-" if full else ":",
+                            label=label)
+                ax.set_title(f"BS {bs}, {g} goals", fontsize=9)
+                ax.axvline(7.5, color="grey", linewidth=0.5)
+                ax.axvline(16.5, color="grey", linewidth=0.5)
+                ax.grid(True, linewidth=0.3)
+                ax.tick_params(labelsize=7)
+                if j == 0:
+                    ax.set_ylabel("mission time (h)", fontsize=8)
+                ax.legend(fontsize=6, loc="upper left")
+                ax.set_xticks(x)
+                ax.set_xticklabels(STRATEGIES + ["AUTO"], rotation=90, fontsize=7)
+        fig.suptitle(f"{map_name}: mean mission time over {seeds} seeds, {execution} execution "
+                     f"(dotted: not every goal served)", fontsize=10)
+        fig.tight_layout()
+        path = os.path.join(out_dir, f"fig5_{map_name}_{execution}.png")
+        fig.savefig(path, dpi=72)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def plot_served(rows, out_dir):
+    written = []
+    for map_name in sorted({r["map"] for r in rows}):
+        sub = [r for r in rows if r["map"] == map_name and r["strategy"] == "AUTO"]
+        bss = sorted_bs({r["bs"] for r in sub})
+        goals = sorted({r["goals"] for r in sub})
+        robots = sorted({r["robots"] for r in sub})
+        fig, axes = plt.subplots(1, len(bss), figsize=(4.5 * len(bss), 3.2), squeeze=False, sharey=True)
+        for i, bs in enumerate(bss):
+            ax = axes[0][i]
+            for n in robots:
+                y = [mean([r["goals_served_pct"] for r in sub if r["bs"] == bs and r["goals"] == g and r["robots"] == n])
+                     for g in goals]
+                ax.plot(goals, y, marker="o", label=f"{n} robots")
+            if map_name == "office" and bs in PAPER_SERVED_5:
+                ax.axhline(PAPER_SERVED_5[bs], color="black", linestyle="--", linewidth=0.8,
+                           label=f"paper, 5 robots ({PAPER_SERVED_5[bs]:.0f} %)")
+            ax.set_title(f"{map_name}, BS {bs}", fontsize=9)
+            ax.set_xlabel("goals", fontsize=8)
+            ax.set_xticks(goals)
+            ax.set_ylim(0, 105)
+            ax.grid(True, linewidth=0.3)
+            if i == 0:
+                ax.set_ylabel("goals served (%)", fontsize=8)
+            ax.legend(fontsize=7, loc="lower right")
+        fig.tight_layout()
+        path = os.path.join(out_dir, f"served_{map_name}.png")
+        fig.savefig(path, dpi=72)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def ranks(means, map_name, execution, min_robots):
+    """Mean rank (1 = best) of each strategy over the (bs, robots, goals) cells."""
+    total = collections.defaultdict(list)
+    for (m, e, bs, n, g), cell in means.items():
+        if m != map_name or e != execution or n < min_robots:
+            continue
+        ordered = sorted((cell[s], s) for s in STRATEGIES if s in cell)
+        for rank, (_, s) in enumerate(ordered, 1):
+            total[s].append(rank)
+    return sorted(((mean(v), s) for s, v in total.items()))
+
+
+def summary(rows, means, bad):
+    out = []
+    out.append(f"Rows used: {len(rows)} (left out, not OK or not valid: {bad}).\n")
+    for map_name in sorted({r["map"] for r in rows}):
+        for execution in sorted({r["execution"] for r in rows if r["map"] == map_name}):
+            sub = [r for r in rows if r["map"] == map_name and r["execution"] == execution]
+            bss = sorted_bs({r["bs"] for r in sub})
+            goals = sorted({r["goals"] for r in sub})
+            robots = sorted({r["robots"] for r in sub})
+            seeds = sorted({r["seed"] for r in sub})
+            out.append(f"## {map_name}, {execution} execution ({len(seeds)} seeds)\n")
+
+            out.append("Goals served (%, mean over seeds; the same for every strategy):\n")
+            out.append("| BS | goals | " + " | ".join(f"{n} robots" for n in robots) + " |")
+            out.append("|---|---|" + "---|" * len(robots))
+            for bs in bss:
+                for g in goals:
+                    vals = [mean([r["goals_served_pct"] for r in sub if r["strategy"] == "AUTO" and r["bs"] == bs
+                                  and r["goals"] == g and r["robots"] == n]) for n in robots]
+                    out.append(f"| {bs} | {g} | " + " | ".join(f"{v:.1f}" for v in vals) + " |")
+            out.append("")
+
+            out.append("Relay tree (AUTO rows, mean over seeds): clusters, relay robots the kept clusters need "
+                       "per served goal, and the largest cluster's need:\n")
+            out.append("| BS | robots | goals | clusters | relays / served goal | largest cluster (robots) |")
+            out.append("|---|---|---|---|---|---|")
+            for bs in bss:
+                for n in robots:
+                    for g in goals:
+                        sel = [r for r in sub if r["strategy"] == "AUTO" and r["bs"] == bs and r["goals"] == g
+                               and r["robots"] == n]
+                        if not sel:
+                            continue
+                        out.append(f"| {bs} | {n} | {g} | {mean([r['clusters'] for r in sel]):.1f} | "
+                                   f"{mean([r['tree_relays'] / max(1, r['goals_served']) for r in sel]):.3f} | "
+                                   f"{mean([int(r['max_cluster_relays']) for r in sel]):.1f} |")
+            out.append("")
+
+            for min_robots, what in ((min(robots), "every team size"), (10, "10 robots and more")):
+                ordered = ranks(means, map_name, execution, min_robots)
+                if not ordered:
+                    continue
+                out.append(f"Mean rank of each strategy over the (BS, robots, goals) cells, {what} "
+                           f"(1 = shortest mean mission):\n")
+                out.append("| " + " | ".join(s for _, s in ordered) + " |")
+                out.append("|" + "---|" * len(ordered))
+                out.append("| " + " | ".join(f"{v:.1f}" for v, _ in ordered) + " |")
+                position = {s: i + 1 for i, (_, s) in enumerate(ordered)}
+                if "C1" in position:
+                    out.append(f"\nC1 is {position['C1']} of {len(ordered)}.")
+                out.append("")
+
+            out.append("Best concurrent against best sequential (means over seeds; gain > 0: concurrent "
+                       "is faster):\n")
+            out.append("| BS | robots | goals | best sequential | best concurrent | gain |")
+            out.append("|---|---|---|---|---|---|")
+            for bs in bss:
+                for n in robots:
+                    for g in goals:
+                        cell = means.get((map_name, execution, bs, n, g))
+                        if not cell:
+                            continue
+                        seq = min((cell[s], s) for s in SEQUENTIAL if s in cell)
+                        con = min((cell[s], s) for s in CONCURRENT if s in cell)
+                        out.append(f"| {bs} | {n} | {g} | {seq[1]} {seq[0]:.0f} s | {con[1]} {con[0]:.0f} s | "
+                                   f"{100.0 * (seq[0] - con[0]) / seq[0]:+.1f} % |")
+            out.append("")
+
+            by_instance = collections.defaultdict(dict)
+            for r in sub:
+                by_instance[(r["bs"], r["robots"], r["goals"], r["seed"])][r["strategy"]] = r
+            gains = collections.defaultdict(list)
+            ratio = []
+            chosen = collections.Counter()
+            for runs in by_instance.values():
+                if "AUTO" not in runs:
+                    continue
+                a = runs["AUTO"]
+                chosen[a["chosen"]] += 1
+                if a["lower_bound_s"] > 0:
+                    ratio.append(a["mission_time_s"] / a["lower_bound_s"])
+                for s in ("C1", "S1"):
+                    if s in runs and runs[s]["mission_time_s"] > 0:
+                        gains[s].append(100.0 * (runs[s]["mission_time_s"] - a["mission_time_s"])
+                                        / runs[s]["mission_time_s"])
+            for s in ("C1", "S1"):
+                if gains[s]:
+                    out.append(f"AUTO's mean gain over {s}: {mean(gains[s]):.1f} % "
+                               f"(median {statistics.median(gains[s]):.1f} %, {len(gains[s])} instances).")
+            if ratio:
+                out.append(f"Mission / lower bound (AUTO): mean {mean(ratio):.2f}, median "
+                           f"{statistics.median(ratio):.2f}, min {min(ratio):.2f}, max {max(ratio):.2f}.")
+            if chosen:
+                out.append("AUTO's picks: " + ", ".join(f"{s} {c}" for s, c in chosen.most_common()) + ".")
+            out.append("")
+
+            out.append("Table 2, computation times (seconds, mean over seeds and the 17 strategies; the field "
+                       "cache is shared by the whole run, so fields are mostly warm; paper in brackets):\n")
+            out.append("| goals | relay tree | " + " | ".join(f"allocation, {n} robots" for n in robots)
+                       + " | AUTO, " + str(robots[-1]) + " robots |")
+            out.append("|---|---|" + "---|" * (len(robots) + 1))
+            for g in goals:
+                relay = mean([r["relay_tree_ms"] / 1000.0 for r in sub if r["goals"] == g])
+                line = f"| {g} | {relay:.3f}" + (f" ({PAPER_RELAY[g]})" if map_name == "office" and g in PAPER_RELAY
+                                                 else "") + " |"
+                for k, n in enumerate(robots):
+                    alloc = mean([(r["cluster_costs_ms"] + r["execute_ms"]) / 1000.0 for r in sub
+                                  if r["goals"] == g and r["robots"] == n and r["strategy"] != "AUTO"])
+                    paper = ""
+                    if map_name == "office" and g in PAPER_ALLOCATION and n in (5, 10, 20, 50):
+                        paper = f" ({PAPER_ALLOCATION[g][(5, 10, 20, 50).index(n)]})"
+                    line += f" {alloc:.3f}{paper} |"
+                auto = mean([(r["cluster_costs_ms"] + r["execute_ms"]) / 1000.0 for r in sub
+                             if r["goals"] == g and r["robots"] == robots[-1] and r["strategy"] == "AUTO"])
+                out.append(line + f" {auto:.3f} |")
+            out.append("")
+
+    executions = sorted({r["execution"] for r in rows})
+    if "paper" in executions and "pipelined" in executions:
+        keyed = {(r["map"], r["bs"], r["robots"], r["goals"], r["seed"], r["strategy"], r["execution"]): r
+                 for r in rows}
+        gains = collections.defaultdict(list)
+        for (m, bs, n, g, seed, s, e), r in keyed.items():
+            if e != "paper":
+                continue
+            other = keyed.get((m, bs, n, g, seed, s, "pipelined"))
+            if other and r["mission_time_s"] > 0:
+                gains[(m, s == "AUTO")].append(100.0 * (r["mission_time_s"] - other["mission_time_s"])
+                                               / r["mission_time_s"])
+        out.append("## PIPELINED over PAPER\n")
+        for (m, is_auto), v in sorted(gains.items()):
+            out.append(f"{m}, {'AUTO' if is_auto else 'single strategies'}: mean gain {mean(v):.1f} % "
+                       f"(median {statistics.median(v):.1f} %, {len(v)} pairs).")
+        out.append("")
+    return "\n".join(out) + "\n"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("csv", nargs="+", help="CSV files written by relayctl eval")
+    parser.add_argument("--out", required=True, help="folder for the PNG files and summary.md")
+    args = parser.parse_args()
+    rows, bad = read_rows(args.csv)
+    if not rows:
+        print("plot.py: no usable rows", file=sys.stderr)
+        return 2
+    os.makedirs(args.out, exist_ok=True)
+    means = cell_means(rows)
+    written = plot_fig5(rows, means, args.out) + plot_served(rows, args.out)
+    path = os.path.join(args.out, "summary.md")
+    with open(path, "w") as f:
+        f.write(summary(rows, means, bad))
+    written.append(path)
+    for p in written:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
