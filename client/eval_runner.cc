@@ -193,7 +193,7 @@ std::shared_ptr<const std::vector<int32_t>> CachedHops(const OccupancyGrid& grid
 }
 
 absl::StatusOr<std::unique_ptr<LoadedEvalMap>> LoadEvalMap(const EvalMap& map, const std::string& field,
-                                                           double range_m) {
+                                                           double range_m, bool hop_bound) {
   auto loaded = std::make_unique<LoadedEvalMap>();
   loaded->name = map.name;
   if (map.file == "default") {
@@ -226,7 +226,7 @@ absl::StatusOr<std::unique_ptr<LoadedEvalMap>> LoadEvalMap(const EvalMap& map, c
   }
   RELAYPLAN_RETURN_IF_ERROR(LineOfSightModel::Create(range_m).status());
   for (const auto& [name, bs] : loaded->base_stations) {
-    loaded->hops.push_back(CachedHops(*loaded->grid, bs, range_m));
+    loaded->hops.push_back(hop_bound ? CachedHops(*loaded->grid, bs, range_m) : nullptr);
   }
   return loaded;
 }
@@ -337,10 +337,10 @@ std::vector<std::string> RunOne(const Instance& instance, PlanRequest request, c
   }
   const int served = static_cast<int>(plan.services.size());
   const int goals = static_cast<int>(request.goals.size());
-  const std::vector<int32_t>& hops = *instance.map->hops[instance.base_station];
+  const std::vector<int32_t>* hops = instance.map->hops[instance.base_station].get();
   auto hops_of = [&](int goal) {
     const CellIndex cell = result->tree.goal_cells[goal];
-    return cell >= 0 && cell < static_cast<CellIndex>(hops.size()) ? hops[cell] : -1;
+    return hops != nullptr && cell >= 0 && cell < static_cast<CellIndex>(hops->size()) ? (*hops)[cell] : -1;
   };
   int hop_bound = 0;
   for (int g = 0; g < goals; ++g) {
@@ -369,8 +369,8 @@ std::vector<std::string> RunOne(const Instance& instance, PlanRequest request, c
   row.push_back(absl::StrCat(tree_relays));
   row.push_back(absl::StrCat(max_relays));
   row.push_back(absl::StrCat(goals_at_bs));
-  row.push_back(absl::StrCat(hop_bound));
-  row.push_back(Number(served > 0 ? hops_sum / served : 0.0, 3));
+  row.push_back(hops != nullptr ? absl::StrCat(hop_bound) : "");
+  row.push_back(hops == nullptr ? "" : Number(served > 0 ? hops_sum / served : 0.0, 3));
   row.push_back(Number(served > 0 ? robots_sum / served : 0.0, 3));
   row.push_back(absl::StrCat(plan.relays_used));
   row.push_back(Number(plan.total_distance_m, 3));
@@ -484,7 +484,7 @@ absl::StatusOr<EvalConfig> ParseConfigYaml(std::string_view text) {
   if (!root.IsMap()) return absl::InvalidArgumentError("config: expected a mapping of keys");
   RELAYPLAN_RETURN_IF_ERROR(CheckKeys(root,
                                       {"maps", "robots", "goals", "seeds", "strategies", "executions", "speed_mps",
-                                       "range_m", "service_time_s", "tour_budget_ms", "run_timeout_s", "threads",
+                                       "range_m", "service_time_s", "tour_budget_ms", "run_timeout_s", "hop_bound", "threads",
                                        "cache_mib"},
                                       ""));
   EvalConfig config;
@@ -546,6 +546,9 @@ absl::StatusOr<EvalConfig> ParseConfigYaml(std::string_view text) {
   if (root["run_timeout_s"]) {
     RELAYPLAN_ASSIGN_OR_RETURN(const int64_t s, Scalar<int64_t>(root["run_timeout_s"], "run_timeout_s"));
     config.run_timeout = std::chrono::seconds(s);
+  }
+  if (root["hop_bound"]) {
+    RELAYPLAN_ASSIGN_OR_RETURN(config.hop_bound, Scalar<bool>(root["hop_bound"], "hop_bound"));
   }
   if (root["threads"]) {
     RELAYPLAN_ASSIGN_OR_RETURN(config.threads, Scalar<int>(root["threads"], "threads"));
@@ -703,7 +706,8 @@ absl::StatusOr<EvalSummary> RunEvaluation(const EvalConfig& config, const std::s
   std::vector<std::unique_ptr<LoadedEvalMap>> maps;
   for (size_t i = 0; i < config.maps.size(); ++i) {
     RELAYPLAN_ASSIGN_OR_RETURN(std::unique_ptr<LoadedEvalMap> map,
-                               LoadEvalMap(config.maps[i], absl::StrCat("maps[", i, "]"), config.range_m));
+                               LoadEvalMap(config.maps[i], absl::StrCat("maps[", i, "]"), config.range_m,
+                                           config.hop_bound));
     maps.push_back(std::move(map));
   }
 

@@ -123,6 +123,10 @@ struct EvalConfig {
   std::chrono::milliseconds tour_budget{1000};
   // Per PlanDeployment call; a run over it is a DEADLINE_EXCEEDED row.
   std::chrono::seconds run_timeout{600};
+  // Fill the hop_bound_served / served_goal_hops_mean columns (LineOfSightHops
+  // per BS: O(reachable cells x coverage area), ~1 s on the embedded map but
+  // minutes on 0.05 m maps, where these columns stay empty when false).
+  bool hop_bound = true;
   int threads = 2;          // workers, one instance each at a time
   int64_t cache_mib = 512;  // the shared FieldCache's byte bound
 };
@@ -136,7 +140,7 @@ struct EvalConfig {
 // except maps: maps (list of {name, file, resolution, base_stations}), robots,
 // goals, seeds (a list, or {first, count}), strategies (names, "all" for the
 // 17, "AUTO"), executions, speed_mps, range_m, service_time_s,
-// tour_budget_ms, run_timeout_s, threads, cache_mib. Unknown keys are
+// tour_budget_ms, run_timeout_s, hop_bound, threads, cache_mib. Unknown keys are
 // InvalidArgument naming them; values are checked by ValidateConfig.
 [[nodiscard]] absl::StatusOr<EvalConfig> ParseConfigYaml(std::string_view text);
 [[nodiscard]] absl::StatusOr<EvalConfig> LoadConfigFile(const std::string& path);

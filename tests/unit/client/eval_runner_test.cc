@@ -107,6 +107,7 @@ strategies: [S1, c9, AUTO]
 executions: [paper]
 range_m: 8
 tour_budget_ms: 200
+hop_bound: false
 threads: 1
 )"));
   ASSERT_EQ(yaml.maps.size(), 2u);
@@ -123,6 +124,7 @@ threads: 1
   EXPECT_DOUBLE_EQ(yaml.range_m, 8.0);
   EXPECT_EQ(yaml.tour_budget, std::chrono::milliseconds(200));
   EXPECT_EQ(yaml.threads, 1);
+  EXPECT_FALSE(yaml.hop_bound);
 
   ASSERT_OK_AND_ASSIGN(const EvalConfig json,
                        ParseConfigYaml(R"({"maps": [{"file": "default"}], "goals": [50], "seeds": [7]})"));
@@ -130,6 +132,7 @@ threads: 1
   EXPECT_THAT(json.goals, ElementsAre(50));
   EXPECT_THAT(json.seeds, ElementsAre(7u));
   EXPECT_THAT(json.robots, ElementsAre(5, 10, 20, 50));
+  EXPECT_TRUE(json.hop_bound);
 }
 
 TEST(EvalConfigTest, RefusesBadFieldsNamingThem) {
