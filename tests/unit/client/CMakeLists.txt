@@ -14,3 +14,7 @@ relayplan_cc_test(NAME deployment_planner_client_test
 relayplan_cc_test(NAME eval_runner_test
   SRCS eval_runner_test.cc
   DEPS relayplan::eval relayplan::grid absl::strings absl::str_format)
+
+relayplan_cc_test(NAME eval_command_test
+  SRCS eval_command_test.cc
+  DEPS relayplan::relayctl_lib relayplan::eval)
