@@ -129,6 +129,12 @@ def plot_served(rows, out_dir):
                 y = [mean([r["goals_served_pct"] for r in sub if r["bs"] == bs and r["goals"] == g and r["robots"] == n])
                      for g in goals]
                 ax.plot(goals, y, marker="o", label=f"{n} robots")
+            bound = [mean([100.0 * int(r["hop_bound_served"]) / r["goals"] for r in sub
+                           if r["bs"] == bs and r["goals"] == g and r["robots"] == min(robots)
+                           and r.get("hop_bound_served", "") != ""]) for g in goals]
+            if all(b == b for b in bound):  # not NaN: the hop bound was computed
+                ax.plot(goals, bound, color="grey", linestyle=":", marker="x",
+                        label=f"hop bound, {min(robots)} robots (no plan serves more)")
             if map_name == "office" and bs in PAPER_SERVED_5:
                 ax.axhline(PAPER_SERVED_5[bs], color="black", linestyle="--", linewidth=0.8,
                            label=f"paper, 5 robots ({PAPER_SERVED_5[bs]:.0f} %)")
@@ -182,6 +188,27 @@ def summary(rows, means, bad):
                     out.append(f"| {bs} | {g} | " + " | ".join(f"{v:.1f}" for v in vals) + " |")
             out.append("")
 
+            with_hops = [r for r in sub if r["strategy"] == "AUTO" and r.get("hop_bound_served", "") != ""]
+            if with_hops:
+                out.append("Served against the hop bound (AUTO rows, means over seeds): the bound is the share of "
+                           "goals g with hops(g) <= robots, which no plan exceeds; hops are the fewest "
+                           "line-of-sight hops from the BS (LineOfSightHops); 'asked' is the mean relays_required "
+                           "+ 1 of the served goals' clusters:\n")
+                out.append("| BS | robots | goals | served % | hop bound % | hops of served goals | robots asked |")
+                out.append("|---|---|---|---|---|---|---|")
+                for bs in bss:
+                    for n in robots:
+                        for g in goals:
+                            sel = [r for r in with_hops if r["bs"] == bs and r["goals"] == g and r["robots"] == n]
+                            if not sel:
+                                continue
+                            out.append(
+                                f"| {bs} | {n} | {g} | {mean([r['goals_served_pct'] for r in sel]):.1f} | "
+                                f"{mean([100.0 * int(r['hop_bound_served']) / r['goals'] for r in sel]):.1f} | "
+                                f"{mean([float(r['served_goal_hops_mean']) for r in sel]):.2f} | "
+                                f"{mean([float(r['served_goal_robots_mean']) for r in sel]):.2f} |")
+                out.append("")
+
             out.append("Relay tree (AUTO rows, mean over seeds): clusters, relay robots the kept clusters need "
                        "per served goal, and the largest cluster's need:\n")
             out.append("| BS | robots | goals | clusters | relays / served goal | largest cluster (robots) |")
@@ -226,6 +253,17 @@ def summary(rows, means, bad):
                         con = min((cell[s], s) for s in CONCURRENT if s in cell)
                         out.append(f"| {bs} | {n} | {g} | {seq[1]} {seq[0]:.0f} s | {con[1]} {con[0]:.0f} s | "
                                    f"{100.0 * (seq[0] - con[0]) / seq[0]:+.1f} % |")
+            out.append("")
+
+            out.append("LC against MC on the same cluster graph (mean over the cells with 10 robots and more of "
+                       "(LC - MC) / LC; > 0: MC is faster):\n")
+            for lc, mc, graph in (("C1", "C2", "RL"), ("C4", "C5", "DL"), ("C7", "C8", "RDL")):
+                diffs = [100.0 * (cell[lc] - cell[mc]) / cell[lc] for (m, e, bs, n, g), cell in means.items()
+                         if m == map_name and e == execution and n >= 10 and lc in cell and mc in cell]
+                if diffs:
+                    wins = sum(1 for d in diffs if d > 0)
+                    out.append(f"- {graph}: {lc} vs {mc}: {mean(diffs):+.1f} % (MC faster in {wins} of "
+                               f"{len(diffs)} cells)")
             out.append("")
 
             by_instance = collections.defaultdict(dict)
