@@ -246,8 +246,8 @@ def summary(rows, means, bad):
             for bs in bss:
                 for n in robots:
                     for g in goals:
-                        cell = means.get((map_name, execution, bs, n, g))
-                        if not cell:
+                        cell = means.get((map_name, execution, bs, n, g), {})
+                        if not any(s in cell for s in SEQUENTIAL) or not any(s in cell for s in CONCURRENT):
                             continue
                         seq = min((cell[s], s) for s in SEQUENTIAL if s in cell)
                         con = min((cell[s], s) for s in CONCURRENT if s in cell)
