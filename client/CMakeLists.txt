@@ -5,6 +5,8 @@
 #                       Only deployment_planner_client.cc includes gRPC headers.
 #   relayplan::picture  SVG / PNG pictures of maps, fields, trees and plans
 #                       (wire messages + libpng; no core, no gRPC)
+#   relayplan::plan_viewer  the plan as one self-contained HTML page
+#                       (wire messages only)
 #   relayplan::relayctl_lib  relayctl's pieces (flags, inputs, local planner),
 #                       linking api + core for --local
 #   relayplan::eval     the evaluation runner (issue 12): the paper's Sect. 6
@@ -23,6 +25,20 @@ relayplan_cc_library(NAME picture
   DEPS relayplan::proto_generated absl::status absl::statusor absl::span
   PRIVATE_DEPS PNG::PNG absl::strings absl::str_format)
 
+# The plan viewer: plan_viewer.html is compiled in as a raw string
+# (regenerated when the page changes).
+set(RELAYPLAN_VIEWER_PAGE ${CMAKE_CURRENT_SOURCE_DIR}/plan_viewer.html)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RELAYPLAN_VIEWER_PAGE})
+file(READ ${RELAYPLAN_VIEWER_PAGE} RELAYPLAN_VIEWER_PAGE_TEXT)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/client/plan_viewer_page.inc
+  CONTENT "R\"relayplan_page(@RELAYPLAN_VIEWER_PAGE_TEXT@)relayplan_page\"\n" @ONLY)
+relayplan_cc_library(NAME plan_viewer
+  HDRS plan_viewer.h
+  SRCS plan_viewer.cc
+  DEPS relayplan::proto_generated absl::status absl::statusor
+  PRIVATE_DEPS absl::strings absl::str_format)
+target_include_directories(relayplan_plan_viewer PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
 relayplan_cc_library(NAME relayctl_lib
   HDRS cli_flags.h cli_inputs.h local_planner.h progress.h cli_output.h
   SRCS cli_flags.cc cli_inputs.cc local_planner.cc progress.cc cli_output.cc
@@ -39,7 +55,7 @@ relayplan_cc_library(NAME eval
                relayplan::grid yaml-cpp absl::strings absl::str_format Threads::Threads)
 
 add_executable(relayctl relayctl.cc)
-target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::api
+target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::plan_viewer relayplan::api
                       relayplan::fmm relayplan::grid absl::str_format absl::strings Threads::Threads)
 relayplan_warnings(relayctl)
 

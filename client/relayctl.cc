@@ -29,6 +29,7 @@
 #include "client/deployment_planner_client.h"
 #include "client/local_planner.h"
 #include "client/picture.h"
+#include "client/plan_viewer.h"
 #include "client/progress.h"
 #include "client/status_text.h"
 #include "core/common/allocator_tuning.h"
@@ -79,9 +80,10 @@ usage: relayctl COMMAND [FLAGS]   (relayctl COMMAND --help for details)
   relay-tree  (map flags) --bs ... (goals) [--range-m R] [--json] [--svg FILE] [--png FILE]
   order       (map flags) --tree TREE.json (robots) --strategy S1..S8|C1..C9 [--json]
   allocate    (map flags) --tree TREE.json --order ORDER.json (robots) [--speed-mps V]
-              [--service-time-s T] [--json] [--svg FILE] [--png FILE]
+              [--service-time-s T] [--json] [--svg FILE] [--png FILE] [--html FILE]
   plan        (map flags) --bs ... (goals) (robots) [--strategy S1..C9|auto] [--range-m R]
-              [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE]
+              [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE] [--html FILE]
+              (--html: the plan viewer, one self-contained page with a time slider)
   health      [--server HOST:PORT] [--service NAME]
 
 map flags:   --map FILE (.yaml ROS map_server, .map MovingAI with --resolution M) | --default-map
@@ -221,9 +223,16 @@ absl::Status WritePictures(const CliFlags& flags, const LoadedMap& map, const st
   return absl::OkStatus();
 }
 
+// --html FILE: the plan viewer page (client/plan_viewer.h).
+absl::Status WriteViewer(const CliFlags& flags, const LoadedMap& map, const v1::RelayTree& tree,
+                         const v1::Plan& plan) {
+  if (!flags.Has("html")) return absl::OkStatus();
+  return WritePlanViewer(map.map_ref.grid(), tree, plan, *flags.String("html"));
+}
+
 void PrintPictureNote(const CliFlags& flags) {
   if (flags.Bool("json")) return;
-  for (const char* kind : {"svg", "png"}) {
+  for (const char* kind : {"svg", "png", "html"}) {
     if (flags.Has(kind)) std::cout << "wrote " << *flags.String(kind) << "\n";
   }
 }
@@ -569,6 +578,7 @@ absl::Status RunAllocate(const CliFlags& flags) {
       !status.ok()) {
     return status;
   }
+  if (absl::Status status = WriteViewer(flags, *map, *tree, response->plan()); !status.ok()) return status;
   if (flags.Bool("json")) return PrintJson(*response);
   std::cout << Summarise(*response, tree->goals_size());
   PrintPictureNote(flags);
@@ -614,6 +624,9 @@ absl::Status RunPlan(const CliFlags& flags) {
   if (absl::Status status = WritePictures(flags, *map,
                                           [&](Scene& scene) { AddPlan(scene, response->plan(), &response->tree()); });
       !status.ok()) {
+    return status;
+  }
+  if (absl::Status status = WriteViewer(flags, *map, response->tree(), response->plan()); !status.ok()) {
     return status;
   }
   if (flags.Bool("json")) return PrintJson(*response);
@@ -671,16 +684,18 @@ std::vector<Command> Commands() {
        "  the cluster visit order (paper Sect. 5.2); TREE.json is relay-tree --json output\n",
        RunOrder},
       {"allocate",
-       Union({kMapFlags, kRemoteFlags, kRobotFlags}, {"tree", "order", "speed-mps", "service-time-s", "svg", "png"}),
+       Union({kMapFlags, kRemoteFlags, kRobotFlags}, {"tree", "order", "speed-mps", "service-time-s", "svg", "png", "html"}),
        "relayctl allocate (map flags) --tree TREE.json --order ORDER.json (--robots N | --robots-at FILE.csv)\n"
-       "  [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE] [--local | --server HOST:PORT]\n"
+       "  [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE] [--html FILE]\n"
+       "  [--local | --server HOST:PORT]\n"
        "  assigns robots and executes the order into a time-stamped plan (paper Sect. 5.1)\n",
        RunAllocate},
       {"plan",
        Union({kMapFlags, kRemoteFlags, kGoalFlags, kRobotFlags},
-             {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "svg", "png"}),
+             {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "svg", "png", "html"}),
        "relayctl plan (map flags) --bs ... (goals) (robots) [--strategy S1..S8|C1..C9|auto] [--range-m R]\n"
-       "  [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE] [--local | --server HOST:PORT]\n"
+       "  [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE] [--html FILE]\n"
+       "  [--local | --server HOST:PORT]\n"
        "  the whole pipeline (Algorithm 1) in one call; the default strategy is auto\n",
        RunPlan},
       {"health", Union({}, {"server", "service", "timeout-s", "tls", "tls-ca", "tls-cert", "tls-key", "tls-server-name"}),
