@@ -5,7 +5,9 @@
 #   build   (default) compilers, libraries and headers to build everything
 #   test    build + the tools the test suite drives (python grpc client, ccache,
 #           clang + libFuzzer for tests/fuzz,
-#           nginx for the map-affinity test of deploy/)
+#           nginx for the map-affinity test of deploy/, pip/setuptools/pytest
+#           for the Python client package, pypng, curl for the HTTP examples,
+#           chromium for the plan viewer's headless test)
 #   runtime the shared libraries the server binary needs (used by the container)
 set -euo pipefail
 
@@ -22,6 +24,7 @@ build_packages=(
 test_packages=(
   python3 python3-grpcio python3-grpc-tools python3-protobuf openssl procps
   nginx clang libclang-rt-14-dev
+  python3-pip python3-setuptools python3-pytest python3-png curl chromium
 )
 runtime_packages=(
   libgrpc++1.51 libprotobuf32 libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0
