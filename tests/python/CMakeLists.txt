@@ -28,4 +28,5 @@ function(relayplan_pytest)
 endfunction()
 
 relayplan_pytest(NAME python_client_pytest FILES test_client.py test_maps.py)
+relayplan_pytest(NAME http_gateway_pytest FILES test_http.py)
 relayplan_pytest(NAME plan_viewer_chromium_test FILES test_viewer.py)

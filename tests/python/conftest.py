@@ -37,15 +37,18 @@ class Server:
         self.work = tempfile.TemporaryDirectory(prefix="relayplan-pytest-")
         port_file = os.path.join(self.work.name, "port")
         http_port_file = os.path.join(self.work.name, "http_port")
+        metrics_port_file = os.path.join(self.work.name, "metrics_port")
         self.log_path = os.path.join(self.work.name, "server.log")
         self.log = open(self.log_path, "w")
         self.process = subprocess.Popen(
             [os.environ["RELAYPLAN_SERVER_BINARY"], "--listen=127.0.0.1:0", f"--port_file={port_file}",
-             "--http_listen=127.0.0.1:0", f"--http_port_file={http_port_file}", "--drain_delay_s=0",
+             "--http_listen=127.0.0.1:0", f"--http_port_file={http_port_file}", "--metrics_listen=127.0.0.1:0",
+             f"--metrics_port_file={metrics_port_file}", "--drain_delay_s=0",
              "--drain_grace_s=2", *flags], stdout=self.log, stderr=self.log)
         try:
             self.port = _read_port(port_file, self.process)
             self.http_port = _read_port(http_port_file, self.process)
+            self.metrics_port = _read_port(metrics_port_file, self.process)
         except RuntimeError:
             self.stop()
             raise

@@ -89,7 +89,7 @@ def test_unknown_strategy_is_refused_before_sending():
 def test_deadline_exceeded(server, office_map, office_goals):
     with relayplan.Client(server.target) as client:
         with pytest.raises(relayplan.DeadlineExceededError):
-            client.plan(office_map, (40.0, 60.0), office_goals, robots=20, deadline_s=0.002)
+            client.plan(office_map, BS, office_goals, robots=20, deadline_s=0.002)  # AUTO
 
 
 def test_unavailable_after_retries():
