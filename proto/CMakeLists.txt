@@ -90,8 +90,8 @@ add_library(relayplan::grpc_reflection_proto ALIAS relayplan_grpc_reflection_pro
 
 # --- relayplan::proto (no core) ------------------------------------------------
 relayplan_cc_library(NAME proto
-  HDRS grid_digest.h status_details.h
-  SRCS grid_digest.cc status_details.cc
+  HDRS grid_digest.h message_json.h status_details.h
+  SRCS grid_digest.cc message_json.cc status_details.cc
   DEPS relayplan::proto_generated absl::status absl::strings absl::cord
   PRIVATE_DEPS OpenSSL::Crypto)
 

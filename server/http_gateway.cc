@@ -18,6 +18,7 @@
 #include "google/protobuf/util/json_util.h"
 #include "google/rpc/error_details.pb.h"
 #include "proto/api/json.h"
+#include "proto/message_json.h"
 #include "proto/status_details.h"
 #include "relayplan/v1/planner_service.grpc.pb.h"
 #include "server/json_log.h"
@@ -150,13 +151,7 @@ Forward MakeForward(v1::DeploymentPlanner::Stub* stub,
       error.request_id = std::move(reply.request_id);
       return error;
     }
-    absl::StatusOr<std::string> json = api::ToJson(response, /*pretty=*/false);
-    if (!json.ok()) {
-      HttpReply error = ErrorReply(json.status());
-      error.request_id = std::move(reply.request_id);
-      return error;
-    }
-    reply.body = *std::move(json);
+    reply.body = MessageToJsonFast(response);  // util's printer takes seconds on a big plan
     return reply;
   };
 }
