@@ -104,8 +104,9 @@ void AppendMessage(const Message& message, std::string& out) {
     }
     if (!first) out.push_back(',');
     first = false;
-    AppendString(field.name(), out);
-    out.push_back(':');
+    out.push_back('"');  // field names are identifiers: nothing to escape
+    out += field.name();
+    out += "\":";
     if (field.is_map()) {
       out.push_back('{');
       const int size = reflection.FieldSize(message, &field);
@@ -207,6 +208,9 @@ void AppendValue(const Message& message, const Reflection& reflection, const Fie
 
 }  // namespace
 
-void AppendMessageJson(const Message& message, std::string& out) { AppendMessage(message, out); }
+void AppendMessageJson(const Message& message, std::string& out) {
+  out.reserve(out.size() + 3 * message.ByteSizeLong() + 64);  // JSON of a plan is ~2.5x its wire bytes
+  AppendMessage(message, out);
+}
 
 }  // namespace relayplan

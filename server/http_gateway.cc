@@ -35,7 +35,15 @@ struct HttpReply {
   std::string code = "OK";  // google.rpc.Code name, for the log
   std::string request_id;
   std::string retry_after;  // seconds, for 429
+  // Where the time went (the log's parse_ms, call_ms, print_ms).
+  double parse_ms = 0;
+  double call_ms = 0;
+  double print_ms = 0;
 };
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 const char* CodeName(int code) {
   static const char* const kNames[] = {"OK",
@@ -118,6 +126,7 @@ Forward MakeForward(v1::DeploymentPlanner::Stub* stub,
                     grpc::Status (v1::DeploymentPlanner::Stub::*rpc)(grpc::ClientContext*, const Request&, Response*),
                     int64_t max_message_bytes) {
   return [stub, rpc, max_message_bytes](const std::string& body, grpc::ClientContext& context) -> HttpReply {
+    const Clock::time_point parse_start = Clock::now();
     Request request;
     if (absl::Status parsed = api::FromJson(body, request); !parsed.ok()) {
       return ErrorReply(BadBody(std::string(parsed.message())));
@@ -131,8 +140,12 @@ Forward MakeForward(v1::DeploymentPlanner::Stub* stub,
                         413);
     }
     Response response;
+    const double parse_ms = MillisecondsSince(parse_start);
+    const Clock::time_point call_start = Clock::now();
     const grpc::Status status = (stub->*rpc)(&context, request, &response);
     HttpReply reply;
+    reply.parse_ms = parse_ms;
+    reply.call_ms = MillisecondsSince(call_start);
     const auto& initial = context.GetServerInitialMetadata();
     if (auto it = initial.find("x-request-id"); it != initial.end()) {
       reply.request_id.assign(it->second.data(), it->second.size());
@@ -149,9 +162,13 @@ Forward MakeForward(v1::DeploymentPlanner::Stub* stub,
       }
       HttpReply error = StatusReply(rpc_status);
       error.request_id = std::move(reply.request_id);
+      error.parse_ms = reply.parse_ms;
+      error.call_ms = reply.call_ms;
       return error;
     }
+    const Clock::time_point print_start = Clock::now();
     reply.body = MessageToJsonFast(response);  // util's printer takes seconds on a big plan
+    reply.print_ms = MillisecondsSince(print_start);
     return reply;
   };
 }
@@ -227,7 +244,11 @@ struct HttpGateway::Impl {
         .Add("path", path.substr(0, 100))
         .Add("status", reply.http_status)
         .Add("code", reply.code)
-        .Add("ms", std::chrono::duration<double, std::milli>(Clock::now() - start).count())
+        .Add("ms", MillisecondsSince(start))
+        .Add("parse_ms", reply.parse_ms)
+        .Add("call_ms", reply.call_ms)
+        .Add("print_ms", reply.print_ms)
+        .Add("bytes", static_cast<int64_t>(reply.body.size()))
         .Add("peer", absl::StrCat(info.remote_addr, ":", info.remote_port));
     if (!reply.request_id.empty()) event.Add("request_id", reply.request_id);
     if (reply.http_status >= 500) {

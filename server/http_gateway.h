@@ -33,7 +33,8 @@
 // 404 (NOT_FOUND).
 //
 // Each HTTP request also logs one line (event "http": path, HTTP status,
-// code, ms, peer, request id).
+// code, ms with its parse_ms / call_ms / print_ms split, response bytes,
+// peer, request id).
 //
 // Thread safety: Start and the destructor from one thread; requests are
 // accepted on civetweb's worker threads and each served on a thread of its

@@ -6,7 +6,7 @@ Benchmark) and the Python client (relayplan.Client, timed here). Prints the
 medians and the ratios to the C++ client (issue 13's targets: Python <= 1.3x,
 HTTP <= 1.5x). Reports; asserts nothing about time.
 
-usage: compare_clients.py BUILD_DIR [--repetitions N] [--iterations K]
+usage: compare_clients.py BUILD_DIR [--repetitions N] [--iterations K] [--min_time S]
   BUILD_DIR holds server/relayplan-server, tests/benchmark/client/client_benchmark
   and python-site/ (ctest's python_package_install).
 """
@@ -60,7 +60,8 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("build_dir")
     parser.add_argument("--repetitions", type=int, default=3)
-    parser.add_argument("--iterations", type=int, default=20)
+    parser.add_argument("--iterations", type=int, default=20, help="Python calls per repetition")
+    parser.add_argument("--min_time", type=float, default=2.0, help="seconds per C++ benchmark (Benchmark 1.7)")
     args = parser.parse_args()
     build = os.path.abspath(args.build_dir)
     sys.path.insert(0, os.path.join(build, "python-site"))
@@ -81,7 +82,7 @@ def main():
             for _ in range(args.repetitions):
                 out = subprocess.run(
                     [os.path.join(build, "tests", "benchmark", "client", "client_benchmark"),
-                     "--benchmark_format=json", f"--benchmark_min_time={args.iterations}x"],
+                     "--benchmark_format=json", f"--benchmark_min_time={args.min_time}"],
                     env={**os.environ, "RELAYPLAN_BENCH_TARGET": target, "RELAYPLAN_BENCH_HTTP_PORT": str(http_port)},
                     check=True, capture_output=True, text=True).stdout
                 for bench in json.loads(out)["benchmarks"]:
