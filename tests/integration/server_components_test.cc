@@ -307,8 +307,8 @@ TEST(RequestValidationTest, SpeedAndServiceTimeHaveADocumentedRange) {
     request.set_speed_mps(speed);
     request.set_service_time_s(service);
     ASSERT_OK_AND_ASSIGN(PlanDeploymentCall call, ValidateRequest(request, RequestLimits(), cache));
-    EXPECT_EQ(call.mission.speed_mps, speed == 0.0 ? kDefaultSpeedMps : speed);
-    EXPECT_EQ(call.mission.service_time_s, service);
+    EXPECT_EQ(call.request.mission.speed_mps, speed == 0.0 ? kDefaultSpeedMps : speed);
+    EXPECT_EQ(call.request.mission.service_time_s, service);
   }
   relayplan::v1::AllocateRequest allocate;
   allocate.set_speed_mps(1e308);
