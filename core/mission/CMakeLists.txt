@@ -1,8 +1,8 @@
 # relayplan::mission: event-driven execution of a cluster order, the plan
 # validator and the mission-time lower bound (paper Sect. 5.1 and 6).
 relayplan_cc_library(NAME mission
-  HDRS plan.h executor.h lower_bound.h plan_validator.h travel_table.h
-  SRCS executor.cc lower_bound.cc plan_validator.cc travel_table.cc
+  HDRS plan.h delay_simulator.h dispatch_policy.h executor.h lower_bound.h plan_validator.h task_graph.h travel_table.h
+  SRCS delay_simulator.cc dispatch_policy.cc executor.cc lower_bound.cc plan_validator.cc task_graph.cc travel_table.cc
   DEPS relayplan::relay relayplan::order relayplan::allocate relayplan::fmm relayplan::comm relayplan::grid
        relayplan::common relayplan::memory_budget Eigen3::Eigen absl::status absl::statusor absl::span
        absl::flat_hash_map

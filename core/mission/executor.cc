@@ -16,7 +16,9 @@
 #include "core/common/status_macros.h"
 #include "core/fmm/path_descent.h"
 #include "core/grid/scenarios.h"
+#include "core/mission/dispatch_policy.h"
 #include "core/mission/lower_bound.h"
+#include "core/mission/task_graph.h"
 #include "core/mission/travel_table.h"
 
 namespace relayplan {
@@ -169,13 +171,17 @@ struct RobotRuntime {
   RobotState state = RobotState::kFree;
   CellIndex cell = 0;
   Point2 position;
-  double since = 0.0;  // start of the current stay
-  RobotRole stay_role = RobotRole::kIdle;
-  int stay_cluster = -1;
+  double busy_until = 0.0;  // end of its last finished or scheduled task
+  int last_task = -1;       // its latest task
+  // What its latest trip to a post or goal waited for: the GO (or, with no
+  // leg, its task before) and the dispatch that sent it (-1 when none).
+  int arrival_task = -1;
+  int arrival_barrier = -1;
   int cluster = -1;
   int goal = -1;
   int slot = -1;
   double service_start = 0.0;
+  int service_task = -1;
 };
 
 struct ClusterRuntime {
@@ -188,6 +194,9 @@ struct ClusterRuntime {
   std::vector<int> unassigned;  // goals not yet given to a visitor, ascending
   int remaining = 0;            // goals not yet served
   std::vector<int> waiting;     // visitors at their goals waiting for the chain
+  std::vector<int> slot_hold;   // the HOLD task of each slot's robot
+  std::vector<int> slot_arrival;  // what each slot's robot's arrival waited for
+  std::vector<int> slot_barrier;
 };
 
 enum class EventKind : uint8_t { kArriveRelay, kArriveGoal, kServiceEnd };
@@ -214,11 +223,10 @@ class Mission {
         order_(order),
         options_(options),
         stop_(stop),
-        travel_(grid, cache, stop, table) {
-    if (order.graph) graph_order_ = GraphOrder(*order.graph, cluster_distance);
-  }
+        travel_(grid, cache, stop, table),
+        policy_(order, cluster_distance) {}
 
-  absl::StatusOr<Plan> Run() {
+  absl::StatusOr<MissionPlans> Run(bool paper, bool pipelined) {
     Initialise();
     RELAYPLAN_RETURN_IF_ERROR(Dispatch(0.0));
     int64_t handled = 0;
@@ -238,7 +246,7 @@ class Mission {
         return absl::InternalError(absl::StrCat("the mission stalled with cluster ", c, " unfinished"));
       }
     }
-    return Finish();
+    return Finish(paper, pipelined);
   }
 
  private:
@@ -264,6 +272,9 @@ class Mission {
         runtime.slots.push_back(cluster.x_mc.index);
       }
       runtime.slot_robot.assign(runtime.slots.size(), -1);
+      runtime.slot_hold.assign(runtime.slots.size(), -1);
+      runtime.slot_arrival.assign(runtime.slots.size(), -1);
+      runtime.slot_barrier.assign(runtime.slots.size(), -1);
       runtime.unassigned = cluster.goals;
       runtime.remaining = static_cast<int>(cluster.goals.size());
     }
@@ -272,14 +283,14 @@ class Mission {
   }
 
   int Relays(int c) const { return static_cast<int>(clusters_[c].slots.size()); }
-  bool Eligible(int c) const {
-    const int parent = order_.graph->parent[c];
-    return parent == kBaseStationParent || clusters_[parent].open || clusters_[parent].done;
-  }
-  bool AnyOpenUnfinished() const {
-    for (const ClusterRuntime& c : clusters_)
-      if (c.open && !c.done) return true;
-    return false;
+
+  std::vector<ClusterStatus> Statuses() const {
+    std::vector<ClusterStatus> statuses(clusters_.size());
+    for (size_t c = 0; c < clusters_.size(); ++c) {
+      statuses[c] = ClusterStatus{clusters_[c].open, clusters_[c].done, Relays(static_cast<int>(c)),
+                                  clusters_[c].remaining};
+    }
+    return statuses;
   }
 
   std::vector<int> FreeRobots() const {
@@ -289,61 +300,18 @@ class Mission {
     return free;
   }
 
-  // The clusters to open now, given `free` robots (DESIGN.md's policies).
-  std::vector<int> SelectClustersToOpen(int free) {
-    std::vector<int> chosen;
-    int remaining = free;
-    auto take = [&](int c) {
-      chosen.push_back(c);
-      clusters_[c].open = true;
-      remaining -= Relays(c) + 1;
-    };
-    auto fits = [&](int c) { return Relays(c) + 1 <= remaining; };
-    if (!order_.graph) {
-      if (!AnyOpenUnfinished() && next_in_sequence_ < order_.sequence.size()) {
-        const int c = order_.sequence[next_in_sequence_];
-        if (fits(c)) {
-          ++next_in_sequence_;
-          take(c);
-        }
-      }
-      return chosen;
-    }
-    switch (*order_.policy) {
-      case ChainPolicy::kMostPrimaries: {
-        if (AnyOpenUnfinished()) break;
-        int best = -1;
-        for (int c : graph_order_) {
-          if (clusters_[c].open || !Eligible(c) || !fits(c)) continue;
-          if (best < 0 || clusters_[c].remaining > clusters_[best].remaining) best = c;
-        }
-        if (best >= 0) take(best);
-        break;
-      }
-      case ChainPolicy::kLowestLevelChains: {
-        int lowest = std::numeric_limits<int>::max();
-        for (size_t c = 0; c < clusters_.size(); ++c)
-          if (!clusters_[c].done) lowest = std::min(lowest, order_.graph->level[c]);
-        for (int c : graph_order_) {
-          if (order_.graph->level[c] != lowest || clusters_[c].open || !Eligible(c) || !fits(c)) continue;
-          take(c);
-        }
-        break;
-      }
-      case ChainPolicy::kMostChains:
-        for (int c : graph_order_) {
-          if (clusters_[c].open || !Eligible(c) || !fits(c)) continue;
-          take(c);
-        }
-        break;
-    }
-    return chosen;
+  absl::Status Dispatch(double now) {
+    dispatching_ = true;
+    const absl::Status status = DispatchFree(now);
+    dispatching_ = false;
+    return status;
   }
 
-  absl::Status Dispatch(double now) {
+  absl::Status DispatchFree(double now) {
     std::vector<int> free = FreeRobots();
     if (free.empty()) return absl::OkStatus();
-    const std::vector<int> opening = SelectClustersToOpen(static_cast<int>(free.size()));
+    const std::vector<int> opening = policy_.ClustersToOpen(Statuses(), static_cast<int>(free.size()));
+    for (int c : opening) clusters_[c].open = true;
 
     // Relay positions of the clusters being opened, in one assignment.
     std::vector<std::pair<int, int>> slot_refs;  // (cluster, slot)
@@ -400,64 +368,11 @@ class Mission {
     return robot_of_cell;
   }
 
-  // Largest-remainder shares of `robots` over clusters with `unassigned`
-  // goals each: at least one each while robots last, at most a cluster's
-  // goals.
-  static std::vector<int> ProportionalShares(int robots, const std::vector<int>& unassigned) {
-    const int n = static_cast<int>(unassigned.size());
-    std::vector<int> share(n, 0);
-    if (robots <= n) {
-      for (int i = 0; i < robots; ++i) share[i] = 1;
-      return share;
-    }
-    int64_t total = 0;
-    for (int u : unassigned) total += u;
-    if (robots >= total) return unassigned;
-    std::vector<double> quota(n);
-    int sum = 0;
-    for (int i = 0; i < n; ++i) {
-      quota[i] = static_cast<double>(robots) * unassigned[i] / static_cast<double>(total);
-      share[i] = std::clamp(static_cast<int>(std::floor(quota[i])), 1, unassigned[i]);
-      sum += share[i];
-    }
-    while (sum < robots) {
-      int best = -1;
-      for (int i = 0; i < n; ++i) {
-        if (share[i] >= unassigned[i]) continue;
-        if (best < 0 || quota[i] - share[i] > quota[best] - share[best]) best = i;
-      }
-      ++share[best];
-      ++sum;
-    }
-    while (sum > robots) {
-      int best = -1;
-      for (int i = 0; i < n; ++i) {
-        if (share[i] <= 1) continue;
-        if (best < 0 || quota[i] - share[i] < quota[best] - share[best]) best = i;
-      }
-      --share[best];
-      --sum;
-    }
-    return share;
-  }
-
-  std::vector<int> OpenClustersInOrder() const {
-    std::vector<int> result;
-    if (order_.graph) {
-      for (int c : graph_order_)
-        if (clusters_[c].open && !clusters_[c].done) result.push_back(c);
-    } else {
-      for (int c : order_.sequence)
-        if (clusters_[c].open && !clusters_[c].done) result.push_back(c);
-    }
-    return result;
-  }
-
   absl::Status ShareVisitors(const std::vector<int>& free, double now) {
     if (free.empty()) return absl::OkStatus();
     std::vector<int> wanting;
     std::vector<int> unassigned;
-    for (int c : OpenClustersInOrder()) {
+    for (int c : policy_.OpenUnfinished(Statuses())) {
       if (clusters_[c].unassigned.empty()) continue;
       wanting.push_back(c);
       unassigned.push_back(static_cast<int>(clusters_[c].unassigned.size()));
@@ -509,55 +424,49 @@ class Mission {
                   EventKind::kArriveGoal);
   }
 
-  void CloseStay(int r, double now) {
-    RobotRuntime& robot = runtime_[r];
-    if (now > robot.since) {
-      Segment stay;
-      stay.is_leg = false;
-      stay.path = {robot.position};
-      stay.start_s = robot.since;
-      stay.end_s = now;
-      stay.role = robot.stay_role;
-      stay.cluster = robot.stay_cluster;
-      plan_.robots[r].segments.push_back(std::move(stay));
-    }
-    robot.since = now;
-  }
-
-  // Starts a new stay of `role` at the robot's position from `now`.
-  void BeginStay(int r, double now, RobotRole role, int cluster) {
-    CloseStay(r, now);
-    runtime_[r].stay_role = role;
-    runtime_[r].stay_cluster = cluster;
+  int NewTask(int r, TaskKind kind, double now, RobotRole role, int cluster) {
+    Task task;
+    task.id = static_cast<int>(tasks_.size());
+    task.robot = r;
+    task.kind = kind;
+    task.start_s = now;
+    task.end_s = now;
+    task.role = role;
+    task.cluster = cluster;
+    task.position = runtime_[r].position;
+    tasks_.push_back(std::move(task));
+    barriers_.emplace_back();
+    runtime_[r].last_task = tasks_.back().id;
+    return tasks_.back().id;
   }
 
   absl::Status Depart(int r, Travel::Target to, double now, RobotRole role, int cluster, bool nearby,
                       EventKind arrival) {
     const CellIndex target = to.cell;
     RobotRuntime& robot = runtime_[r];
-    CloseStay(r, now);
+    // A trip decided by a dispatch after the robot's own work ended waits for
+    // the event that triggered the dispatch (PAPER's barrier).
+    const int barrier = dispatching_ && trigger_ >= 0 && robot.busy_until < now ? trigger_ : -1;
     double arrival_time = now;
     if (target != robot.cell || !(robot.position == grid_.CellCentre(target))) {
       RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, travel_.Path(robot.cell, to, nearby));
       if (!(path.points.front() == robot.position)) path.points.insert(path.points.begin(), robot.position);
       const double length = PathLength(path.points);
       arrival_time = now + length / options_.speed_mps;
-      Segment leg;
-      leg.is_leg = true;
-      leg.path = std::move(path.points);
-      leg.start_s = now;
-      leg.end_s = arrival_time;
-      leg.role = role;
-      leg.cluster = cluster;
-      plan_.robots[r].segments.push_back(std::move(leg));
-      plan_.robots[r].distance_m += length;
-      plan_.total_distance_m += length;
+      const int go = NewTask(r, TaskKind::kGo, now, role, cluster);
+      tasks_[go].end_s = arrival_time;
+      tasks_[go].position = path.points.back();
+      tasks_[go].path = std::move(path.points);
+      if (barrier >= 0) barriers_[go].push_back(barrier);
+      robot.arrival_task = go;
+      robot.arrival_barrier = -1;
+      robot.busy_until = arrival_time;
+    } else {
+      robot.arrival_task = robot.last_task;
+      robot.arrival_barrier = barrier;
     }
     robot.cell = target;
     robot.position = grid_.CellCentre(target);
-    robot.since = arrival_time;
-    robot.stay_role = role;
-    robot.stay_cluster = cluster;
     events_.push(Event{arrival_time, next_event_++, r, arrival});
     return absl::OkStatus();
   }
@@ -566,12 +475,24 @@ class Mission {
     RobotRuntime& robot = runtime_[r];
     robot.state = RobotState::kServing;
     robot.service_start = now;
+    const int c = robot.cluster;
+    const ClusterRuntime& cluster = clusters_[c];
+    const int serve = NewTask(r, TaskKind::kServe, now, RobotRole::kPrimary, c);
+    robot.service_task = serve;
+    tasks_[serve].goal = robot.goal;
+    std::vector<int>& depends = tasks_[serve].depends_on;
+    if (robot.arrival_task >= 0) depends.push_back(robot.arrival_task);
+    if (robot.arrival_barrier >= 0) barriers_[serve].push_back(robot.arrival_barrier);
+    for (size_t s = 0; s < cluster.slots.size(); ++s) {
+      if (cluster.slot_arrival[s] >= 0) depends.push_back(cluster.slot_arrival[s]);
+      if (cluster.slot_barrier[s] >= 0) barriers_[serve].push_back(cluster.slot_barrier[s]);
+    }
     events_.push(Event{now + options_.service_time_s, next_event_++, r, EventKind::kServiceEnd});
   }
 
   void Free(int r, double now) {
     RobotRuntime& robot = runtime_[r];
-    BeginStay(r, now, RobotRole::kIdle, -1);
+    robot.busy_until = now;
     robot.state = RobotState::kFree;
     robot.cluster = -1;
     robot.goal = -1;
@@ -584,14 +505,19 @@ class Mission {
     RobotRuntime& robot = runtime_[r];
     ClusterRuntime& cluster = clusters_[robot.cluster];
     switch (event.kind) {
-      case EventKind::kArriveRelay:
+      case EventKind::kArriveRelay: {
         robot.state = RobotState::kAtRelay;
+        const int hold = NewTask(r, TaskKind::kHold, now, RobotRole::kRelay, robot.cluster);
+        cluster.slot_hold[robot.slot] = hold;
+        cluster.slot_arrival[robot.slot] = robot.arrival_task;
+        cluster.slot_barrier[robot.slot] = robot.arrival_barrier;
         if (++cluster.in_place == static_cast<int>(cluster.slots.size())) {
           cluster.ready = true;
           for (int w : cluster.waiting) StartService(w, now);
           cluster.waiting.clear();
         }
         return absl::OkStatus();
+      }
       case EventKind::kArriveGoal:
         robot.state = RobotState::kWaiting;
         if (cluster.ready) {
@@ -616,8 +542,12 @@ class Mission {
     service.robot = r;
     service.start_s = robot.service_start;
     service.end_s = now;
+    service.task = robot.service_task;
+    tasks_[service.task].end_s = now;
+    robot.busy_until = now;
     for (size_t s = 0; s < cluster.slots.size(); ++s) {
       service.chain.push_back(ChainLink{cluster.slot_robot[s], grid_.CellCentre(cluster.slots[s])});
+      tasks_[cluster.slot_hold[s]].depends_on.push_back(service.task);
     }
     plan_.services.push_back(std::move(service));
     --cluster.remaining;
@@ -634,25 +564,123 @@ class Mission {
       cluster.unassigned.erase(cluster.unassigned.begin() + pick);
       return SendToGoal(r, c, goal, now, /*nearby=*/true);
     }
+    trigger_ = service.task;
     Free(r, now);
     if (cluster.remaining == 0) {
       cluster.done = true;
-      for (int relay : cluster.slot_robot) Free(relay, now);
+      for (size_t s = 0; s < cluster.slots.size(); ++s) {
+        tasks_[cluster.slot_hold[s]].end_s = now;
+        Free(cluster.slot_robot[s], now);
+      }
     }
     return absl::OkStatus();
   }
 
-  absl::StatusOr<Plan> Finish() {
-    std::sort(plan_.services.begin(), plan_.services.end(), [](const Service& a, const Service& b) {
-      return a.start_s != b.start_s ? a.start_s < b.start_s : a.goal < b.goal;
-    });
-    for (const Service& s : plan_.services) plan_.mission_time_s = std::max(plan_.mission_time_s, s.end_s);
-    for (size_t r = 0; r < runtime_.size(); ++r) {
-      if (runtime_[r].state == RobotState::kStranded) continue;
-      CloseStay(static_cast<int>(r), plan_.mission_time_s);
+  // The task graph with PAPER's barriers: its earliest-start schedule must
+  // reproduce the simulated times. PIPELINED then drops the barriers and
+  // merges a robot's consecutive HOLDs on one post (a relay that stays).
+  absl::StatusOr<MissionPlans> Finish(bool want_paper, bool want_pipelined) {
+    for (size_t i = 0; i < tasks_.size(); ++i) {
+      std::vector<int>& depends = tasks_[i].depends_on;
+      std::sort(depends.begin(), depends.end());
+      depends.erase(std::unique(depends.begin(), depends.end()), depends.end());
     }
-    plan_.lower_bound_s = MissionLowerBound(grid_, tree_, plan_, options_);
-    return std::move(plan_);
+    std::vector<Task> paper = tasks_;
+    for (size_t i = 0; i < paper.size(); ++i) {
+      std::vector<int>& depends = paper[i].depends_on;
+      depends.insert(depends.end(), barriers_[i].begin(), barriers_[i].end());
+      std::sort(depends.begin(), depends.end());
+      depends.erase(std::unique(depends.begin(), depends.end()), depends.end());
+    }
+    const int robot_count = static_cast<int>(robots_.size());
+    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<TaskTimes> times,
+                               EarliestStartSchedule(paper, robot_count, NominalDurations(paper, options_)));
+    for (size_t i = 0; i < paper.size(); ++i) {
+      Task& task = paper[i];
+      if (task.kind != TaskKind::kHold &&
+          (std::abs(times[i].start_s - task.start_s) > 1e-6 || std::abs(times[i].end_s - task.end_s) > 1e-6)) {
+        return absl::InternalError(absl::StrCat("task ", i, "'s schedule (", times[i].start_s, " s) differs from the execution's (",
+                                                task.start_s, " s)"));
+      }
+      task.start_s = times[i].start_s;
+      task.end_s = times[i].end_s;
+    }
+    MissionPlans plans;
+    if (want_pipelined) {
+      plans.pipelined = plan_;
+      plans.pipelined->execution = ExecutionMode::kPipelined;
+      RELAYPLAN_ASSIGN_OR_RETURN(plans.pipelined->tasks, WithoutBarriers(tasks_, plans.pipelined->services));
+      RELAYPLAN_RETURN_IF_ERROR(DeriveScheduleFromTasks(*plans.pipelined));
+      plans.pipelined->lower_bound_s = MissionLowerBound(grid_, tree_, *plans.pipelined, options_);
+    }
+    if (want_paper) {
+      plans.paper = std::move(plan_);
+      plans.paper->execution = ExecutionMode::kPaper;
+      plans.paper->tasks = std::move(paper);
+      RELAYPLAN_RETURN_IF_ERROR(DeriveScheduleFromTasks(*plans.paper));
+      plans.paper->lower_bound_s = MissionLowerBound(grid_, tree_, *plans.paper, options_);
+    }
+    return plans;
+  }
+
+  // PIPELINED's graph: the essential dependencies only, a robot's
+  // consecutive HOLDs on one position merged (what depended on the first
+  // HOLD, as the task before the second, now depends on the task before the
+  // first), ids renumbered; then its earliest-start schedule.
+  absl::StatusOr<std::vector<Task>> WithoutBarriers(std::vector<Task> tasks, std::vector<Service>& services) {
+    const int n = static_cast<int>(tasks.size());
+    std::vector<int> previous(n, -1);
+    std::vector<int> last(robots_.size(), -1);
+    for (int i = 0; i < n; ++i) {
+      previous[i] = last[tasks[i].robot];
+      last[tasks[i].robot] = i;
+    }
+    std::vector<int> merged_into(n, -1);  // a HOLD merged into an earlier one
+    // A dependency on a HOLD that a later one was merged into (as the task
+    // before it) moves to the task before that HOLD.
+    std::vector<bool> redirect(n, false);
+    std::vector<int> next(n, -1);
+    for (int i = 0; i < n; ++i)
+      if (previous[i] >= 0) next[previous[i]] = i;
+    for (int i = 0; i < n; ++i) {
+      if (tasks[i].kind != TaskKind::kHold || merged_into[i] >= 0) continue;
+      for (int j = next[i]; j >= 0 && tasks[j].kind == TaskKind::kHold && tasks[j].position == tasks[i].position;
+           j = next[j]) {
+        merged_into[j] = i;
+        tasks[i].depends_on.insert(tasks[i].depends_on.end(), tasks[j].depends_on.begin(), tasks[j].depends_on.end());
+      }
+      if (next[i] >= 0 && merged_into[next[i]] == i) redirect[i] = true;
+    }
+    std::vector<int> new_id(n, -1);
+    int count = 0;
+    for (int i = 0; i < n; ++i)
+      if (merged_into[i] < 0) new_id[i] = count++;
+    std::vector<Task> result;
+    result.reserve(count);
+    for (int i = 0; i < n; ++i) {
+      if (merged_into[i] >= 0) continue;
+      Task task = std::move(tasks[i]);
+      std::vector<int> depends;
+      for (int d : task.depends_on) {
+        if (merged_into[d] >= 0) d = merged_into[d];
+        if (redirect[d]) d = previous[d];
+        if (d >= 0) depends.push_back(new_id[d]);
+      }
+      std::sort(depends.begin(), depends.end());
+      depends.erase(std::unique(depends.begin(), depends.end()), depends.end());
+      task.depends_on = std::move(depends);
+      task.id = new_id[i];
+      result.push_back(std::move(task));
+    }
+    for (Service& service : services) service.task = new_id[service.task];
+    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<TaskTimes> times,
+                               EarliestStartSchedule(result, static_cast<int>(robots_.size()),
+                                                     NominalDurations(result, options_)));
+    for (size_t i = 0; i < result.size(); ++i) {
+      result[i].start_s = times[i].start_s;
+      result[i].end_s = times[i].end_s;
+    }
+    return result;
   }
 
   const OccupancyGrid& grid_;
@@ -662,13 +690,16 @@ class Mission {
   const MissionOptions& options_;
   const StopCondition& stop_;
   Travel travel_;
-  std::vector<int> graph_order_;
+  DispatchPolicy policy_;
   std::vector<RobotRuntime> runtime_;
   std::vector<ClusterRuntime> clusters_;
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> events_;
   int64_t next_event_ = 0;
-  size_t next_in_sequence_ = 0;
   bool freed_ = false;
+  bool dispatching_ = false;
+  int trigger_ = -1;  // the SERVE whose end freed robots for the next dispatch
+  std::vector<Task> tasks_;
+  std::vector<std::vector<int>> barriers_;  // PAPER-only dependencies per task
   Plan plan_;
 };
 
@@ -814,10 +845,12 @@ RelayTree PruneClustersForTeam(const RelayTree& tree, int usable_robots) {
   return pruned;
 }
 
-absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
-                                    absl::Span<const Robot> robots, const ClusterOrder& order,
-                                    const Eigen::MatrixXd& cluster_distance, const MissionOptions& options,
-                                    FieldCache& cache, const StopCondition& stop, const TravelTable* table) {
+namespace {
+
+absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree& tree, absl::Span<const Robot> robots,
+                                     const ClusterOrder& order, const Eigen::MatrixXd& cluster_distance,
+                                     const MissionOptions& options, FieldCache& cache, const StopCondition& stop,
+                                     const TravelTable* table, bool paper, bool pipelined) {
   RELAYPLAN_RETURN_IF_ERROR(ValidateMissionInput(grid, robots, options));
   if (tree.map_digest != grid.digest()) return absl::InvalidArgumentError("tree: it was made for another map");
   RELAYPLAN_RETURN_IF_ERROR(ValidateOrderForTree(tree, order, cluster_distance));
@@ -838,7 +871,27 @@ absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& 
     return absl::InvalidArgumentError("travel table: it was made for another tree");
   }
   Mission mission(grid, tree, robots, order, cluster_distance, options, cache, stop, *table);
-  return mission.Run();
+  return mission.Run(paper, pipelined);
+}
+
+}  // namespace
+
+absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
+                                    absl::Span<const Robot> robots, const ClusterOrder& order,
+                                    const Eigen::MatrixXd& cluster_distance, const MissionOptions& options,
+                                    FieldCache& cache, const StopCondition& stop, const TravelTable* table) {
+  const bool paper = options.execution == ExecutionMode::kPaper;
+  RELAYPLAN_ASSIGN_OR_RETURN(MissionPlans plans, Execute(grid, tree, robots, order, cluster_distance, options, cache,
+                                                         stop, table, paper, !paper));
+  return paper ? *std::move(plans.paper) : *std::move(plans.pipelined);
+}
+
+absl::StatusOr<MissionPlans> ExecuteMissionBothModes(const OccupancyGrid& grid, const RelayTree& tree,
+                                                     absl::Span<const Robot> robots, const ClusterOrder& order,
+                                                     const Eigen::MatrixXd& cluster_distance,
+                                                     const MissionOptions& options, FieldCache& cache,
+                                                     const StopCondition& stop, const TravelTable* table) {
+  return Execute(grid, tree, robots, order, cluster_distance, options, cache, stop, table, true, true);
 }
 
 }  // namespace relayplan

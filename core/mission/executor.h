@@ -50,6 +50,7 @@
 #ifndef RELAYPLAN_CORE_MISSION_EXECUTOR_H_
 #define RELAYPLAN_CORE_MISSION_EXECUTOR_H_
 
+#include <optional>
 #include <vector>
 
 #include "Eigen/Core"
@@ -85,12 +86,28 @@ namespace relayplan {
 // tree's travel table (travel_table.h); when null it is computed here on one
 // thread (pass it when several missions share a tree). InvalidArgument
 // ("travel table") when it was made for another tree.
+// The plan is in options.execution's mode, with its task graph.
 [[nodiscard]] absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
                                                   absl::Span<const Robot> robots, const ClusterOrder& order,
                                                   const Eigen::MatrixXd& cluster_distance,
                                                   const MissionOptions& options, FieldCache& cache,
                                                   const StopCondition& stop = StopCondition(),
                                                   const TravelTable* table = nullptr);
+
+struct MissionPlans {
+  std::optional<Plan> paper;
+  std::optional<Plan> pipelined;
+};
+
+// Both modes from one execution (PIPELINED is PAPER's graph without its
+// barriers, so the two share the simulation); options.execution is ignored.
+[[nodiscard]] absl::StatusOr<MissionPlans> ExecuteMissionBothModes(const OccupancyGrid& grid, const RelayTree& tree,
+                                                                   absl::Span<const Robot> robots,
+                                                                   const ClusterOrder& order,
+                                                                   const Eigen::MatrixXd& cluster_distance,
+                                                                   const MissionOptions& options, FieldCache& cache,
+                                                                   const StopCondition& stop = StopCondition(),
+                                                                   const TravelTable* table = nullptr);
 
 }  // namespace relayplan
 

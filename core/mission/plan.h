@@ -1,5 +1,6 @@
-// The value types of a mission plan (DESIGN.md "Mission semantics"): a
-// time-stamped schedule per robot and the services of the primary goals.
+// The value types of a mission plan (DESIGN.md "Mission semantics", "Plans
+// are task graphs"): a task graph, its time-stamped schedule per robot
+// (derived from the graph) and the services of the primary goals.
 //
 // Units: seconds from the mission start (time 0), metres in the map frame.
 // Ids: robots and goals are referenced by their index in the request (the
@@ -69,11 +70,58 @@ struct Service {
   double start_s = 0.0;
   double end_s = 0.0;
   std::vector<ChainLink> chain;
+  int task = -1;  // its SERVE task in Plan::tasks
 };
+
+enum class TaskKind : uint8_t {
+  kGo = 0,     // move along `path`
+  kHold = 1,   // stand on a relay post (`position`)
+  kServe = 2,  // stand on goal `goal` (`position`, its cell centre) for service_time_s
+};
+
+const char* TaskKindName(TaskKind kind);
+
+// One task of a robot. Every task starts where its robot's previous task
+// ended, and no earlier than that task's end (a robot stands still between
+// tasks). `depends_on` (ids, ascending, each a task of the same plan):
+// - GO and SERVE: tasks that must have ended before this one starts (a
+//   SERVE: the task before each chain robot's HOLD at its post, normally the
+//   GO that brings it there, and its visitor's arrival);
+// - HOLD: tasks that must have ended before the robot may leave the post
+//   (every SERVE whose chain names the robot at that post); a HOLD starts as
+//   soon as its robot's previous task ends.
+// start_s/end_s are the graph's earliest-start schedule with nominal
+// durations: start = max(end of the robot's previous task, 0, ends of
+// depends_on for GO/SERVE); end = start + path length / speed (GO), start +
+// service_time_s (SERVE), max(start, ends of depends_on) (HOLD).
+struct Task {
+  int id = 0;     // its index in Plan::tasks
+  int robot = 0;  // index into Plan::robots
+  TaskKind kind = TaskKind::kGo;
+  double start_s = 0.0;
+  double end_s = 0.0;
+  std::vector<int> depends_on;
+  std::vector<Point2> path;  // GO: at least two points
+  Point2 position;           // HOLD, SERVE: where it stands (GO: path.back())
+  int goal = -1;             // SERVE: index into RelayTree::goals
+  RobotRole role = RobotRole::kIdle;  // GO: what it goes for (relay / primary)
+  int cluster = -1;                   // the tree cluster it works for
+};
+
+// How the executor runs a cluster order (DESIGN.md "Execution modes").
+enum class ExecutionMode : uint8_t {
+  kPipelined = 0,  // no barriers: each robot goes on as soon as its own tasks allow
+  kPaper = 1,      // the paper's: a cluster's robots are freed together when it is done
+};
+
+const char* ExecutionModeName(ExecutionMode mode);
 
 struct Plan {
   std::string map_digest;
-  std::vector<RobotPlan> robots;  // in request order
+  ExecutionMode execution = ExecutionMode::kPipelined;
+  // The task graph, by id; each robot's tasks appear in its order.
+  std::vector<Task> tasks;
+  std::vector<RobotPlan> robots;  // in request order; segments derived from `tasks`
   std::vector<Service> services;  // by start time, then goal
   // Goals without a service, with the reason (those of the relay tree plus
   // "team too small").
@@ -87,6 +135,7 @@ struct Plan {
 struct MissionOptions {
   double speed_mps = 0.2;       // > 0
   double service_time_s = 0.0;  // >= 0, how long a visitor stands on a goal
+  ExecutionMode execution = ExecutionMode::kPipelined;
 };
 
 }  // namespace relayplan

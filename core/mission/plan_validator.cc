@@ -141,10 +141,184 @@ absl::Status CheckSchedule(const OccupancyGrid& grid, const RobotPlan& robot, co
   return absl::OkStatus();
 }
 
+// The task graph against itself, the segments and the services (DESIGN.md
+// "Plans are task graphs").
+absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, absl::Span<const Robot> robots,
+                            const MissionOptions& options, const Plan& plan, const std::vector<Timeline>& timelines,
+                            const PlanValidationOptions& check) {
+  const int n = static_cast<int>(plan.tasks.size());
+  const int robot_count = static_cast<int>(robots.size());
+  std::vector<int> previous(n, -1);
+  std::vector<int> last(robot_count, -1);
+  std::vector<Point2> position(robot_count);
+  for (int r = 0; r < robot_count; ++r) position[r] = plan.robots[r].start;
+  std::vector<std::vector<int>> legs_of(robot_count);  // segment indices of legs
+  for (int r = 0; r < robot_count; ++r) {
+    for (size_t k = 0; k < plan.robots[r].segments.size(); ++k)
+      if (plan.robots[r].segments[k].is_leg) legs_of[r].push_back(static_cast<int>(k));
+  }
+  std::vector<size_t> next_leg(robot_count, 0);
+  for (int i = 0; i < n; ++i) {
+    const Task& task = plan.tasks[i];
+    const std::string name = absl::StrCat("task ", i);
+    if (task.id != i) return Violation(absl::StrCat(name, " has id ", task.id));
+    if (task.robot < 0 || task.robot >= robot_count) return Violation(name + " names no robot");
+    if (!plan.robots[task.robot].reaches_base_station) return Violation(name + " belongs to a robot that cannot reach the BS");
+    if (!(task.end_s >= task.start_s - kTimeTolerance)) return Violation(name + " ends before it starts");
+    for (const int d : task.depends_on) {
+      if (d < 0 || d >= n || d == i) return Violation(absl::StrCat(name, " depends on ", d, ", which is no other task"));
+    }
+    const Point2 here = position[task.robot];
+    switch (task.kind) {
+      case TaskKind::kGo: {
+        if (task.path.size() < 2) return Violation(name + " is a GO with fewer than two points");
+        if (!Near(task.path.front(), here)) return Violation(name + " does not start where its robot is");
+        // Its leg: the robot's next leg, with the same path and times.
+        const RobotPlan& robot = plan.robots[task.robot];
+        if (next_leg[task.robot] >= legs_of[task.robot].size()) return Violation(name + " has no leg in the schedule");
+        const Segment& leg = robot.segments[legs_of[task.robot][next_leg[task.robot]++]];
+        if (leg.path != task.path || std::abs(leg.start_s - task.start_s) > kTimeTolerance ||
+            std::abs(leg.end_s - task.end_s) > kTimeTolerance) {
+          return Violation(name + " differs from its robot's leg in the schedule");
+        }
+        position[task.robot] = task.path.back();
+        break;
+      }
+      case TaskKind::kHold:
+      case TaskKind::kServe: {
+        if (!Near(task.position, here)) return Violation(name + " does not stand where its robot is");
+        const std::optional<Cell> cell = grid.WorldToCell(task.position);
+        if (!cell || grid.IsBlocked(cell->x, cell->y)) return Violation(name + " stands off the free cells");
+        if (!timelines[task.robot].StillAt(task.position, task.start_s, task.end_s)) {
+          return Violation(name + ": the schedule does not stand still on its position throughout");
+        }
+        if (task.kind == TaskKind::kServe) {
+          if (task.goal < 0 || task.goal >= static_cast<int>(tree.goals.size())) return Violation(name + " names no goal");
+        }
+        break;
+      }
+    }
+    previous[i] = last[task.robot];
+    last[task.robot] = i;
+  }
+  for (int r = 0; r < robot_count; ++r) {
+    if (next_leg[r] != legs_of[r].size()) {
+      return Violation(absl::StrCat("robot ", r, " has legs that are no GO task"));
+    }
+  }
+
+  // Time stamps: the earliest-start schedule (nominal) or one that respects
+  // every dependency (realised), checked in a topological order.
+  std::vector<int> pending(n, 0);
+  std::vector<std::vector<int>> successors(n);
+  for (int i = 0; i < n; ++i) {
+    if (previous[i] >= 0) {
+      successors[previous[i]].push_back(i);
+      ++pending[i];
+    }
+    for (const int d : plan.tasks[i].depends_on) {
+      successors[d].push_back(i);
+      ++pending[i];
+    }
+  }
+  std::vector<int> ready;
+  for (int i = 0; i < n; ++i)
+    if (pending[i] == 0) ready.push_back(i);
+  int visited = 0;
+  while (!ready.empty()) {
+    const int i = ready.back();
+    ready.pop_back();
+    ++visited;
+    const Task& task = plan.tasks[i];
+    const std::string name = absl::StrCat("task ", i, " (", TaskKindName(task.kind), ")");
+    const double after_previous = previous[i] >= 0 ? plan.tasks[previous[i]].end_s : 0.0;
+    double after_dependencies = 0.0;
+    for (const int d : task.depends_on) after_dependencies = std::max(after_dependencies, plan.tasks[d].end_s);
+    const double earliest_start =
+        task.kind == TaskKind::kHold ? after_previous : std::max(after_previous, after_dependencies);
+    double nominal = 0.0;
+    if (task.kind == TaskKind::kGo) nominal = Length(task.path) / options.speed_mps;
+    if (task.kind == TaskKind::kServe) nominal = options.service_time_s;
+    const double earliest_end = task.kind == TaskKind::kHold ? std::max(task.start_s, after_dependencies)
+                                                             : task.start_s + nominal;
+    if (check.nominal_schedule) {
+      if (std::abs(task.start_s - earliest_start) > kTimeTolerance) {
+        return Violation(absl::StrCat(name, " starts at ", task.start_s, " s, its earliest start is ", earliest_start,
+                                      " s"));
+      }
+      if (std::abs(task.end_s - earliest_end) > kTimeTolerance + DistanceTolerance(nominal)) {
+        return Violation(absl::StrCat(name, " ends at ", task.end_s, " s, its nominal end is ", earliest_end, " s"));
+      }
+    } else {
+      if (task.start_s < earliest_start - kTimeTolerance) {
+        return Violation(absl::StrCat(name, " starts at ", task.start_s, " s, before its predecessors end (",
+                                      earliest_start, " s)"));
+      }
+      if (task.end_s < earliest_end - kTimeTolerance - DistanceTolerance(nominal)) {
+        return Violation(absl::StrCat(name, " ends at ", task.end_s, " s, before ", earliest_end, " s"));
+      }
+    }
+    for (const int s : successors[i])
+      if (--pending[s] == 0) ready.push_back(s);
+  }
+  if (visited != n) return Violation("the task graph has a cycle");
+
+  // Services and their SERVE tasks; chains and their HOLDs.
+  std::vector<int> service_of_task(n, -1);
+  for (size_t k = 0; k < plan.services.size(); ++k) {
+    const Service& service = plan.services[k];
+    const std::string name = absl::StrCat("service ", k, " (goal ", service.goal, ")");
+    if (service.task < 0 || service.task >= n || plan.tasks[service.task].kind != TaskKind::kServe) {
+      return Violation(name + " names no SERVE task");
+    }
+    if (service_of_task[service.task] >= 0) return Violation(name + " shares its SERVE task with another service");
+    service_of_task[service.task] = static_cast<int>(k);
+    const Task& serve = plan.tasks[service.task];
+    if (serve.robot != service.robot || serve.goal != service.goal ||
+        std::abs(serve.start_s - service.start_s) > kTimeTolerance ||
+        std::abs(serve.end_s - service.end_s) > kTimeTolerance) {
+      return Violation(name + " differs from its SERVE task");
+    }
+    const auto depends = [](const Task& task, int id) {
+      return std::find(task.depends_on.begin(), task.depends_on.end(), id) != task.depends_on.end();
+    };
+    if (previous[service.task] >= 0 && !depends(serve, previous[service.task])) {
+      return Violation(name + ": its SERVE does not depend on its visitor's arrival");
+    }
+    for (size_t h = 0; h < service.chain.size(); ++h) {
+      const ChainLink& link = service.chain[h];
+      if (link.robot < 0 || link.robot >= robot_count) return Violation(absl::StrCat(name, " chain link ", h, " names no robot"));
+      int hold = -1;
+      for (int i = last[link.robot]; i >= 0; i = previous[i]) {
+        const Task& task = plan.tasks[i];
+        if (task.kind == TaskKind::kHold && Near(task.position, link.position) && depends(task, service.task)) {
+          hold = i;
+          break;
+        }
+      }
+      if (hold < 0) {
+        return Violation(absl::StrCat(name, " chain link ", h, ": no HOLD of robot ", link.robot,
+                                      " at its post depends on the SERVE"));
+      }
+      if (previous[hold] >= 0 && !depends(serve, previous[hold])) {
+        return Violation(absl::StrCat(name, " chain link ", h, ": the SERVE does not depend on robot ", link.robot,
+                                      "'s arrival at its post"));
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (plan.tasks[i].kind == TaskKind::kServe && service_of_task[i] < 0) {
+      return Violation(absl::StrCat("task ", i, " is a SERVE of no service"));
+    }
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& model, const RelayTree& tree,
-                          absl::Span<const Robot> robots, const MissionOptions& options, const Plan& plan) {
+                          absl::Span<const Robot> robots, const MissionOptions& options, const Plan& plan,
+                          const PlanValidationOptions& check) {
   if (plan.map_digest != grid.digest()) return Violation("the plan was made for another map");
   if (plan.robots.size() != robots.size()) return Violation("the plan has a schedule count unlike the team");
   const std::optional<Cell> bs_cell = grid.WorldToCell(tree.base_station);
@@ -167,6 +341,9 @@ absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& m
     if (absl::Status s = CheckSchedule(grid, robot, options, name); !s.ok()) return s;
     total_distance += robot.distance_m;
     timelines.emplace_back(robot);
+  }
+  if (absl::Status graph = CheckTaskGraph(grid, tree, robots, options, plan, timelines, check); !graph.ok()) {
+    return graph;
   }
 
   std::vector<int> seen(tree.goals.size(), 0);

@@ -19,6 +19,16 @@
 // - every goal of the tree is served exactly once or listed unserved exactly
 //   once; mission_time_s is the end of the last service; lower_bound_s does
 //   not exceed it; total_distance_m is the sum over robots.
+// - the task graph (DESIGN.md "Plans are task graphs"): ids are indices;
+//   each robot's tasks start where its previous one ended; each GO is its
+//   robot's next leg (same path and times), each HOLD and SERVE a stand
+//   still on its position throughout; the graph is acyclic and its time
+//   stamps are its earliest-start schedule with nominal durations (or, for a
+//   realised timeline, respect every dependency and last at least the
+//   nominal durations); each service has its own SERVE task (same robot,
+//   goal and times), which depends on its visitor's previous task and, for
+//   each chain link, on the task before the HOLD of that robot at that post,
+//   and that HOLD depends on the SERVE; every SERVE task is a service's.
 // Positions along a leg are taken at constant speed over its duration.
 //
 // Returns OK or FailedPrecondition naming the first violation.
@@ -35,9 +45,18 @@
 
 namespace relayplan {
 
+struct PlanValidationOptions {
+  // True: the tasks' time stamps must be the graph's earliest-start schedule
+  // with nominal durations (a planned timeline). False: they need only
+  // respect every dependency and the nominal durations as minimums (a
+  // realised timeline, e.g. from the delay simulator).
+  bool nominal_schedule = true;
+};
+
 [[nodiscard]] absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& model,
                                         const RelayTree& tree, absl::Span<const Robot> robots,
-                                        const MissionOptions& options, const Plan& plan);
+                                        const MissionOptions& options, const Plan& plan,
+                                        const PlanValidationOptions& check = PlanValidationOptions());
 
 }  // namespace relayplan
 

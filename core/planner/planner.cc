@@ -49,11 +49,16 @@ struct StrategyRun {
   absl::Status status = absl::UnknownError("not run");
   ClusterOrder order;
   Plan plan;
+  // AUTO in PIPELINED mode: the same order executed in PAPER mode too.
+  std::optional<Plan> paper_plan;
 };
 
+// Runs one strategy in request.mission.execution's mode; with `both_modes`,
+// also in PAPER mode (from the same execution).
 StrategyRun RunStrategy(const OccupancyGrid& grid, const CommunicationModel& model, const RelayTree& tree,
                         const ClusterCosts& costs, const TravelTable& table, const PlanRequest& request,
-                        Strategy strategy, int usable, FieldCache& cache, const StopCondition& stop) {
+                        Strategy strategy, int usable, FieldCache& cache, const StopCondition& stop,
+                        bool both_modes) {
   StrategyRun run;
   OrderOptions options;
   options.strategy = strategy;
@@ -67,6 +72,26 @@ StrategyRun RunStrategy(const OccupancyGrid& grid, const CommunicationModel& mod
     return run;
   }
   run.order = *std::move(order);
+  const auto validate = [&](const Plan& plan) {
+    const absl::Status valid = ValidatePlan(grid, model, tree, request.robots, request.mission, plan);
+    return valid.ok() ? absl::OkStatus()
+                      : absl::InternalError(absl::StrCat("the ", ExecutionModeName(plan.execution), " plan of ",
+                                                         std::string(StrategyShortName(strategy)),
+                                                         " failed validation: ", valid.message()));
+  };
+  if (both_modes) {
+    auto plans = ExecuteMissionBothModes(grid, tree, request.robots, run.order, costs.distance, request.mission,
+                                         cache, stop, &table);
+    if (!plans.ok()) {
+      run.status = plans.status();
+      return run;
+    }
+    run.plan = *std::move(plans->pipelined);
+    run.paper_plan = std::move(plans->paper);
+    run.status = validate(run.plan);
+    if (run.status.ok()) run.status = validate(*run.paper_plan);
+    return run;
+  }
   auto plan =
       ExecuteMission(grid, tree, request.robots, run.order, costs.distance, request.mission, cache, stop, &table);
   if (!plan.ok()) {
@@ -74,10 +99,7 @@ StrategyRun RunStrategy(const OccupancyGrid& grid, const CommunicationModel& mod
     return run;
   }
   run.plan = *std::move(plan);
-  const absl::Status valid = ValidatePlan(grid, model, tree, request.robots, request.mission, run.plan);
-  run.status = valid.ok() ? absl::OkStatus()
-                          : absl::InternalError(absl::StrCat("the plan of ", std::string(StrategyShortName(strategy)),
-                                                             " failed validation: ", valid.message()));
+  run.status = validate(run.plan);
   return run;
 }
 
@@ -133,6 +155,8 @@ absl::StatusOr<PlanResult> PlanFromTree(const OccupancyGrid& grid, RelayTree tre
     }
     result.strategy = request.strategy.value_or(Strategy::kS1ClusterDistance);
     result.automatic = !request.strategy.has_value();
+    result.execution = request.mission.execution;
+    result.plan.execution = request.mission.execution;
     result.order.map_digest = grid.digest();
     result.order.strategy = result.strategy;
     return result;
@@ -149,44 +173,71 @@ absl::StatusOr<PlanResult> PlanFromTree(const OccupancyGrid& grid, RelayTree tre
     {
       StageTimer timer("order_and_execute", cache, &result.timings);
       run = RunStrategy(grid, model, result.tree, result.costs, *table, request, *request.strategy, usable, cache,
-                        stop);
+                        stop, /*both_modes=*/false);
     }
     RELAYPLAN_RETURN_IF_ERROR(run.status);
     result.strategy = *request.strategy;
+    result.execution = request.mission.execution;
     result.order = std::move(run.order);
     result.plan = std::move(run.plan);
     return result;
   }
 
   const std::vector<Strategy>& strategies = AllStrategies();
+  const bool both_modes = request.mission.execution == ExecutionMode::kPipelined;
   std::vector<StrategyRun> runs(strategies.size());
   {
     StageTimer timer("auto", cache, &result.timings);
     (void)ParallelFor(static_cast<int>(strategies.size()), request.threads, [&](int i) -> absl::Status {
       runs[i] =
-          RunStrategy(grid, model, result.tree, result.costs, *table, request, strategies[i], usable, cache, stop);
+          RunStrategy(grid, model, result.tree, result.costs, *table, request, strategies[i], usable, cache, stop,
+                      both_modes);
       return absl::OkStatus();
     });
   }
-  int best = -1;
+  // Candidates: each strategy's plan in the requested mode and, in
+  // PIPELINED mode, its PAPER plan too; the shortest mission wins (ties: the
+  // earlier strategy, then PIPELINED).
+  struct Candidate {
+    int run;
+    Plan* plan;
+  };
+  std::vector<Candidate> candidates;
   for (size_t i = 0; i < runs.size(); ++i) {
     if (runs[i].status.code() == absl::StatusCode::kInternal) return runs[i].status;
     if (!runs[i].status.ok()) continue;
-    if (best < 0 || runs[i].plan.mission_time_s < runs[best].plan.mission_time_s) best = static_cast<int>(i);
+    candidates.push_back({static_cast<int>(i), &runs[i].plan});
+    if (runs[i].paper_plan) candidates.push_back({static_cast<int>(i), &*runs[i].paper_plan});
+  }
+  int best = -1;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (best < 0 || candidates[k].plan->mission_time_s < candidates[best].plan->mission_time_s) {
+      best = static_cast<int>(k);
+    }
   }
   if (best < 0) {
     if (stop.ShouldStop()) return stop.Status();
     return runs.front().status;
   }
+  const int best_run = candidates[best].run;
   result.automatic = true;
-  result.strategy = strategies[best];
+  result.strategy = strategies[best_run];
+  result.execution = candidates[best].plan->execution;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (static_cast<int>(k) == best) continue;
+    StrategyOutcome outcome;
+    outcome.strategy = strategies[candidates[k].run];
+    outcome.execution = candidates[k].plan->execution;
+    outcome.ok = true;
+    outcome.mission_time_s = candidates[k].plan->mission_time_s;
+    result.runners_up.push_back(std::move(outcome));
+  }
   for (size_t i = 0; i < runs.size(); ++i) {
-    if (static_cast<int>(i) == best) continue;
+    if (runs[i].status.ok()) continue;
     StrategyOutcome outcome;
     outcome.strategy = strategies[i];
-    outcome.ok = runs[i].status.ok();
-    outcome.mission_time_s = outcome.ok ? runs[i].plan.mission_time_s : 0.0;
-    if (!outcome.ok) outcome.error = std::string(runs[i].status.message());
+    outcome.execution = request.mission.execution;
+    outcome.error = std::string(runs[i].status.message());
     result.runners_up.push_back(std::move(outcome));
   }
   std::stable_sort(result.runners_up.begin(), result.runners_up.end(),
@@ -194,8 +245,8 @@ absl::StatusOr<PlanResult> PlanFromTree(const OccupancyGrid& grid, RelayTree tre
                      if (a.ok != b.ok) return a.ok;
                      return a.ok && a.mission_time_s < b.mission_time_s;
                    });
-  result.order = std::move(runs[best].order);
-  result.plan = std::move(runs[best].plan);
+  result.plan = std::move(*candidates[best].plan);
+  result.order = std::move(runs[best_run].order);
   return result;
 }
 

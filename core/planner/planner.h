@@ -12,7 +12,9 @@
 // AUTO runs steps 4–5 for all 17 strategies on both cores within the budget,
 // and returns the shortest valid mission (ties: the earlier strategy in
 // S1…C9 order) with the others listed as runners-up; it is never worse than
-// any strategy it completed.
+// any strategy it completed. With mission.execution PIPELINED (the default)
+// AUTO tries every strategy in both modes (ties: PIPELINED) and says which
+// it chose; with PAPER only in PAPER mode (the paper's reproduction).
 //
 // Status codes: InvalidArgument naming the field (as the stages); a tree or
 // order made for another map; DeadlineExceeded / Cancelled from `stop` (AUTO
@@ -73,6 +75,7 @@ struct PlanRequest {
 // What one strategy produced inside AUTO.
 struct StrategyOutcome {
   Strategy strategy = Strategy::kS1ClusterDistance;
+  ExecutionMode execution = ExecutionMode::kPipelined;
   bool ok = false;
   double mission_time_s = 0.0;
   std::string error;  // when !ok
@@ -84,8 +87,10 @@ struct PlanResult {
   ClusterOrder order;    // the chosen strategy's
   Plan plan;
   Strategy strategy = Strategy::kS1ClusterDistance;  // chosen (AUTO) or requested
+  ExecutionMode execution = ExecutionMode::kPipelined;  // the plan's mode (AUTO: chosen)
   bool automatic = false;
-  std::vector<StrategyOutcome> runners_up;  // AUTO: the other strategies, best first
+  // AUTO: the other (strategy, mode) pairs, best first (failed ones last).
+  std::vector<StrategyOutcome> runners_up;
   std::vector<StageTiming> timings;
 };
 

@@ -160,11 +160,16 @@ TEST(MissionTest, MostChainsOpensTwoClustersAtOnce) {
   EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 125.0);
   EXPECT_EQ(result.plan.relays_used, 4);
 
-  // Sequentially the second cluster waits for the first: its robots walk
-  // back from the far side.
+  // Sequentially in PAPER mode the second cluster waits for the first: the
+  // three robots left idle at the BS leave only when the first is done.
   request.strategy = Strategy::kS1ClusterDistance;
+  request.mission.execution = ExecutionMode::kPaper;
   ASSERT_OK_AND_ASSIGN(PlanResult sequential, PlanAndValidate(grid, request, cache));
-  EXPECT_GT(sequential.plan.mission_time_s, 125.0 + 1.0);
+  EXPECT_DOUBLE_EQ(sequential.plan.mission_time_s, 250.0);
+  // PIPELINED: the same assignments without the barrier; they leave at once.
+  request.mission.execution = ExecutionMode::kPipelined;
+  ASSERT_OK_AND_ASSIGN(PlanResult pipelined, PlanAndValidate(grid, request, cache));
+  EXPECT_DOUBLE_EQ(pipelined.plan.mission_time_s, 125.0);
 }
 
 TEST(MissionTest, RobotsThatCannotReachTheBaseStationStayIdle) {
