@@ -40,7 +40,8 @@ relayplan_cc_library(NAME eval
 
 add_executable(relayctl relayctl.cc)
 target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::api
-                      relayplan::fmm relayplan::grid absl::str_format absl::strings Threads::Threads)
+                      relayplan::mission relayplan::comm relayplan::fmm relayplan::grid absl::str_format absl::strings
+                      Threads::Threads)
 relayplan_warnings(relayctl)
 
 if(RELAYPLAN_BUILD_TESTS)

@@ -276,4 +276,17 @@ absl::StatusOr<v1::ClusterOrder> ReadOrderJson(const std::string& path) {
       path, "--order", "a cluster order (order --json)", Extract{});
 }
 
+absl::StatusOr<v1::PlanDeploymentResponse> ReadPlanJson(const std::string& path) {
+  auto text = ReadFileText(path);
+  if (!text.ok()) return absl::InvalidArgumentError(absl::StrCat("--plan: ", text.status().message()));
+  v1::PlanDeploymentResponse response;
+  const absl::Status status = api::FromJson(*text, response);
+  if (!status.ok() || !response.has_plan() || !response.has_tree()) {
+    return absl::InvalidArgumentError(absl::StrCat("--plan: ", path, " is not a plan (plan --json) JSON",
+                                                   status.ok() ? std::string(": it has no plan or tree")
+                                                               : absl::StrCat(": ", status.message())));
+  }
+  return response;
+}
+
 }  // namespace relayplan::client

@@ -74,6 +74,10 @@ struct CsvPoint {
 // or the bare message.
 [[nodiscard]] absl::StatusOr<relayplan::v1::ClusterOrder> ReadOrderJson(const std::string& path);
 
+// A `relayctl plan --json` output (PlanDeploymentResponse with its plan and
+// tree). InvalidArgument naming --plan otherwise.
+[[nodiscard]] absl::StatusOr<relayplan::v1::PlanDeploymentResponse> ReadPlanJson(const std::string& path);
+
 // Reads a whole file; InvalidArgument naming it when it cannot.
 [[nodiscard]] absl::StatusOr<std::string> ReadFileText(const std::string& path);
 

@@ -115,6 +115,10 @@ std::string SummariseOrder(const v1::ClusterOrder& order) {
   return text;
 }
 
+const char* ExecutionText(v1::ExecutionMode mode) {
+  return mode == v1::EXECUTION_MODE_PAPER ? "paper" : "pipelined";
+}
+
 std::string SummarisePlan(const v1::Plan& plan, int goals) {
   const double ratio = plan.lower_bound_s() > 0 ? plan.mission_time_s() / plan.lower_bound_s() : 0.0;
   std::string text = absl::StrFormat(
@@ -125,6 +129,7 @@ std::string SummarisePlan(const v1::Plan& plan, int goals) {
   absl::StrAppendFormat(&text, "  robots: %d (%d excluded, %d idle), relays used %d, distance %.1f m\n",
                         plan.robots_size(), plan.excluded_robots_size(), plan.idle_robot_ids_size(),
                         plan.relays_used(), plan.total_distance_m());
+  absl::StrAppendFormat(&text, "  execution: %s, %d tasks\n", ExecutionText(plan.execution()), plan.tasks_size());
   return text;
 }
 
@@ -143,13 +148,13 @@ std::string Summarise(const v1::AllocateResponse& response, int goals) {
 std::string Summarise(const v1::PlanDeploymentResponse& response) {
   std::string text = SummarisePlan(response.plan(), response.tree().goals_size());
   if (response.automatic()) {
-    absl::StrAppendFormat(&text, "  auto: chose %s of %d strategies", StrategyText(response.chosen_strategy()),
-                          response.runners_up_size() + 1);
+    absl::StrAppendFormat(&text, "  auto: chose %s %s of %d plans", StrategyText(response.chosen_strategy()),
+                          ExecutionText(response.chosen_execution()), response.runners_up_size() + 1);
     int shown = 0;
     for (const v1::StrategyOutcome& outcome : response.runners_up()) {
       if (!outcome.ok() || shown == 3) break;
-      absl::StrAppendFormat(&text, "%s %s %.1f s", shown == 0 ? "; next:" : ",", StrategyText(outcome.strategy()),
-                            outcome.mission_time_s());
+      absl::StrAppendFormat(&text, "%s %s %s %.1f s", shown == 0 ? "; next:" : ",", StrategyText(outcome.strategy()),
+                            ExecutionText(outcome.execution()), outcome.mission_time_s());
       ++shown;
     }
     text += "\n";

@@ -241,6 +241,11 @@ absl::StatusOr<v1::AllocateResponse> LocalPlanner::Allocate(const OccupancyGrid&
   } else {
     mission.service_time_s = request.service_time_s();
   }
+  if (const std::optional<ExecutionMode> execution = api::FromProto(request.execution())) {
+    mission.execution = *execution;
+  } else {
+    violations.Add("execution", "must be EXECUTION_MODE_PIPELINED, EXECUTION_MODE_PAPER or unspecified (PIPELINED)");
+  }
   RELAYPLAN_ASSIGN_OR_RETURN(const StopCondition stop, StopFor(request.timeout(), request.has_timeout(), violations));
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
   RELAYPLAN_RETURN_IF_ERROR(ValidateMissionInput(grid, *robots, mission));
@@ -302,6 +307,11 @@ absl::StatusOr<v1::PlanDeploymentResponse> LocalPlanner::PlanDeployment(const Oc
   } else {
     plan_request.mission.service_time_s = request.service_time_s();
   }
+  if (const std::optional<ExecutionMode> execution = api::FromProto(request.execution())) {
+    plan_request.mission.execution = *execution;
+  } else {
+    violations.Add("execution", "must be EXECUTION_MODE_PIPELINED, EXECUTION_MODE_PAPER or unspecified (PIPELINED)");
+  }
   RELAYPLAN_ASSIGN_OR_RETURN(const StopCondition stop, StopFor(request.timeout(), request.has_timeout(), violations));
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
   plan_request.base_station = *bs;
@@ -332,6 +342,7 @@ absl::StatusOr<v1::PlanDeploymentResponse> LocalPlanner::PlanDeployment(const Oc
     *response.mutable_order() = api::ToProto(result.order, result.tree, result.costs.distance, removed);
     *response.mutable_plan() = api::ToProto(result.plan, result.tree, result.strategy);
     response.set_chosen_strategy(api::ToProto(result.strategy));
+    response.set_chosen_execution(api::ToProto(result.execution));
     response.set_automatic(result.automatic);
     for (const StrategyOutcome& outcome : result.runners_up) *response.add_runners_up() = api::ToProto(outcome);
   }

@@ -31,11 +31,16 @@
 #include "client/picture.h"
 #include "client/progress.h"
 #include "client/status_text.h"
+#include "core/comm/line_of_sight_model.h"
 #include "core/common/allocator_tuning.h"
 #include "core/fmm/fast_marching.h"
 #include "core/fmm/obstacle_distance.h"
 #include "core/grid/map_loader.h"
 #include "core/grid/scenarios.h"
+#include "core/mission/delay_simulator.h"
+#include "core/mission/plan_validator.h"
+#include "proto/api/plan_conversion.h"
+#include "proto/api/relay_tree_conversion.h"
 #include "proto/api/json.h"
 #include "proto/api/strategy.h"
 
@@ -79,9 +84,11 @@ usage: relayctl COMMAND [FLAGS]   (relayctl COMMAND --help for details)
   relay-tree  (map flags) --bs ... (goals) [--range-m R] [--json] [--svg FILE] [--png FILE]
   order       (map flags) --tree TREE.json (robots) --strategy S1..S8|C1..C9 [--json]
   allocate    (map flags) --tree TREE.json --order ORDER.json (robots) [--speed-mps V]
-              [--service-time-s T] [--json] [--svg FILE] [--png FILE]
+              [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]
   plan        (map flags) --bs ... (goals) (robots) [--strategy S1..C9|auto] [--range-m R]
-              [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE]
+              [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json]
+              [--svg FILE] [--png FILE]
+  simulate    (map flags) --plan PLAN.json [--delay D] [--seed K] [--json]   delays vs the task graph
   health      [--server HOST:PORT] [--service NAME]
 
 map flags:   --map FILE (.yaml ROS map_server, .map MovingAI with --resolution M) | --default-map
@@ -187,6 +194,13 @@ absl::StatusOr<double> OptionalNonNegative(const CliFlags& flags, const std::str
         absl::StrCat("--", name, ": must be ", strictly_positive ? "> 0" : ">= 0", ", got ", **value));
   }
   return **value;
+}
+
+absl::StatusOr<v1::ExecutionMode> ExecutionFromFlags(const CliFlags& flags) {
+  const std::optional<std::string> text = flags.String("execution");
+  if (!text.has_value() || *text == "pipelined") return v1::EXECUTION_MODE_PIPELINED;
+  if (*text == "paper") return v1::EXECUTION_MODE_PAPER;
+  return absl::InvalidArgumentError(absl::StrCat("--execution: unknown mode '", *text, "' (use paper or pipelined)"));
 }
 
 absl::StatusOr<v1::Strategy> StrategyFromFlags(const CliFlags& flags, bool allow_auto) {
@@ -547,6 +561,8 @@ absl::Status RunAllocate(const CliFlags& flags) {
   if (!speed.ok()) return speed.status();
   auto service = OptionalNonNegative(flags, "service-time-s", /*strictly_positive=*/false);
   if (!service.ok()) return service.status();
+  auto execution = ExecutionFromFlags(flags);
+  if (!execution.ok()) return execution.status();
   Progress progress("allocate", !flags.Bool("quiet"));
   auto backend = BackendFromFlags(flags, &progress);
   if (!backend.ok()) return backend.status();
@@ -558,6 +574,7 @@ absl::Status RunAllocate(const CliFlags& flags) {
   for (v1::Robot& robot : *robots) *request.add_robots() = std::move(robot);
   request.set_speed_mps(*speed);
   request.set_service_time_s(*service);
+  request.set_execution(*execution);
   SetTimeout(backend->timeout, request.mutable_timeout());
   progress.SetStage(backend->local ? "in process" : "waiting for " + backend->where);
   auto response =
@@ -592,6 +609,8 @@ absl::Status RunPlan(const CliFlags& flags) {
   if (!speed.ok()) return speed.status();
   auto service = OptionalNonNegative(flags, "service-time-s", /*strictly_positive=*/false);
   if (!service.ok()) return service.status();
+  auto execution = ExecutionFromFlags(flags);
+  if (!execution.ok()) return execution.status();
   Progress progress("plan", !flags.Bool("quiet"));
   auto backend = BackendFromFlags(flags, &progress);
   if (!backend.ok()) return backend.status();
@@ -605,6 +624,7 @@ absl::Status RunPlan(const CliFlags& flags) {
   request.set_comm_range_m(*range);
   request.set_speed_mps(*speed);
   request.set_service_time_s(*service);
+  request.set_execution(*execution);
   SetTimeout(backend->timeout, request.mutable_timeout());
   progress.SetStage(backend->local ? "in process" : "waiting for " + backend->where);
   auto response = backend->local ? backend->planner->PlanDeployment(map->grid(), request)
@@ -619,6 +639,84 @@ absl::Status RunPlan(const CliFlags& flags) {
   if (flags.Bool("json")) return PrintJson(*response);
   std::cout << Summarise(*response);
   PrintPictureNote(flags);
+  return absl::OkStatus();
+}
+
+// Local only: runs the plan's task graph under random delays (core/mission/
+// delay_simulator.h) and compares it with executing the time stamps.
+absl::Status RunSimulate(const CliFlags& flags) {
+  auto map = LoadMapFromFlags(flags);
+  if (!map.ok()) return map.status();
+  const std::optional<std::string> plan_path = flags.String("plan");
+  if (!plan_path.has_value()) return absl::InvalidArgumentError("--plan: required (relayctl plan --json output)");
+  auto response = ReadPlanJson(*plan_path);
+  if (!response.ok()) return response.status();
+  auto delay = flags.Double("delay");
+  if (!delay.ok()) return delay.status();
+  auto seed = flags.Int("seed");
+  if (!seed.ok()) return seed.status();
+  if (seed->value_or(1) < 0) return absl::InvalidArgumentError("--seed: must be >= 0");
+  auto speed = OptionalNonNegative(flags, "speed-mps", /*strictly_positive=*/true);
+  if (!speed.ok()) return speed.status();
+  auto service = OptionalNonNegative(flags, "service-time-s", /*strictly_positive=*/false);
+  if (!service.ok()) return service.status();
+  auto stop_robot = flags.Int("stop-robot");
+  if (!stop_robot.ok()) return stop_robot.status();
+  auto stop_at = OptionalNonNegative(flags, "stop-at-s", /*strictly_positive=*/false);
+  if (!stop_at.ok()) return stop_at.status();
+  auto stop_for = OptionalNonNegative(flags, "stop-for-s", /*strictly_positive=*/false);
+  if (!stop_for.ok()) return stop_for.status();
+
+  auto tree = api::FromProto(response->tree());
+  if (!tree.ok()) return absl::InvalidArgumentError(absl::StrCat("--plan: its tree: ", tree.status().message()));
+  auto plan = api::FromProto(response->plan());
+  if (!plan.ok()) return absl::InvalidArgumentError(absl::StrCat("--plan: ", plan.status().message()));
+  if (plan->map_digest != map->grid().digest()) {
+    return absl::InvalidArgumentError("--plan: it was made for another map than the map flags give");
+  }
+  std::vector<Robot> robots;
+  for (const RobotPlan& robot : plan->robots) robots.push_back(Robot{robot.id, robot.start});
+  MissionOptions mission;
+  if (*speed > 0.0) mission.speed_mps = *speed;
+  mission.service_time_s = *service;
+  mission.execution = plan->execution;
+  DelayOptions options;
+  options.delay = delay->value_or(0.5);
+  options.seed = static_cast<uint64_t>(seed->value_or(1));
+  if (stop_robot->has_value()) {
+    options.stop_robot = static_cast<int>(**stop_robot);
+    options.stop_at_s = *stop_at;
+    options.stop_for_s = *stop_for;
+  }
+  auto model = LineOfSightModel::Create(tree->range_m);
+  if (!model.ok()) return model.status();
+  // The plan as given must be valid before it is delayed.
+  if (absl::Status valid = ValidatePlan(map->grid(), *model, *tree, robots, mission, *plan); !valid.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("--plan: the plan fails validation: ", valid.message()));
+  }
+  auto outcome = SimulateDelays(map->grid(), *model, *tree, robots, mission, *plan, options);
+  if (!outcome.ok()) return outcome.status();
+  const std::string verdict = outcome->graph_validation.ok() ? "valid" : std::string(outcome->graph_validation.message());
+  if (flags.Bool("json")) {
+    std::cout << absl::StrFormat(
+        "{\n  \"delay\": %.17g,\n  \"seed\": %d,\n  \"services\": %d,\n  \"nominal_mission_s\": %.17g,\n"
+        "  \"graph_mission_s\": %.17g,\n  \"graph_broken_services\": %d,\n  \"graph_validation\": %s,\n"
+        "  \"timestamp_mission_s\": %.17g,\n  \"timestamp_broken_services\": %d\n}\n",
+        options.delay, static_cast<int64_t>(options.seed), outcome->services, outcome->nominal_mission_s,
+        outcome->graph_mission_s, outcome->broken_by_graph, JsonString(verdict), outcome->timestamp_mission_s,
+        outcome->broken_by_timestamps);
+  } else {
+    std::cout << absl::StrFormat(
+        "simulate: %s plan, %d services, delay %.2f, seed %d\n"
+        "  by the task graph: mission %.1f s (nominal %.1f s), %d services without their chain; timeline %s\n"
+        "  by the time stamps: mission %.1f s, %d services without their chain\n",
+        ExecutionModeName(plan->execution), outcome->services, options.delay, static_cast<int64_t>(options.seed),
+        outcome->graph_mission_s, outcome->nominal_mission_s, outcome->broken_by_graph, verdict,
+        outcome->timestamp_mission_s, outcome->broken_by_timestamps);
+  }
+  if (!outcome->graph_validation.ok() || outcome->broken_by_graph > 0) {
+    return absl::InternalError("the task graph lost a chain under delays (a bug)");
+  }
   return absl::OkStatus();
 }
 
@@ -671,18 +769,29 @@ std::vector<Command> Commands() {
        "  the cluster visit order (paper Sect. 5.2); TREE.json is relay-tree --json output\n",
        RunOrder},
       {"allocate",
-       Union({kMapFlags, kRemoteFlags, kRobotFlags}, {"tree", "order", "speed-mps", "service-time-s", "svg", "png"}),
+       Union({kMapFlags, kRemoteFlags, kRobotFlags},
+             {"tree", "order", "speed-mps", "service-time-s", "execution", "svg", "png"}),
        "relayctl allocate (map flags) --tree TREE.json --order ORDER.json (--robots N | --robots-at FILE.csv)\n"
-       "  [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE] [--local | --server HOST:PORT]\n"
+       "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE] [--local | --server HOST:PORT]\n"
        "  assigns robots and executes the order into a time-stamped plan (paper Sect. 5.1)\n",
        RunAllocate},
       {"plan",
        Union({kMapFlags, kRemoteFlags, kGoalFlags, kRobotFlags},
-             {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "svg", "png"}),
+             {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "svg", "png"}),
        "relayctl plan (map flags) --bs ... (goals) (robots) [--strategy S1..S8|C1..C9|auto] [--range-m R]\n"
-       "  [--speed-mps V] [--service-time-s T] [--json] [--svg FILE] [--png FILE] [--local | --server HOST:PORT]\n"
-       "  the whole pipeline (Algorithm 1) in one call; the default strategy is auto\n",
+       "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]\n"
+       "  [--local | --server HOST:PORT]\n"
+       "  the whole pipeline (Algorithm 1) in one call; the default strategy is auto, the default execution\n"
+       "  pipelined (auto then tries every strategy in both modes; paper: only in the paper's mode)\n",
        RunPlan},
+      {"simulate", Union({kMapFlags}, {"plan", "delay", "seed", "speed-mps", "service-time-s", "stop-robot",
+                                       "stop-at-s", "stop-for-s"}),
+       "relayctl simulate (map flags) --plan PLAN.json [--delay D] [--seed K] [--speed-mps V] [--service-time-s T]\n"
+       "  [--stop-robot I --stop-at-s T --stop-for-s S] [--json]\n"
+       "  executes the plan's task graph with each GO stretched by a random factor in [1, 1 + D] (default 0.5;\n"
+       "  robot I stops for S s at T s) and counts services without their chain, against executing the time\n"
+       "  stamps; PLAN.json is plan --json output; speed and service time must be the plan's (local only)\n",
+       RunSimulate},
       {"health", Union({}, {"server", "service", "timeout-s", "tls", "tls-ca", "tls-cert", "tls-key", "tls-server-name"}),
        "relayctl health [--server HOST:PORT] [--service NAME] [--timeout-s T] [--json]\n"
        "  grpc.health.v1 Check; exit 0 when SERVING, 1 otherwise\n",

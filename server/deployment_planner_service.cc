@@ -255,6 +255,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                         api::ToProto(result.order, result.tree, result.costs.distance);
                     *response.mutable_plan() = api::ToProto(result.plan, result.tree, result.strategy);
                     response.set_chosen_strategy(api::ToProto(result.strategy));
+                    response.set_chosen_execution(api::ToProto(result.execution));
                     response.set_automatic(result.automatic);
                     for (const StrategyOutcome& outcome : result.runners_up)
                       *response.add_runners_up() = api::ToProto(outcome);

@@ -11,6 +11,7 @@
 #include "core/common/status_macros.h"
 #include "proto/api/grid_conversion.h"
 #include "proto/api/order_conversion.h"
+#include "proto/api/plan_conversion.h"
 #include "proto/api/relay_tree_conversion.h"
 #include "proto/api/strategy.h"
 #include "proto/grid_digest.h"
@@ -232,6 +233,11 @@ absl::StatusOr<AllocateCall> ValidateRequest(const relayplan::v1::AllocateReques
   call.mission.service_time_s =
       InRangeOrDefault(request.service_time_s(), 0.0, 0.0, kMaxServiceTimeS, "service_time_s", "seconds",
                        violations);
+  if (const std::optional<ExecutionMode> execution = api::FromProto(request.execution())) {
+    call.mission.execution = *execution;
+  } else {
+    violations.Add("execution", "must be EXECUTION_MODE_PIPELINED, EXECUTION_MODE_PAPER or unspecified (PIPELINED)");
+  }
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   std::optional<ClusterOrder> order;
@@ -271,6 +277,11 @@ absl::StatusOr<PlanDeploymentCall> ValidateRequest(const relayplan::v1::PlanDepl
   call.mission.service_time_s =
       InRangeOrDefault(request.service_time_s(), 0.0, 0.0, kMaxServiceTimeS, "service_time_s", "seconds",
                        violations);
+  if (const std::optional<ExecutionMode> execution = api::FromProto(request.execution())) {
+    call.mission.execution = *execution;
+  } else {
+    violations.Add("execution", "must be EXECUTION_MODE_PIPELINED, EXECUTION_MODE_PAPER or unspecified (PIPELINED)");
+  }
   call.timeout = TimeoutFromProto(request.timeout(), request.has_timeout(), "timeout", violations);
   call.validate_only = request.validate_only();
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());

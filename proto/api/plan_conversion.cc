@@ -39,6 +39,41 @@ relayplan::v1::Segment SegmentToProto(const Segment& segment) {
 
 }  // namespace
 
+relayplan::v1::ExecutionMode ToProto(ExecutionMode mode) {
+  switch (mode) {
+    case ExecutionMode::kPipelined: return relayplan::v1::EXECUTION_MODE_PIPELINED;
+    case ExecutionMode::kPaper: return relayplan::v1::EXECUTION_MODE_PAPER;
+  }
+  return relayplan::v1::EXECUTION_MODE_UNSPECIFIED;
+}
+
+std::optional<ExecutionMode> FromProto(relayplan::v1::ExecutionMode mode) {
+  switch (mode) {
+    case relayplan::v1::EXECUTION_MODE_UNSPECIFIED:
+    case relayplan::v1::EXECUTION_MODE_PIPELINED: return ExecutionMode::kPipelined;
+    case relayplan::v1::EXECUTION_MODE_PAPER: return ExecutionMode::kPaper;
+    default: return std::nullopt;
+  }
+}
+
+relayplan::v1::TaskKind ToProto(TaskKind kind) {
+  switch (kind) {
+    case TaskKind::kGo: return relayplan::v1::TASK_KIND_GO;
+    case TaskKind::kHold: return relayplan::v1::TASK_KIND_HOLD;
+    case TaskKind::kServe: return relayplan::v1::TASK_KIND_SERVE;
+  }
+  return relayplan::v1::TASK_KIND_UNSPECIFIED;
+}
+
+std::optional<TaskKind> FromProto(relayplan::v1::TaskKind kind) {
+  switch (kind) {
+    case relayplan::v1::TASK_KIND_GO: return TaskKind::kGo;
+    case relayplan::v1::TASK_KIND_HOLD: return TaskKind::kHold;
+    case relayplan::v1::TASK_KIND_SERVE: return TaskKind::kServe;
+    default: return std::nullopt;
+  }
+}
+
 relayplan::v1::Role ToProto(RobotRole role) {
   switch (role) {
     case RobotRole::kIdle: return relayplan::v1::ROLE_IDLE;
@@ -95,6 +130,7 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
     wire->set_robot_id(robot_id(service.robot));
     wire->set_start_s(service.start_s);
     wire->set_end_s(service.end_s);
+    wire->set_task_index(service.task);
     for (const ChainLink& link : service.chain) {
       relayplan::v1::ChainLink* wire_link = wire->add_chain();
       wire_link->set_robot_index(link.robot);
@@ -108,6 +144,28 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
     wire->set_goal_id(goal_id(unserved.goal));
     wire->set_reason(ToProto(unserved.reason));
   }
+  for (const Task& task : plan.tasks) {
+    relayplan::v1::Task* wire = out.add_tasks();
+    wire->set_id(task.id);
+    wire->set_robot_index(task.robot);
+    wire->set_robot_id(robot_id(task.robot));
+    wire->set_kind(ToProto(task.kind));
+    wire->set_start_s(task.start_s);
+    wire->set_end_s(task.end_s);
+    for (const int d : task.depends_on) wire->add_depends_on(d);
+    if (task.kind == TaskKind::kGo) {
+      for (const Point2& point : task.path) *wire->add_path() = ToProto(point);
+    } else {
+      *wire->mutable_position() = ToProto(task.position);
+    }
+    if (task.kind == TaskKind::kServe) {
+      wire->set_goal_index(task.goal);
+      wire->set_goal_id(goal_id(task.goal));
+    }
+    wire->set_role(ToProto(task.role));
+    wire->set_cluster(task.cluster);
+  }
+  out.set_execution(ToProto(plan.execution));
   out.set_mission_time_s(plan.mission_time_s);
   out.set_lower_bound_s(plan.lower_bound_s);
   out.set_relays_used(plan.relays_used);
@@ -167,6 +225,11 @@ absl::StatusOr<Plan> FromProto(const relayplan::v1::Plan& plan) {
     check_robot(service.robot, FieldPath(service_path, "robot_index"));
     service.start_s = wire.start_s();
     service.end_s = wire.end_s();
+    service.task = wire.task_index();
+    if (service.task < 0 || service.task >= plan.tasks_size()) {
+      violations.Add(FieldPath(service_path, "task_index"),
+                     absl::StrCat("is ", service.task, "; the plan has ", plan.tasks_size(), " tasks"));
+    }
     for (int c = 0; c < wire.chain_size(); ++c) {
       const int robot = wire.chain(c).robot_index();
       check_robot(robot,
@@ -182,6 +245,43 @@ absl::StatusOr<Plan> FromProto(const relayplan::v1::Plan& plan) {
     }
     out.unserved.push_back(UnservedGoal{plan.unserved(i).goal_index(), reason.value_or(UnservedReason::kNotCoverable)});
   }
+  for (int i = 0; i < plan.tasks_size(); ++i) {
+    const relayplan::v1::Task& wire = plan.tasks(i);
+    const std::string task_path = FieldPath("plan.tasks", static_cast<size_t>(i));
+    Task task;
+    task.id = wire.id();
+    if (task.id != i) violations.Add(FieldPath(task_path, "id"), absl::StrCat("is ", task.id, "; must be its index ", i));
+    task.robot = wire.robot_index();
+    check_robot(task.robot, FieldPath(task_path, "robot_index"));
+    const std::optional<TaskKind> kind = FromProto(wire.kind());
+    if (!kind.has_value()) violations.Add(FieldPath(task_path, "kind"), "must be GO, HOLD or SERVE");
+    task.kind = kind.value_or(TaskKind::kGo);
+    task.start_s = wire.start_s();
+    task.end_s = wire.end_s();
+    for (int k = 0; k < wire.depends_on_size(); ++k) {
+      const int d = wire.depends_on(k);
+      if (d < 0 || d >= plan.tasks_size() || d == i) {
+        violations.Add(FieldPath(FieldPath(task_path, "depends_on"), static_cast<size_t>(k)),
+                       absl::StrCat("is ", d, ", which is no other task of the plan"));
+      }
+      task.depends_on.push_back(d);
+    }
+    for (const relayplan::v1::Point2& point : wire.path()) task.path.push_back(FromProto(point));
+    if (task.kind == TaskKind::kGo) {
+      if (task.path.size() < 2) violations.Add(FieldPath(task_path, "path"), "a GO needs at least two points");
+      if (!task.path.empty()) task.position = task.path.back();
+    } else {
+      task.position = FromProto(wire.position());
+    }
+    task.goal = task.kind == TaskKind::kServe ? wire.goal_index() : -1;
+    const std::optional<RobotRole> role = FromProto(wire.role());
+    task.role = role.value_or(RobotRole::kIdle);
+    task.cluster = wire.cluster();
+    out.tasks.push_back(std::move(task));
+  }
+  const std::optional<ExecutionMode> execution = FromProto(plan.execution());
+  if (!execution.has_value()) violations.Add("plan.execution", "must be PIPELINED or PAPER");
+  out.execution = execution.value_or(ExecutionMode::kPipelined);
   out.mission_time_s = plan.mission_time_s();
   out.lower_bound_s = plan.lower_bound_s();
   out.relays_used = plan.relays_used();
@@ -196,6 +296,7 @@ relayplan::v1::StrategyOutcome ToProto(const StrategyOutcome& outcome) {
   out.set_ok(outcome.ok);
   out.set_mission_time_s(outcome.mission_time_s);
   out.set_error(outcome.error);
+  out.set_execution(ToProto(outcome.execution));
   return out;
 }
 

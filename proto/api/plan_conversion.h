@@ -18,6 +18,14 @@
 
 namespace relayplan::api {
 
+[[nodiscard]] relayplan::v1::ExecutionMode ToProto(ExecutionMode mode);
+// UNSPECIFIED is PIPELINED; nullopt for unknown values.
+[[nodiscard]] std::optional<ExecutionMode> FromProto(relayplan::v1::ExecutionMode mode);
+
+[[nodiscard]] relayplan::v1::TaskKind ToProto(TaskKind kind);
+// nullopt for TASK_KIND_UNSPECIFIED and unknown values.
+[[nodiscard]] std::optional<TaskKind> FromProto(relayplan::v1::TaskKind kind);
+
 [[nodiscard]] relayplan::v1::Role ToProto(RobotRole role);
 // nullopt for ROLE_UNSPECIFIED and unknown values.
 [[nodiscard]] std::optional<RobotRole> FromProto(relayplan::v1::Role role);
@@ -31,7 +39,10 @@ namespace relayplan::api {
 // The core plan of a wire plan (robot and goal references by index; derived
 // fields ignored). InvalidArgument naming the field ("plan.robots[2]
 // .segments[0]", ...) for a segment without a leg or stay, an unknown role,
-// a robot index out of range, or an unknown unserved reason. Whether the
+// a robot index out of range, an unknown unserved reason, a task whose id is
+// not its index, of unknown kind, a GO with fewer than two points, a
+// dependency or a service's task_index that is no task of the plan, or an
+// unknown execution mode. Whether the
 // plan is valid is core's ValidatePlan's question.
 [[nodiscard]] absl::StatusOr<Plan> FromProto(const relayplan::v1::Plan& plan);
 
