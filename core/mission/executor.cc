@@ -182,6 +182,12 @@ struct RobotRuntime {
   int slot = -1;
   double service_start = 0.0;
   int service_task = -1;
+  // On a post: its HOLD, what its arrival there waited for, and how many
+  // open clusters it stands for.
+  int hold = -1;
+  int hold_arrival = -1;
+  int hold_barrier = -1;
+  int relay_for = 0;
 };
 
 struct ClusterRuntime {
@@ -216,7 +222,7 @@ class Mission {
  public:
   Mission(const OccupancyGrid& grid, const RelayTree& tree, absl::Span<const Robot> robots,
           const ClusterOrder& order, const Eigen::MatrixXd& cluster_distance, const MissionOptions& options,
-          FieldCache& cache, const StopCondition& stop, const TravelTable& table)
+          FieldCache& cache, const StopCondition& stop, const TravelTable& table, bool overlap)
       : grid_(grid),
         tree_(tree),
         robots_(robots),
@@ -224,7 +230,8 @@ class Mission {
         options_(options),
         stop_(stop),
         travel_(grid, cache, stop, table),
-        policy_(order, cluster_distance) {}
+        policy_(order, cluster_distance),
+        overlap_(overlap) {}
 
   absl::StatusOr<MissionPlans> Run(bool paper, bool pipelined) {
     Initialise();
@@ -284,13 +291,42 @@ class Mission {
 
   int Relays(int c) const { return static_cast<int>(clusters_[c].slots.size()); }
 
-  std::vector<ClusterStatus> Statuses() const {
+  // With `for_opening` in overlapping dispatch, a cluster whose goals are
+  // all given to visitors counts as done: the next one may open.
+  std::vector<ClusterStatus> Statuses(bool for_opening = false) const {
     std::vector<ClusterStatus> statuses(clusters_.size());
     for (size_t c = 0; c < clusters_.size(); ++c) {
-      statuses[c] = ClusterStatus{clusters_[c].open, clusters_[c].done, Relays(static_cast<int>(c)),
-                                  clusters_[c].remaining};
+      const bool done = clusters_[c].done || (for_opening && overlap_ && clusters_[c].open &&
+                                              clusters_[c].unassigned.empty());
+      statuses[c] = ClusterStatus{clusters_[c].open, done, Relays(static_cast<int>(c)), clusters_[c].remaining};
     }
     return statuses;
+  }
+
+  // Overlapping dispatch: a robot holding a post of an unfinished cluster
+  // that is also a post of cluster c (opening) stays there for c too.
+  int ShareStandingRelays(int c) {
+    ClusterRuntime& cluster = clusters_[c];
+    int shared = 0;
+    for (size_t s = 0; s < cluster.slots.size(); ++s) {
+      for (size_t r = 0; r < runtime_.size(); ++r) {
+        const RobotRuntime& robot = runtime_[r];
+        if (robot.state != RobotState::kAtRelay || robot.cell != cluster.slots[s] || robot.hold < 0) continue;
+        if (std::find(cluster.slot_robot.begin(), cluster.slot_robot.end(), static_cast<int>(r)) !=
+            cluster.slot_robot.end()) {
+          continue;
+        }
+        cluster.slot_robot[s] = static_cast<int>(r);
+        cluster.slot_hold[s] = robot.hold;
+        cluster.slot_arrival[s] = robot.hold_arrival;
+        cluster.slot_barrier[s] = robot.hold_barrier;
+        ++runtime_[r].relay_for;
+        ++cluster.in_place;
+        ++shared;
+        break;
+      }
+    }
+    return shared;
   }
 
   std::vector<int> FreeRobots() const {
@@ -310,19 +346,21 @@ class Mission {
   absl::Status DispatchFree(double now) {
     std::vector<int> free = FreeRobots();
     if (free.empty()) return absl::OkStatus();
-    const std::vector<int> opening = policy_.ClustersToOpen(Statuses(), static_cast<int>(free.size()));
+    const std::vector<int> opening = policy_.ClustersToOpen(Statuses(/*for_opening=*/true), static_cast<int>(free.size()));
     for (int c : opening) clusters_[c].open = true;
 
     // Relay positions of the clusters being opened, in one assignment.
     std::vector<std::pair<int, int>> slot_refs;  // (cluster, slot)
     std::vector<Travel::Target> slot_cells;
     for (int c : opening) {
-      plan_.relays_used += Relays(c);
+      const int shared = overlap_ ? ShareStandingRelays(c) : 0;
+      plan_.relays_used += Relays(c) - shared;
       for (int s = 0; s < Relays(c); ++s) {
+        if (clusters_[c].slot_robot[s] >= 0) continue;
         slot_refs.push_back({c, s});
         slot_cells.push_back({clusters_[c].slots[s], tree_.clusters[c].x_mc.index});
       }
-      if (Relays(c) == 0) clusters_[c].ready = true;
+      if (clusters_[c].in_place == Relays(c)) clusters_[c].ready = true;
     }
     if (!slot_cells.empty()) {
       RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<int> robot_of_slot, AssignCells(free, slot_cells, now,
@@ -358,6 +396,7 @@ class Mission {
         const auto [c, s] = (*slot_refs)[j];
         clusters_[c].slot_robot[s] = robots[row];
         RobotRuntime& robot = runtime_[robots[row]];
+        robot.relay_for = 1;
         robot.state = RobotState::kToRelay;
         robot.cluster = c;
         robot.slot = s;
@@ -508,6 +547,9 @@ class Mission {
       case EventKind::kArriveRelay: {
         robot.state = RobotState::kAtRelay;
         const int hold = NewTask(r, TaskKind::kHold, now, RobotRole::kRelay, robot.cluster);
+        robot.hold = hold;
+        robot.hold_arrival = robot.arrival_task;
+        robot.hold_barrier = robot.arrival_barrier;
         cluster.slot_hold[robot.slot] = hold;
         cluster.slot_arrival[robot.slot] = robot.arrival_task;
         cluster.slot_barrier[robot.slot] = robot.arrival_barrier;
@@ -569,8 +611,11 @@ class Mission {
     if (cluster.remaining == 0) {
       cluster.done = true;
       for (size_t s = 0; s < cluster.slots.size(); ++s) {
+        const int relay = cluster.slot_robot[s];
+        if (--runtime_[relay].relay_for > 0) continue;  // it stays for another cluster
         tasks_[cluster.slot_hold[s]].end_s = now;
-        Free(cluster.slot_robot[s], now);
+        runtime_[relay].hold = -1;
+        Free(relay, now);
       }
     }
     return absl::OkStatus();
@@ -697,6 +742,7 @@ class Mission {
   int64_t next_event_ = 0;
   bool freed_ = false;
   bool dispatching_ = false;
+  bool overlap_ = false;  // overlapping dispatch (PIPELINED's second candidate)
   int trigger_ = -1;  // the SERVE whose end freed robots for the next dispatch
   std::vector<Task> tasks_;
   std::vector<std::vector<int>> barriers_;  // PAPER-only dependencies per task
@@ -870,8 +916,20 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
   } else if (!table->Fits(tree)) {
     return absl::InvalidArgumentError("travel table: it was made for another tree");
   }
-  Mission mission(grid, tree, robots, order, cluster_distance, options, cache, stop, *table);
-  return mission.Run(paper, pipelined);
+  Mission mission(grid, tree, robots, order, cluster_distance, options, cache, stop, *table, /*overlap=*/false);
+  RELAYPLAN_ASSIGN_OR_RETURN(MissionPlans plans, mission.Run(paper, pipelined));
+  if (pipelined) {
+    // PIPELINED's second candidate: the overlapping dispatch (a cluster may
+    // open once the previous one's goals are all given out; standing relays
+    // stay for the next chain), without barriers too. The shorter wins
+    // (ties: the overlapping one); either is never longer than PAPER.
+    Mission overlapping(grid, tree, robots, order, cluster_distance, options, cache, stop, *table, /*overlap=*/true);
+    RELAYPLAN_ASSIGN_OR_RETURN(MissionPlans other, overlapping.Run(false, true));
+    if (other.pipelined->mission_time_s <= plans.pipelined->mission_time_s) {
+      plans.pipelined = std::move(other.pipelined);
+    }
+  }
+  return plans;
 }
 
 }  // namespace

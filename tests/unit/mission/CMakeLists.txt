@@ -4,3 +4,9 @@ relayplan_cc_test(NAME mission_test
 relayplan_cc_test(NAME travel_table_test
   SRCS travel_table_test.cc
   DEPS relayplan::planner relayplan::mission relayplan::relay relayplan::comm relayplan::grid)
+relayplan_cc_test(NAME dispatch_policy_test
+  SRCS dispatch_policy_test.cc
+  DEPS relayplan::mission)
+relayplan_cc_test(NAME task_graph_test
+  SRCS task_graph_test.cc
+  DEPS relayplan::planner relayplan::mission)

@@ -62,7 +62,8 @@ void CheckAllStrategies(const OccupancyGrid& grid, const PlanRequest& given, Fie
   ASSERT_OK_AND_ASSIGN(PlanResult result, PlanFromTree(grid, built.tree, built.costs, automatic, cache));
   EXPECT_TRUE(result.automatic);
   EXPECT_LE(result.plan.mission_time_s, best + 1e-9);
-  EXPECT_EQ(result.runners_up.size(), AllStrategies().size() - 1);
+  // PIPELINED AUTO tries every strategy in both modes.
+  EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size() - 1);
   ASSERT_OK(ValidatePlan(grid, model, result.tree, automatic.robots, automatic.mission, result.plan));
 }
 
