@@ -29,6 +29,16 @@
 //   without a goal is free; free robots wait where they stand.
 // - A visitor serves a goal from max(its arrival, the cluster ready time) for
 //   service_time_s, with the cluster's relays (BS outward) as its chain.
+// - Every trip, hold and service is recorded as a task of the plan's graph
+//   (plan.h, task_graph.h) with its dependencies. Modes (options.execution):
+//   PAPER returns the graph of the rules above, whose earliest-start schedule
+//   is the simulated one (a trip decided at a dispatch waits for the event
+//   that freed the robots: PAPER's barrier). PIPELINED returns the shorter
+//   of two barrier-free graphs: PAPER's assignments re-timed (a robot leaves
+//   as soon as its own tasks allow; consecutive HOLDs on one post merge), and
+//   an overlapping dispatch (a cluster counts as finished for opening the
+//   next once all its goals are given out; a robot standing on a post of an
+//   opening cluster holds it for both). Never longer than PAPER.
 // Costs are FMM distances (first-order, 4-neighbour, metres) from the travel
 // table and the uniform-speed fields of the cache; paths are descents of the
 // same fields; a leg lasts its polyline length / speed (the rules: the Travel

@@ -164,7 +164,7 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
     if (task.id != i) return Violation(absl::StrCat(name, " has id ", task.id));
     if (task.robot < 0 || task.robot >= robot_count) return Violation(name + " names no robot");
     if (!plan.robots[task.robot].reaches_base_station) return Violation(name + " belongs to a robot that cannot reach the BS");
-    if (!(task.end_s >= task.start_s - kTimeTolerance)) return Violation(name + " ends before it starts");
+    if (!(task.end_s >= task.start_s - TimeTolerance(task.end_s))) return Violation(name + " ends before it starts");
     for (const int d : task.depends_on) {
       if (d < 0 || d >= n || d == i) return Violation(absl::StrCat(name, " depends on ", d, ", which is no other task"));
     }
@@ -177,8 +177,8 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
         const RobotPlan& robot = plan.robots[task.robot];
         if (next_leg[task.robot] >= legs_of[task.robot].size()) return Violation(name + " has no leg in the schedule");
         const Segment& leg = robot.segments[legs_of[task.robot][next_leg[task.robot]++]];
-        if (leg.path != task.path || std::abs(leg.start_s - task.start_s) > kTimeTolerance ||
-            std::abs(leg.end_s - task.end_s) > kTimeTolerance) {
+        if (leg.path != task.path || std::abs(leg.start_s - task.start_s) > TimeTolerance(task.end_s) ||
+            std::abs(leg.end_s - task.end_s) > TimeTolerance(task.end_s)) {
           return Violation(name + " differs from its robot's leg in the schedule");
         }
         position[task.robot] = task.path.back();
@@ -242,19 +242,19 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
     const double earliest_end = task.kind == TaskKind::kHold ? std::max(task.start_s, after_dependencies)
                                                              : task.start_s + nominal;
     if (check.nominal_schedule) {
-      if (std::abs(task.start_s - earliest_start) > kTimeTolerance) {
+      if (std::abs(task.start_s - earliest_start) > TimeTolerance(task.end_s)) {
         return Violation(absl::StrCat(name, " starts at ", task.start_s, " s, its earliest start is ", earliest_start,
                                       " s"));
       }
-      if (std::abs(task.end_s - earliest_end) > kTimeTolerance + DistanceTolerance(nominal)) {
+      if (std::abs(task.end_s - earliest_end) > TimeTolerance(task.end_s) + DistanceTolerance(nominal)) {
         return Violation(absl::StrCat(name, " ends at ", task.end_s, " s, its nominal end is ", earliest_end, " s"));
       }
     } else {
-      if (task.start_s < earliest_start - kTimeTolerance) {
+      if (task.start_s < earliest_start - TimeTolerance(task.end_s)) {
         return Violation(absl::StrCat(name, " starts at ", task.start_s, " s, before its predecessors end (",
                                       earliest_start, " s)"));
       }
-      if (task.end_s < earliest_end - kTimeTolerance - DistanceTolerance(nominal)) {
+      if (task.end_s < earliest_end - TimeTolerance(task.end_s) - DistanceTolerance(nominal)) {
         return Violation(absl::StrCat(name, " ends at ", task.end_s, " s, before ", earliest_end, " s"));
       }
     }
@@ -275,8 +275,8 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
     service_of_task[service.task] = static_cast<int>(k);
     const Task& serve = plan.tasks[service.task];
     if (serve.robot != service.robot || serve.goal != service.goal ||
-        std::abs(serve.start_s - service.start_s) > kTimeTolerance ||
-        std::abs(serve.end_s - service.end_s) > kTimeTolerance) {
+        std::abs(serve.start_s - service.start_s) > TimeTolerance(serve.end_s) ||
+        std::abs(serve.end_s - service.end_s) > TimeTolerance(serve.end_s)) {
       return Violation(name + " differs from its SERVE task");
     }
     const auto depends = [](const Task& task, int id) {

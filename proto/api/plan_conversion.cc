@@ -226,10 +226,6 @@ absl::StatusOr<Plan> FromProto(const relayplan::v1::Plan& plan) {
     service.start_s = wire.start_s();
     service.end_s = wire.end_s();
     service.task = wire.task_index();
-    if (service.task < 0 || service.task >= plan.tasks_size()) {
-      violations.Add(FieldPath(service_path, "task_index"),
-                     absl::StrCat("is ", service.task, "; the plan has ", plan.tasks_size(), " tasks"));
-    }
     for (int c = 0; c < wire.chain_size(); ++c) {
       const int robot = wire.chain(c).robot_index();
       check_robot(robot,

@@ -41,8 +41,8 @@ namespace relayplan::api {
 // .segments[0]", ...) for a segment without a leg or stay, an unknown role,
 // a robot index out of range, an unknown unserved reason, a task whose id is
 // not its index, of unknown kind, a GO with fewer than two points, a
-// dependency or a service's task_index that is no task of the plan, or an
-// unknown execution mode. Whether the
+// dependency that is no other task of the plan, or an unknown execution
+// mode (a service's task_index is ValidatePlan's question). Whether the
 // plan is valid is core's ValidatePlan's question.
 [[nodiscard]] absl::StatusOr<Plan> FromProto(const relayplan::v1::Plan& plan);
 

@@ -43,6 +43,64 @@ Plan SamplePlan() {
   return plan;
 }
 
+TEST(PlanConversionTest, TasksAndExecutionRoundTrip) {
+  const RelayTree tree = TwoGoalTree();
+  Plan plan = SamplePlan();
+  plan.execution = ExecutionMode::kPaper;
+  Task go;
+  go.id = 0;
+  go.robot = 0;
+  go.kind = TaskKind::kGo;
+  go.start_s = 0.0;
+  go.end_s = 10.0;
+  go.path = {{0.5, 0.5}, {1.5, 0.5}, {2.5, 0.5}};
+  go.position = go.path.back();
+  go.role = RobotRole::kRelay;
+  go.cluster = 1;
+  Task serve;
+  serve.id = 1;
+  serve.robot = 1;
+  serve.kind = TaskKind::kServe;
+  serve.start_s = 12.0;
+  serve.end_s = 12.0;
+  serve.depends_on = {0};
+  serve.position = {2.5, 0.5};
+  serve.goal = 0;
+  serve.role = RobotRole::kPrimary;
+  serve.cluster = 0;
+  plan.tasks = {go, serve};
+  plan.services[0].task = 1;
+  const relayplan::v1::Plan wire = ToProto(plan, tree, Strategy::kS1ClusterDistance);
+  EXPECT_EQ(wire.execution(), relayplan::v1::EXECUTION_MODE_PAPER);
+  ASSERT_EQ(wire.tasks_size(), 2);
+  EXPECT_EQ(wire.tasks(0).kind(), relayplan::v1::TASK_KIND_GO);
+  EXPECT_EQ(wire.tasks(0).path_size(), 3);
+  EXPECT_EQ(wire.tasks(1).kind(), relayplan::v1::TASK_KIND_SERVE);
+  EXPECT_EQ(wire.tasks(1).goal_id(), "g-a");
+  EXPECT_EQ(wire.tasks(1).robot_id(), "r1");
+  EXPECT_THAT(wire.tasks(1).depends_on(), ElementsAre(0));
+  EXPECT_EQ(wire.services(0).task_index(), 1);
+  ASSERT_OK_AND_ASSIGN(const std::string json, ToJson(wire, /*pretty=*/false));
+  EXPECT_THAT(json, HasSubstr("\"kind\":\"TASK_KIND_SERVE\""));
+  relayplan::v1::Plan parsed;
+  ASSERT_OK(FromJson(json, parsed));
+  ASSERT_OK_AND_ASSIGN(const Plan back, FromProto(parsed));
+  EXPECT_EQ(back.execution, ExecutionMode::kPaper);
+  ASSERT_EQ(back.tasks.size(), 2u);
+  EXPECT_EQ(back.tasks[0].path, go.path);
+  EXPECT_EQ(back.tasks[0].position, go.path.back());
+  EXPECT_EQ(back.tasks[1].depends_on, serve.depends_on);
+  EXPECT_EQ(back.tasks[1].goal, 0);
+  EXPECT_EQ(back.tasks[1].position, serve.position);
+  EXPECT_EQ(back.services[0].task, 1);
+  // A dependency on no task and a task id that is not its index are refused.
+  relayplan::v1::Plan bad = wire;
+  bad.mutable_tasks(1)->add_depends_on(9);
+  bad.mutable_tasks(0)->set_id(4);
+  EXPECT_THAT(FromProto(bad), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("plan.tasks[1].depends_on[1]")));
+  EXPECT_THAT(FromProto(bad), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("plan.tasks[0].id")));
+}
+
 TEST(PlanConversionTest, PlanRoundTripsWithIdsAndDerivedFields) {
   const RelayTree tree = TwoGoalTree();
   const Plan plan = SamplePlan();
