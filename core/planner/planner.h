@@ -75,10 +75,10 @@ struct PlanRequest {
 // What one strategy produced inside AUTO.
 struct StrategyOutcome {
   Strategy strategy = Strategy::kS1ClusterDistance;
-  ExecutionMode execution = ExecutionMode::kPipelined;
   bool ok = false;
   double mission_time_s = 0.0;
   std::string error;  // when !ok
+  ExecutionMode execution = ExecutionMode::kPipelined;
 };
 
 struct PlanResult {

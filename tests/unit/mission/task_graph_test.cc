@@ -93,22 +93,23 @@ TEST(TaskGraphTest, CorridorWithTwoRelaysHasTheExactGraph) {
     const PlanResult result = PlanIn(grid, request, mode, cache);
     const std::vector<Task>& tasks = result.plan.tasks;
     ASSERT_EQ(tasks.size(), 6u);
-    // Dispatch at 0: GOs to the chain (x = 5), x_mc (x = 15), the goal.
-    const int to5 = tasks[0].position == At(grid, 5, 1) ? 0 : 1;
+    // Dispatch at 0: GOs to the chain (x = 10, placed outward from the BS),
+    // x_mc (x = 15), the goal.
+    const int to5 = tasks[0].position == At(grid, 10, 1) ? 0 : 1;
     const int to15 = 1 - to5;
     EXPECT_EQ(tasks[to5].kind, TaskKind::kGo);
-    EXPECT_EQ(tasks[to5].position, At(grid, 5, 1));
-    EXPECT_DOUBLE_EQ(tasks[to5].end_s, 25.0);
+    EXPECT_EQ(tasks[to5].position, At(grid, 10, 1));
+    EXPECT_DOUBLE_EQ(tasks[to5].end_s, 50.0);
     EXPECT_EQ(tasks[to15].kind, TaskKind::kGo);
     EXPECT_EQ(tasks[to15].position, At(grid, 15, 1));
     EXPECT_DOUBLE_EQ(tasks[to15].end_s, 75.0);
     EXPECT_EQ(tasks[2].kind, TaskKind::kGo);
     EXPECT_EQ(tasks[2].role, RobotRole::kPrimary);
     EXPECT_DOUBLE_EQ(tasks[2].end_s, 125.0);
-    // Arrivals: HOLD at 5 (25 s), HOLD at 15 (75 s), SERVE (125 s).
+    // Arrivals: HOLD at 10 (50 s), HOLD at 15 (75 s), SERVE (125 s).
     EXPECT_EQ(tasks[3].kind, TaskKind::kHold);
     EXPECT_EQ(tasks[3].robot, tasks[to5].robot);
-    EXPECT_DOUBLE_EQ(tasks[3].start_s, 25.0);
+    EXPECT_DOUBLE_EQ(tasks[3].start_s, 50.0);
     EXPECT_DOUBLE_EQ(tasks[3].end_s, 125.0);
     EXPECT_THAT(tasks[3].depends_on, ElementsAre(5));
     EXPECT_EQ(tasks[4].kind, TaskKind::kHold);
@@ -193,7 +194,7 @@ TEST(TaskGraphTest, VisitorReleasedEarlyReachesTheNextClusterBeforeTheFirstIsDon
   }
   // The near goal's visitor: its next task is a GO towards the north
   // cluster. PAPER sends it when the south cluster is done (250 s);
-  // PIPELINED at once, and it arrives before 250 s.
+  // PIPELINED at once.
   const auto next_go = [](const Plan& plan, const Service& service) -> const Task* {
     for (const Task& task : plan.tasks)
       if (task.robot == service.robot && task.id > service.task && task.kind == TaskKind::kGo) return &task;
@@ -205,7 +206,9 @@ TEST(TaskGraphTest, VisitorReleasedEarlyReachesTheNextClusterBeforeTheFirstIsDon
   ASSERT_NE(pipelined_go, nullptr);
   EXPECT_DOUBLE_EQ(paper_go->start_s, 250.0);
   EXPECT_DOUBLE_EQ(pipelined_go->start_s, 200.0);
-  EXPECT_LT(pipelined_go->end_s, 250.0);
+  // With chains outward from the BS its post is farther than its 50 s head
+  // start: it arrives 50 s earlier than in PAPER (not before 250 s).
+  EXPECT_DOUBLE_EQ(pipelined_go->end_s, paper_go->end_s - 50.0);
   EXPECT_EQ(pipelined_go->cluster, service_of(pipelined.plan, 2).cluster);
 }
 
