@@ -96,9 +96,10 @@ TEST(PlanConversionTest, TasksAndExecutionRoundTrip) {
   // A dependency on no task and a task id that is not its index are refused.
   relayplan::v1::Plan bad = wire;
   bad.mutable_tasks(1)->add_depends_on(9);
-  bad.mutable_tasks(0)->set_id(4);
   EXPECT_THAT(FromProto(bad), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("plan.tasks[1].depends_on[1]")));
-  EXPECT_THAT(FromProto(bad), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("plan.tasks[0].id")));
+  relayplan::v1::Plan renumbered = wire;
+  renumbered.mutable_tasks(0)->set_id(4);
+  EXPECT_THAT(FromProto(renumbered), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("plan.tasks[0].id")));
 }
 
 TEST(PlanConversionTest, PlanRoundTripsWithIdsAndDerivedFields) {
