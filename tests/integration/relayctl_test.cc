@@ -261,7 +261,7 @@ TEST_F(RelayctlTest, LocalPlanWithPictures) {
   v1::PlanDeploymentResponse response;
   ASSERT_TRUE(api::FromJson(json.out, response).ok());
   EXPECT_TRUE(response.automatic());
-  EXPECT_EQ(response.runners_up_size(), 16);
+  EXPECT_EQ(response.runners_up_size(), 33);  // 17 strategies in both modes, less the chosen pair
 }
 
 TEST_F(RelayctlTest, BadInputIsExitTwoWithOneLine) {
