@@ -29,6 +29,16 @@
 //   without a goal is free; free robots wait where they stand.
 // - A visitor serves a goal from max(its arrival, the cluster ready time) for
 //   service_time_s, with the cluster's relays (BS outward) as its chain.
+// - Every trip, hold and service is recorded as a task of the plan's graph
+//   (plan.h, task_graph.h) with its dependencies. Modes (options.execution):
+//   PAPER returns the graph of the rules above, whose earliest-start schedule
+//   is the simulated one (a trip decided at a dispatch waits for the event
+//   that freed the robots: PAPER's barrier). PIPELINED returns the shorter
+//   of two barrier-free graphs: PAPER's assignments re-timed (a robot leaves
+//   as soon as its own tasks allow; consecutive HOLDs on one post merge), and
+//   an overlapping dispatch (a cluster counts as finished for opening the
+//   next once all its goals are given out; a robot standing on a post of an
+//   opening cluster holds it for both). Never longer than PAPER.
 // Costs are FMM distances (first-order, 4-neighbour, metres) from the travel
 // table and the uniform-speed fields of the cache; paths are descents of the
 // same fields; a leg lasts its polyline length / speed (the rules: the Travel
@@ -50,6 +60,7 @@
 #ifndef RELAYPLAN_CORE_MISSION_EXECUTOR_H_
 #define RELAYPLAN_CORE_MISSION_EXECUTOR_H_
 
+#include <optional>
 #include <vector>
 
 #include "Eigen/Core"
@@ -85,12 +96,28 @@ namespace relayplan {
 // tree's travel table (travel_table.h); when null it is computed here on one
 // thread (pass it when several missions share a tree). InvalidArgument
 // ("travel table") when it was made for another tree.
+// The plan is in options.execution's mode, with its task graph.
 [[nodiscard]] absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
                                                   absl::Span<const Robot> robots, const ClusterOrder& order,
                                                   const Eigen::MatrixXd& cluster_distance,
                                                   const MissionOptions& options, FieldCache& cache,
                                                   const StopCondition& stop = StopCondition(),
                                                   const TravelTable* table = nullptr);
+
+struct MissionPlans {
+  std::optional<Plan> paper;
+  std::optional<Plan> pipelined;
+};
+
+// Both modes from one execution (PIPELINED is PAPER's graph without its
+// barriers, so the two share the simulation); options.execution is ignored.
+[[nodiscard]] absl::StatusOr<MissionPlans> ExecuteMissionBothModes(const OccupancyGrid& grid, const RelayTree& tree,
+                                                                   absl::Span<const Robot> robots,
+                                                                   const ClusterOrder& order,
+                                                                   const Eigen::MatrixXd& cluster_distance,
+                                                                   const MissionOptions& options, FieldCache& cache,
+                                                                   const StopCondition& stop = StopCondition(),
+                                                                   const TravelTable* table = nullptr);
 
 }  // namespace relayplan
 

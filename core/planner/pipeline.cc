@@ -42,6 +42,8 @@ struct StrategyRun {
   absl::Status status = absl::UnknownError("not run");
   ClusterOrder order;
   Plan plan;
+  // AUTO in PIPELINED mode: the same order executed in PAPER mode too.
+  std::optional<Plan> paper_plan;
 };
 
 absl::Status ValidateWholeTeamPlan(const OccupancyGrid& grid, const RelayTree& tree, const std::vector<Robot>& robots,
@@ -149,6 +151,7 @@ absl::StatusOr<AllocateResult> Pipeline::Allocate(const OccupancyGrid& grid, con
   result.team = std::move(admitted.team);
   if (result.team.tree.clusters.empty()) {
     result.plan = EmptyPlan(grid, result.team.tree, request.robots, admitted.admission);
+    result.plan.execution = request.mission.execution;
     return result;
   }
   RELAYPLAN_RETURN_IF_ERROR(CheckOrderCoversTree(request.order, result.team.tree));
@@ -185,6 +188,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   result.automatic = !request.strategy.has_value();
   if (result.tree.clusters.empty() || admission.usable == 0) {
     result.plan = EmptyPlan(grid, result.tree, request.robots, admission);
+    result.plan.execution = request.mission.execution;
+    result.execution = request.mission.execution;
     result.order = EmptyOrder(grid, result.strategy);
     return result;
   }
@@ -197,7 +202,7 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   }
   // One strategy on the admitted team: order, execute, restate for the whole
   // team, validate. `timings` null inside AUTO (its stage is timed whole).
-  auto run_strategy = [&](Strategy strategy, std::vector<StageTiming>* timings) {
+  auto run_strategy = [&](Strategy strategy, std::vector<StageTiming>* timings, bool both_modes) {
     StrategyRun run;
     std::vector<StageTiming> ignored;
     std::vector<StageTiming>* into = timings != nullptr ? timings : &ignored;
@@ -222,55 +227,98 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
       StageTimer timer(kStageExecute, timings != nullptr ? std::function<CacheCounts()>([this] { return Counts(); })
                                                          : std::function<CacheCounts()>(),
                        into);
-      absl::StatusOr<Plan> plan = ExecuteMission(grid, result.tree, placed, run.order, result.costs.distance,
-                                                 request.mission, *cache_, stop, table);
-      if (!plan.ok()) {
-        run.status = plan.status();
-        return run;
+      if (both_modes) {
+        absl::StatusOr<MissionPlans> plans =
+            ExecuteMissionBothModes(grid, result.tree, placed, run.order, result.costs.distance, request.mission,
+                                    *cache_, stop, table);
+        if (!plans.ok()) {
+          run.status = plans.status();
+          return run;
+        }
+        run.plan = PlanForWholeTeam(*std::move(plans->pipelined), request.robots, admission);
+        run.paper_plan = PlanForWholeTeam(*std::move(plans->paper), request.robots, admission);
+      } else {
+        absl::StatusOr<Plan> plan = ExecuteMission(grid, result.tree, placed, run.order, result.costs.distance,
+                                                   request.mission, *cache_, stop, table);
+        if (!plan.ok()) {
+          run.status = plan.status();
+          return run;
+        }
+        run.plan = PlanForWholeTeam(*std::move(plan), request.robots, admission);
       }
-      run.plan = PlanForWholeTeam(*std::move(plan), request.robots, admission);
     }
     StageTimer timer(kStageValidatePlan, std::function<CacheCounts()>(), into);
-    run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, run.plan,
-                                       StrategyShortName(strategy));
+    const std::string what = absl::StrCat(StrategyShortName(strategy), " (", ExecutionModeName(run.plan.execution),
+                                          ")");
+    run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, run.plan, what);
+    if (run.status.ok() && run.paper_plan) {
+      run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, *run.paper_plan,
+                                         absl::StrCat(StrategyShortName(strategy), " (paper)"));
+    }
     return run;
   };
 
   if (request.strategy) {
-    StrategyRun run = run_strategy(*request.strategy, &result.timings);
+    StrategyRun run = run_strategy(*request.strategy, &result.timings, /*both_modes=*/false);
     RELAYPLAN_RETURN_IF_ERROR(run.status);
     result.order = std::move(run.order);
     result.plan = std::move(run.plan);
+    result.execution = result.plan.execution;
     return result;
   }
 
   const std::vector<Strategy>& strategies = AllStrategies();
+  const bool both_modes = request.mission.execution == ExecutionMode::kPipelined;
   std::vector<StrategyRun> runs(strategies.size());
   {
     StageTimer timer(kStageAuto, [this] { return Counts(); }, &result.timings);
     (void)ParallelFor(static_cast<int>(strategies.size()), options_.threads, [&](int i) -> absl::Status {
-      runs[i] = run_strategy(strategies[i], nullptr);
+      runs[i] = run_strategy(strategies[i], nullptr, both_modes);
       return absl::OkStatus();
     });
   }
-  int best = -1;
+  // Candidates: each strategy's plan in the requested mode and, in PIPELINED
+  // mode, its PAPER plan too; the shortest mission wins (ties: the earlier
+  // strategy, then PIPELINED).
+  struct Candidate {
+    int run;
+    Plan* plan;
+  };
+  std::vector<Candidate> candidates;
   for (size_t i = 0; i < runs.size(); ++i) {
     if (runs[i].status.code() == absl::StatusCode::kInternal) return runs[i].status;
     if (!runs[i].status.ok()) continue;
-    if (best < 0 || runs[i].plan.mission_time_s < runs[best].plan.mission_time_s) best = static_cast<int>(i);
+    candidates.push_back({static_cast<int>(i), &runs[i].plan});
+    if (runs[i].paper_plan) candidates.push_back({static_cast<int>(i), &*runs[i].paper_plan});
+  }
+  int best = -1;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (best < 0 || candidates[k].plan->mission_time_s < candidates[best].plan->mission_time_s) {
+      best = static_cast<int>(k);
+    }
   }
   if (best < 0) {
     if (stop.ShouldStop()) return stop.Status();
     return runs.front().status;
   }
-  result.strategy = strategies[best];
+  const int best_run = candidates[best].run;
+  result.strategy = strategies[best_run];
+  result.execution = candidates[best].plan->execution;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (static_cast<int>(k) == best) continue;
+    StrategyOutcome outcome;
+    outcome.strategy = strategies[candidates[k].run];
+    outcome.execution = candidates[k].plan->execution;
+    outcome.ok = true;
+    outcome.mission_time_s = candidates[k].plan->mission_time_s;
+    result.runners_up.push_back(std::move(outcome));
+  }
   for (size_t i = 0; i < runs.size(); ++i) {
-    if (static_cast<int>(i) == best) continue;
+    if (runs[i].status.ok()) continue;
     StrategyOutcome outcome;
     outcome.strategy = strategies[i];
-    outcome.ok = runs[i].status.ok();
-    outcome.mission_time_s = outcome.ok ? runs[i].plan.mission_time_s : 0.0;
-    if (!outcome.ok) outcome.error = std::string(runs[i].status.message());
+    outcome.execution = request.mission.execution;
+    outcome.error = std::string(runs[i].status.message());
     result.runners_up.push_back(std::move(outcome));
   }
   std::stable_sort(result.runners_up.begin(), result.runners_up.end(),
@@ -278,8 +326,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
                      if (a.ok != b.ok) return a.ok;
                      return a.ok && a.mission_time_s < b.mission_time_s;
                    });
-  result.order = std::move(runs[best].order);
-  result.plan = std::move(runs[best].plan);
+  result.plan = std::move(*candidates[best].plan);
+  result.order = std::move(runs[best_run].order);
   return result;
 }
 

@@ -121,6 +121,7 @@ struct StrategyOutcome {
   bool ok = false;
   double mission_time_s = 0.0;
   std::string error;  // when !ok
+  ExecutionMode execution = ExecutionMode::kPipelined;
 };
 
 // The tree a team can serve and its costs (the common part of the results).
@@ -150,8 +151,12 @@ struct PlanResult {
   ClusterOrder order;                 // the chosen strategy's
   Plan plan;
   Strategy strategy = Strategy::kS1ClusterDistance;  // chosen (AUTO) or requested
+  ExecutionMode execution = ExecutionMode::kPipelined;  // the plan's mode (AUTO: chosen)
   bool automatic = false;
-  std::vector<StrategyOutcome> runners_up;  // AUTO: the other strategies, best first
+  // AUTO: the other (strategy, mode) pairs, best first (failed ones last).
+  // With mission.execution PIPELINED, AUTO tries every strategy in both modes
+  // (ties: the earlier strategy, then PIPELINED); with PAPER only in PAPER.
+  std::vector<StrategyOutcome> runners_up;
   std::vector<StageTiming> timings;
 };
 

@@ -94,6 +94,7 @@ Plan PlanForWholeTeam(Plan plan, absl::Span<const Robot> robots, const TeamAdmis
     service.robot = admission.placed[service.robot];
     for (ChainLink& link : service.chain) link.robot = admission.placed[link.robot];
   }
+  for (Task& task : plan.tasks) task.robot = admission.placed[task.robot];
   return plan;
 }
 
