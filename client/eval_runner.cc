@@ -270,9 +270,12 @@ PlanRequest InstanceRequest(const Instance& instance, const EvalConfig& config) 
   return request;
 }
 
-// Sets the execution mode of `request` (only PAPER exists before the
-// task-graph executor; RunEvaluation refuses unavailable modes first).
-void SetExecution(PlanRequest& /*request*/, ExecutionMode /*mode*/) {}
+// Sets the execution mode of `request` (AUTO in PIPELINED mode also tries
+// every strategy in PAPER mode and keeps the shorter plan).
+void SetExecution(PlanRequest& request, ExecutionMode mode) {
+  request.mission.execution =
+      mode == ExecutionMode::kPipelined ? ::relayplan::ExecutionMode::kPipelined : ::relayplan::ExecutionMode::kPaper;
+}
 
 // One PlanDeployment call and its row (every column as text).
 std::vector<std::string> RunOne(const Instance& instance, PlanRequest request, const EvalStrategy& strategy,
@@ -440,7 +443,9 @@ absl::StatusOr<ExecutionMode> ParseExecutionMode(std::string_view text, std::str
                    "' (expected paper or pipelined)"));
 }
 
-bool ExecutionModeAvailable(ExecutionMode mode) { return mode == ExecutionMode::kPaper; }
+bool ExecutionModeAvailable(ExecutionMode mode) {
+  return mode == ExecutionMode::kPaper || mode == ExecutionMode::kPipelined;
+}
 
 std::string EvalStrategyName(const EvalStrategy& strategy) {
   return strategy.has_value() ? std::string(StrategyShortName(*strategy)) : "AUTO";

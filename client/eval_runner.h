@@ -87,7 +87,7 @@ enum class ExecutionMode : uint8_t { kPaper = 0, kPipelined = 1 };
 [[nodiscard]] std::string_view ExecutionModeName(ExecutionMode mode);  // "paper", "pipelined"
 // Case-insensitive "paper" / "pipelined"; InvalidArgument naming `field`.
 [[nodiscard]] absl::StatusOr<ExecutionMode> ParseExecutionMode(std::string_view text, std::string_view field);
-// Whether this build's planner can run `mode` (PIPELINED arrives with the
+// Whether this build's planner can run `mode` (both modes since the
 // task-graph executor).
 [[nodiscard]] bool ExecutionModeAvailable(ExecutionMode mode);
 

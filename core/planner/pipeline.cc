@@ -248,12 +248,12 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
       }
     }
     StageTimer timer(kStageValidatePlan, std::function<CacheCounts()>(), into);
-    const std::string what = absl::StrCat(StrategyShortName(strategy), " (", ExecutionModeName(run.plan.execution),
+    const std::string what = absl::StrCat(std::string(StrategyShortName(strategy)), " (", ExecutionModeName(run.plan.execution),
                                           ")");
     run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, run.plan, what);
     if (run.status.ok() && run.paper_plan) {
       run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, *run.paper_plan,
-                                         absl::StrCat(StrategyShortName(strategy), " (paper)"));
+                                         absl::StrCat(std::string(StrategyShortName(strategy)), " (paper)"));
     }
     return run;
   };

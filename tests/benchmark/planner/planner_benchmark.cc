@@ -175,7 +175,7 @@ void LargeScenario(benchmark::State& state, const OccupancyGrid& grid, int goals
   getrusage(RUSAGE_SELF, &usage);
   state.counters["peak_rss_mib"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
   const std::vector<CellIndex> anchors = TravelTable::AnchorsOf(result.tree);
-  const double bfs_ms = BreadthFirstFloorMs(grid, anchors, request.threads);
+  const double bfs_ms = BreadthFirstFloorMs(grid, anchors, PipelineOptions().threads);
   state.counters["bfs_floor_ms"] = bfs_ms;
   for (const StageTiming& t : result.timings) {
     if (t.stage == "cluster_costs") state.counters["table_over_bfs"] = t.milliseconds / bfs_ms;

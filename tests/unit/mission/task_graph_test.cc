@@ -61,10 +61,17 @@ std::vector<Robot> Team(int count, Point2 start) {
   return robots;
 }
 
+// Tour budgets the solvers never reach: they stop on their effort limits, so
+// runs compare deterministically.
+PipelineOptions LongTours() {
+  PipelineOptions options;
+  options.tour_budget = std::chrono::seconds(30);
+  return options;
+}
+
 PlanResult PlanIn(const OccupancyGrid& grid, PlanRequest request, ExecutionMode mode, FieldCache& cache) {
   request.mission.execution = mode;
-  request.tour_budget = std::chrono::seconds(30);
-  auto result = PlanDeployment(grid, request, cache);
+  auto result = PlanDeployment(grid, request, cache, StopCondition(), LongTours());
   EXPECT_OK(result.status());
   if (!result.ok()) return PlanResult{};
   const LineOfSightModel model = LineOfSightModel::Create(request.range_m).value();
@@ -368,9 +375,8 @@ TEST(TaskGraphPropertyTest, SharedMapsStrategiesAndModes) {
       const std::vector<Point2> positions = RandomReachableGoals(grid, bs, 40, 5);
       for (size_t i = 0; i < positions.size(); ++i) base.goals.push_back({absl::StrCat("g", i), positions[i]});
       base.robots = Team(robots, bs);
-      base.tour_budget = std::chrono::seconds(30);
       base.strategy = Strategy::kS1ClusterDistance;
-      ASSERT_OK_AND_ASSIGN(const PlanResult built, PlanDeployment(grid, base, cache));
+      ASSERT_OK_AND_ASSIGN(const PlanResult built, PlanDeployment(grid, base, cache, StopCondition(), LongTours()));
       const LineOfSightModel model = LineOfSightModel::Create(base.range_m).value();
       for (Strategy strategy : AllStrategies()) {
         SCOPED_TRACE(absl::StrCat(std::string(StrategyShortName(strategy)), " robots=", robots));
@@ -380,7 +386,8 @@ TEST(TaskGraphPropertyTest, SharedMapsStrategiesAndModes) {
           PlanRequest request = base;
           request.strategy = strategy;
           request.mission.execution = mode;
-          ASSERT_OK_AND_ASSIGN(const PlanResult result, PlanFromTree(grid, built.tree, built.costs, request, cache));
+          ASSERT_OK_AND_ASSIGN(const PlanResult result, PlanFromTree(grid, built.tree, built.costs, request, cache,
+                                                                                 StopCondition(), nullptr, LongTours()));
           ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
           mission[static_cast<int>(mode)] = result.plan.mission_time_s;
           orders[static_cast<int>(mode)] = result.order.sequence;
