@@ -38,7 +38,7 @@ TEST(MessageJsonTest, ScalarsDefaultsEnumsAndNames) {
   outcome.set_error("a \"quoted\"\nline <b>");
   EXPECT_EQ(MessageToJsonFast(outcome),
             R"({"strategy":"STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS","ok":false,"mission_time_s":1.5,)"
-            R"("error":"a \"quoted\"\nline \u003cb\u003e"})");
+            R"("error":"a \"quoted\"\nline \u003cb\u003e","execution":"EXECUTION_MODE_UNSPECIFIED"})");
 }
 
 TEST(MessageJsonTest, UnsetMessagesAndOneofsAreLeftOutRepeatedArePrinted) {
