@@ -24,7 +24,7 @@ ninja -C "$build_dir" -j "$(nproc)" "${fuzzers[@]}" fuzz_request_seeds
 # RPC on a small hand-built map) when the corpus holds none yet.
 if [ -z "$(ls -A tests/fuzz/corpus/request 2>/dev/null)" ]; then
   mkdir -p tests/fuzz/corpus/request
-  "$build_dir/fuzz_request_seeds" tests/fuzz/corpus/request
+  "$build_dir/tests/fuzz/fuzz_request_seeds" tests/fuzz/corpus/request
 fi
 
 findings="$build_dir/findings"
@@ -40,7 +40,7 @@ for target in $targets; do
     *) max_len=4096 ;;
   esac
   echo "fuzz: $target for $seconds s"
-  if ! "$build_dir/fuzz_$target" "$scratch" "tests/fuzz/corpus/$target" \
+  if ! "$build_dir/tests/fuzz/fuzz_$target" "$scratch" "tests/fuzz/corpus/$target" \
       -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=1024 -malloc_limit_mb=256 \
       -artifact_prefix="$findings/$target-" -print_final_stats=1 >"$findings/$target.log" 2>&1; then
     echo "fuzz: $target FAILED; see $findings/$target.log" >&2
