@@ -261,7 +261,17 @@ TEST(LoadTest, MixedRequestsFromConcurrentClientsAreAllAnswered) {
   EXPECT_TRUE(tally.lost.empty()) << tally.lost.size() << " lost, first: " << tally.lost.front();
   EXPECT_EQ(tally.latencies_ms.size(), static_cast<size_t>(clients) * requests);
   ASSERT_GT(peak_rss, 0);
-  EXPECT_LE(peak_rss, kCacheBytes + kMapCacheBytes + kSolves * kRequestMemoryBytes + kAllowanceBytes);
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan's shadow memory and quarantine keep freed blocks resident (676 MiB at
+  // 8 x 10 where the release build peaks near 320 MiB): the bound is the
+  // release build's, the sanitized run only reports the peak.
+  constexpr bool kCheckPeakRss = false;
+#else
+  constexpr bool kCheckPeakRss = true;
+#endif
+  if (kCheckPeakRss) {
+    EXPECT_LE(peak_rss, kCacheBytes + kMapCacheBytes + kSolves * kRequestMemoryBytes + kAllowanceBytes);
+  }
   std::printf("load: %d clients x %d requests in %.1f s: p50 %.1f ms, p99 %.1f ms, max %.1f ms; %lld calls, "
               "%lld retries after RESOURCE_EXHAUSTED; server peak RSS %.1f MiB (caches %lld + %lld MiB, %d x %lld MiB "
               "request budget)\n",
