@@ -62,7 +62,8 @@ std::optional<ClusterOrder> FromProto(const relayplan::v1::ClusterOrder& order, 
   out.proven_optimal = order.proven_optimal();
   out.tour_solver = order.tour_solver();
   out.tour_cost = order.tour_cost();
-  if (std::isfinite(order.solve_ms()) && order.solve_ms() >= 0.0) {
+  // A reported duration only; values past ~292 years (int64 ns) are dropped.
+  if (std::isfinite(order.solve_ms()) && order.solve_ms() >= 0.0 && order.solve_ms() < 9.2e15) {
     out.elapsed = std::chrono::nanoseconds(static_cast<int64_t>(order.solve_ms() * 1e6));
   }
   if (IsSequential(*strategy)) {
