@@ -1,6 +1,9 @@
 #include "proto/status_details.h"
 
+#include <algorithm>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/any.pb.h"
@@ -50,21 +53,27 @@ google::rpc::Status ToRpcStatus(const absl::Status& status) {
   wire.set_code(static_cast<int32_t>(status.code()));
   wire.set_message(std::string(status.message()));
   if (status.ok()) return wire;
-  bool has_error_info = false;
-  const std::string error_info_url = DetailTypeUrl(*google::rpc::ErrorInfo::descriptor());
+  // absl visits payloads in an unspecified (address-dependent) order; clients and logs get them sorted by type URL.
+  std::vector<std::pair<std::string, std::string>> details;
   status.ForEachPayload([&](absl::string_view type_url, const absl::Cord& payload) {
-    google::protobuf::Any* any = wire.add_details();
-    any->set_type_url(std::string(type_url));
     std::string bytes;
     absl::CopyCordToString(payload, &bytes);
-    any->set_value(std::move(bytes));
-    if (type_url == error_info_url) has_error_info = true;
+    details.emplace_back(std::string(type_url), std::move(bytes));
   });
+  const std::string error_info_url = DetailTypeUrl(*google::rpc::ErrorInfo::descriptor());
+  const bool has_error_info = std::any_of(details.begin(), details.end(),
+                                          [&](const auto& detail) { return detail.first == error_info_url; });
   if (!has_error_info) {
     google::rpc::ErrorInfo info;
     info.set_reason(std::string(DefaultReason(status.code())));
     info.set_domain(std::string(kErrorDomain));
-    wire.add_details()->PackFrom(info);
+    details.emplace_back(error_info_url, info.SerializeAsString());
+  }
+  std::sort(details.begin(), details.end());
+  for (auto& [type_url, bytes] : details) {
+    google::protobuf::Any* any = wire.add_details();
+    any->set_type_url(std::move(type_url));
+    any->set_value(std::move(bytes));
   }
   return wire;
 }

@@ -81,7 +81,8 @@ template <typename T>
 void AttachRetryInfo(absl::Status& status, std::chrono::milliseconds delay);
 
 // The wire form: code, message, and every payload as a google.protobuf.Any,
-// plus a default ErrorInfo when none is attached.
+// plus a default ErrorInfo when none is attached; details sorted by type URL
+// (BadRequest, ErrorInfo, RetryInfo), so the order is stable.
 [[nodiscard]] google::rpc::Status ToRpcStatus(const absl::Status& status);
 
 // Back from the wire form (payloads restored, so GetDetail works).

@@ -28,7 +28,7 @@ def test_curl_example(server, tmp_path):
     out = subprocess.run(["bash", os.path.join(EXAMPLES, "curl", "plan.sh"), f"127.0.0.1:{server.http_port}"],
                          cwd=tmp_path, check=True, capture_output=True, text=True, timeout=300).stdout
     assert "plan.json: " in out and '"mission_time_s":' in out, out
-    assert "bad request: HTTP 400" in out and "INVALID_ARGUMENT" in out, out
+    assert "bad request: HTTP 400" in out and '"code":3' in out and "field_violations" in out, out
     assert (tmp_path / "plan.json").stat().st_size > 100000
 
 

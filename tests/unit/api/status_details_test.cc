@@ -1,5 +1,7 @@
 #include "proto/status_details.h"
 
+#include <memory>
+
 #include "gtest/gtest.h"
 
 namespace relayplan {
@@ -36,6 +38,22 @@ TEST(StatusDetailsTest, DefaultErrorInfoNamesTheCode) {
   ASSERT_TRUE(info.has_value());
   EXPECT_EQ(info->reason(), "DEADLINE_EXCEEDED");
   EXPECT_EQ(wire.details_size(), 1);
+}
+
+TEST(StatusDetailsTest, DetailsAreSortedByTypeUrlWhateverTheStatusAddress) {
+  // absl::Status visits payloads in an order that depends on the object's address; ToRpcStatus must not.
+  for (int copy = 0; copy < 32; ++copy) {
+    auto status = std::make_unique<absl::Status>(absl::StatusCode::kResourceExhausted, "busy");
+    AttachRetryInfo(*status, std::chrono::milliseconds(10));
+    google::rpc::BadRequest bad_request;
+    bad_request.add_field_violations()->set_field("goals");
+    AttachDetail(*status, bad_request);
+    const google::rpc::Status wire = ToRpcStatus(*status);
+    ASSERT_EQ(wire.details_size(), 3);
+    EXPECT_EQ(wire.details(0).type_url(), "type.googleapis.com/google.rpc.BadRequest");
+    EXPECT_EQ(wire.details(1).type_url(), "type.googleapis.com/google.rpc.ErrorInfo");
+    EXPECT_EQ(wire.details(2).type_url(), "type.googleapis.com/google.rpc.RetryInfo");
+  }
 }
 
 TEST(StatusDetailsTest, OkCarriesNothing) {
