@@ -1,5 +1,7 @@
 #include "core/order/auto_tour_solver.h"
 
+#include <algorithm>
+
 #include "core/common/status_macros.h"
 
 namespace relayplan {
@@ -16,7 +18,9 @@ absl::StatusOr<TourResult> AutoTourSolver::DoSolve(const TourProblem& problem, c
   TourOptions inner = options;
   inner.time_budget = kNoTimeLimit;
   inner.stop = &stop;
-  RELAYPLAN_ASSIGN_OR_RETURN(TourResult result, SolverFor(static_cast<int>(problem.costs.rows())).Solve(problem, inner));
+  const TourSolver& solver = SolverFor(static_cast<int>(problem.costs.rows()));
+  if (&solver == &branch_and_bound_) inner.max_effort = std::min(inner.max_effort, kBranchAndBoundNodes);
+  RELAYPLAN_ASSIGN_OR_RETURN(TourResult result, solver.Solve(problem, inner));
   return result;
 }
 

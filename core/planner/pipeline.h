@@ -64,7 +64,10 @@
 
 namespace relayplan {
 
-inline constexpr std::chrono::milliseconds kDefaultTourBudget{50};
+// A wall-clock safety cap per ordering. The tour solvers stop on their own
+// deterministic limits first (auto_tour_solver.h), so a plan is a function of
+// the request, not of the machine's load.
+inline constexpr std::chrono::milliseconds kDefaultTourBudget{1000};
 
 struct PipelineOptions {
   // Bytes the pipeline's own field cache may hold (ignored when the cache is

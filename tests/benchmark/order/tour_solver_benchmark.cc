@@ -105,12 +105,18 @@ void BM_ExactTour(benchmark::State& state) {
   TourOptions options;
   options.time_budget = std::chrono::seconds(10);
   bool optimal = true;
+  int64_t effort = 0;
   for (auto _ : state) {
     auto result = solver.Solve(problem, options);
     benchmark::DoNotOptimize(result);
     optimal = optimal && result->proven_optimal;
+    effort = result->effort;
   }
   state.counters["proven_optimal"] = optimal ? 1 : 0;
+  state.counters["effort"] = static_cast<double>(effort);  // DP states / B&B nodes: deterministic
+  state.counters["effort_per_cpu_ms"] =
+      benchmark::Counter(static_cast<double>(effort) * static_cast<double>(state.iterations()) / 1000.0,
+                         benchmark::Counter::kIsRate);
 }
 BENCHMARK_TEMPLATE(BM_ExactTour, HeldKarpTourSolver)->DenseRange(10, 16, 3)->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_ExactTour, BranchAndBoundTourSolver)->DenseRange(12, 20, 4)->Unit(benchmark::kMillisecond);

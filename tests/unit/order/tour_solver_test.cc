@@ -327,5 +327,24 @@ TEST(TourSolverTest, TrivialSizes) {
   }
 }
 
+TEST(TourSolverTest, AutoStopsBranchAndBoundAtItsNodeLimitSoTheAnswerIsAFunctionOfTheProblem) {
+  // A random Euclidean 20-vertex instance needs far more than the node limit to be proven.
+  const TourProblem problem{MakeCosts(20, Shape::kEuclidean, 2027), TourKind::kClosed};
+  const AutoTourSolver automatic;
+  ASSERT_OK_AND_ASSIGN(TourResult first, automatic.Solve(problem, EffortOnly()));
+  EXPECT_EQ(first.solver, "branch_and_bound");
+  EXPECT_EQ(first.stop, TourStop::kEffortLimit);
+  EXPECT_FALSE(first.proven_optimal);
+  EXPECT_GE(first.effort, AutoTourSolver::kBranchAndBoundNodes);
+  EXPECT_LT(first.effort, AutoTourSolver::kBranchAndBoundNodes + 1024);  // the limit is checked every 1024 nodes
+  ExpectPermutationFromZero(first, 20);
+  ASSERT_OK_AND_ASSIGN(TourResult again, automatic.Solve(problem, EffortOnly()));
+  EXPECT_EQ(again.order, first.order);
+  EXPECT_EQ(again.effort, first.effort);
+  // A smaller caller's effort still wins.
+  ASSERT_OK_AND_ASSIGN(TourResult small, automatic.Solve(problem, EffortOnly(2048)));
+  EXPECT_LT(small.effort, 4096);
+}
+
 }  // namespace
 }  // namespace relayplan
