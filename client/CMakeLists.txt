@@ -7,13 +7,15 @@
 #                       (wire messages + libpng; no core, no gRPC)
 #   relayplan::plan_viewer  the plan as one self-contained HTML page
 #                       (wire messages only)
-#   relayplan::relayctl_lib  relayctl's pieces (flags, inputs, output)
+#   relayplan::relayctl_lib  relayctl's pieces (flags read by CLI11, inputs,
+#                       summaries, progress, the eval command)
 #   relayplan::eval     the evaluation runner (issue 12): the paper's Sect. 6
 #                       grid in-process through the core facade, one CSV row
 #                       per run (core + yaml-cpp; no proto, no gRPC)
-#   relayctl            the CLI (DESIGN.md "The CLI contract"); --local runs the
-#                       server's service in-process (relayplan::server_runtime)
-#                       behind an in-process channel, through relayplan::client
+#   relayctl            the CLI (DESIGN.md "The CLI contract"), one file per
+#                       subcommand in relayctl/; --local runs the server's
+#                       service in-process (relayplan::server_runtime) behind
+#                       an in-process channel, through relayplan::client
 relayplan_cc_library(NAME client
   HDRS deployment_planner_client.h status_text.h
   SRCS deployment_planner_client.cc status_text.cc
@@ -51,10 +53,13 @@ relayplan_cc_library(NAME relayctl_lib
   SRCS cli_flags.cc cli_inputs.cc progress.cc cli_output.cc eval_command.cc
   DEPS relayplan::eval relayplan::api relayplan::proto relayplan::grid relayplan::common absl::status absl::statusor
        absl::strings
-  PRIVATE_DEPS absl::str_format Threads::Threads)
+  PRIVATE_DEPS CLI11::CLI11 absl::str_format Threads::Threads)
 
-add_executable(relayctl relayctl.cc)
-target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::plan_viewer relayplan::api
+add_executable(relayctl
+  relayctl/main.cc relayctl/command.cc relayctl/outputs.cc relayctl/request_flags.cc relayctl/backend.cc
+  relayctl/map_info.cc relayctl/map_export.cc relayctl/field.cc relayctl/relay_tree.cc relayctl/order.cc
+  relayctl/allocate.cc relayctl/plan.cc relayctl/simulate.cc relayctl/health.cc)
+target_link_libraries(relayctl PRIVATE CLI11::CLI11 relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::plan_viewer relayplan::api
                       relayplan::server_runtime spdlog::spdlog
                       relayplan::mission relayplan::comm relayplan::fmm relayplan::grid absl::str_format absl::strings Threads::Threads)
 relayplan_warnings(relayctl)

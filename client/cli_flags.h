@@ -1,13 +1,13 @@
-// relayctl's command line: a subcommand (one or two words, e.g. "plan" or
-// "map info") followed by flags, parsed by hand because absl flags have no
-// subcommands. Flags are `--name value` or `--name=value`; boolean flags take
-// no value (`--json`, or `--json=false`). Each subcommand accepts a fixed set
-// of flags; anything else is an error naming the flag, so a typo never
-// passes silently. A flag given twice is an error too.
+// relayctl's flags. CLI11 reads the command line (subcommands, `--name value`
+// and `--name=value`, boolean flags that take no value: `--json`, or
+// `--json=false`); CliFlags holds what one subcommand was given. Each
+// subcommand accepts a fixed set of flags; anything else is an error naming
+// the flag, so a typo never passes silently. A flag given twice is an error
+// too.
 //
-// Getters parse on demand and return InvalidArgument naming the flag
-// ("--range-m: expected a number, got 'ten'"); relayctl turns those into
-// exit code 2.
+// Getters parse on demand, in the order the subcommand needs its inputs, and
+// return InvalidArgument naming the flag ("--range-m: expected a finite
+// number, got 'ten'"); relayctl turns those into exit code 2.
 //
 // Thread safety: plain values.
 #ifndef RELAYPLAN_CLIENT_CLI_FLAGS_H_
@@ -20,16 +20,34 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "relayplan/v1/grid.pb.h"
+
+namespace CLI {
+class App;
+class ParseError;
+}  // namespace CLI
 
 namespace relayplan::client {
 
 class CliFlags {
  public:
-  // Parses `args` (the words after the subcommand) against `allowed` (flag
-  // names without "--") and `boolean` (the subset that takes no value).
-  // `command` is used in messages ("relayctl plan").
+  // Declares `allowed` (flag names without "--") on a CLI11 (sub)command:
+  // the `boolean` ones as flags without a value, the others as options with
+  // one. Leftover words are kept (allow_extras) so that FromParsed can name
+  // them. `app` must have no help flag of CLI11's own: "--help" is one of the
+  // flags (relayctl prints a command's help itself).
+  static void Declare(CLI::App& app, const std::set<std::string>& allowed, const std::set<std::string>& boolean);
+
+  // The flags `app` (declared with Declare) was given. InvalidArgument for a
+  // leftover word (an unknown flag or a stray argument), a flag given twice,
+  // or a boolean flag whose value is not true, false, 1 or 0. `command` is
+  // used in messages ("relayctl plan").
+  [[nodiscard]] static absl::StatusOr<CliFlags> FromParsed(const CLI::App& app, const std::set<std::string>& boolean,
+                                                           const std::string& command);
+
+  // Declare + CLI11 + FromParsed on `args` (the words after the subcommand).
   [[nodiscard]] static absl::StatusOr<CliFlags> Parse(const std::vector<std::string>& args,
                                                       const std::set<std::string>& allowed,
                                                       const std::set<std::string>& boolean,
@@ -48,6 +66,17 @@ class CliFlags {
  private:
   std::map<std::string, std::string> values_;
 };
+
+// The words as CLI11 is to read them: "--name=" (an empty value) for a flag
+// that takes a value becomes "--name" "" (CLI11 would take the next word).
+// "--name=" for a boolean flag becomes "--name" and sets `*problem` to the
+// InvalidArgument an empty value deserves (CLI11 would read it as true).
+[[nodiscard]] std::vector<std::string> ArgsForCli11(const std::vector<std::string>& args,
+                                                    const std::set<std::string>& boolean, absl::Status* problem);
+
+// InvalidArgument for a CLI11 parse error: "--map: missing value" when a flag
+// that takes a value ends the command line, CLI11's own text otherwise.
+[[nodiscard]] absl::Status StatusFromParseError(const CLI::ParseError& error);
 
 // "X,Y" -> point; InvalidArgument naming `flag`.
 [[nodiscard]] absl::StatusOr<relayplan::v1::Point2> ParsePoint(const std::string& text, const std::string& flag);

@@ -21,6 +21,7 @@ build_packages=(
   libyaml-cpp-dev libpng-dev libssl-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   golang-github-gogo-googleapis-dev
+  libcli11-dev
 )
 test_packages=(
   python3 python3-grpcio python3-grpc-tools python3-protobuf openssl procps

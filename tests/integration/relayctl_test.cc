@@ -114,6 +114,70 @@ class RelayctlTest : public ::testing::Test {
   std::string dir_;
 };
 
+// The command words, help and the one-line errors of the contract, exactly
+// (CLI11 reads the command line; the texts are relayctl's own).
+TEST_F(RelayctlTest, CommandWordsHelpAndExactErrors) {
+  const RunResult none = Relayctl({});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_TRUE(none.err.rfind("relayctl: plan robot relay-chain deployments (relayplan)\n", 0) == 0) << none.err;
+  const RunResult usage = Relayctl({"--help"});
+  EXPECT_EQ(usage.exit_code, 0);
+  EXPECT_EQ(usage.out, none.err);
+  EXPECT_EQ(Relayctl({"help"}).out, none.err);
+
+  const RunResult map_help = Relayctl({"map", "--help"});
+  EXPECT_EQ(map_help.exit_code, 0);
+  EXPECT_EQ(map_help.out, "relayctl map info | relayctl map export (see --help of each)\n");
+  const RunResult health_help = Relayctl({"health", "--nope", "--help"});
+  EXPECT_EQ(health_help.exit_code, 0);
+  EXPECT_EQ(health_help.out,
+            "relayctl health [--server HOST:PORT] [--service NAME] [--timeout-s T] [--json]\n"
+            "  grpc.health.v1 Check; exit 0 when SERVING, 1 otherwise\n");
+  // A flag that takes a value takes the next word, whatever it is: --help
+  // still wins.
+  EXPECT_EQ(Relayctl({"health", "--server", "--help"}).out, health_help.out);
+
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"nope"}, "relayctl: unknown command 'nope' (relayctl --help lists the commands)\n"},
+      {{"nope", "plan"}, "relayctl: unknown command 'nope' (relayctl --help lists the commands)\n"},
+      {{"map"}, "relayctl map: expected a subcommand: info or export\n"},
+      {{"map", "--json"}, "relayctl map: expected a subcommand: info or export\n"},
+      {{"map", "foo"}, "relayctl: unknown command 'map foo' (relayctl --help lists the commands)\n"},
+      {{"map", "info", "--map"}, "relayctl map info: INVALID_ARGUMENT: --map: missing value\n"},
+      {{"map", "info", "--default-map", "--default-map"},
+       "relayctl map info: INVALID_ARGUMENT: relayctl map info: --default-map is given twice\n"},
+      {{"map", "info", "--default-map", "--nope=3"},
+       "relayctl map info: INVALID_ARGUMENT: relayctl map info: unknown flag --nope (relayctl map info --help lists "
+       "the flags)\n"},
+      {{"map", "info", "--default-map", "info"},
+       "relayctl map info: INVALID_ARGUMENT: relayctl map info: unexpected argument 'info' (flags start with --; see "
+       "relayctl map info --help)\n"},
+      {{"map", "info", "--default-map", "--"},
+       "relayctl map info: INVALID_ARGUMENT: relayctl map info: unexpected argument '--' (flags start with --; see "
+       "relayctl map info --help)\n"},
+      {{"map", "info", "--default-map", "--json=maybe"},
+       "relayctl map info: INVALID_ARGUMENT: --json: expected true or false, got 'maybe'\n"},
+      {{"map", "info", "--default-map", "--json="},
+       "relayctl map info: INVALID_ARGUMENT: --json: expected true or false, got ''\n"},
+      {{"map", "export", "--default-map", "--out="},
+       "relayctl map export: INVALID_ARGUMENT: --out: required (FILE.yaml)\n"},
+      {{"map", "info", "--map", "--json"}, "relayctl map info: INVALID_ARGUMENT: --map: --json: no such file\n"},
+      {{"health", "--local"},
+       "relayctl health: INVALID_ARGUMENT: relayctl health: unknown flag --local (relayctl health --help lists the "
+       "flags)\n"},
+  };
+  for (const auto& [args, err] : cases) {
+    const RunResult run = Relayctl(args);
+    EXPECT_EQ(run.exit_code, 2) << absl::StrJoin(args, " ");
+    EXPECT_EQ(run.err, err) << absl::StrJoin(args, " ");
+    EXPECT_EQ(run.out, "") << absl::StrJoin(args, " ");
+  }
+  // A boolean flag's value; a negative number as a value.
+  EXPECT_THAT(Relayctl({"map", "info", "--default-map", "--json=0"}).out, HasSubstr("size: 229 x 328 cells"));
+  const RunResult outside = Relayctl({"field", "--default-map", "--from", "-5,5", "--quiet"});
+  EXPECT_EQ(outside.err, "relayctl field: INVALID_ARGUMENT: --from: (-5, 5) is outside the map\n");
+}
+
 TEST_F(RelayctlTest, MapInfoOnTheDefaultMap) {
   const RunResult run = Relayctl({"map", "info", "--default-map", "--json"});
   ASSERT_EQ(run.exit_code, 0) << run.err;

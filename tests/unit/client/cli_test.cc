@@ -61,6 +61,30 @@ TEST(CliFlagsTest, ErrorsNameTheFlag) {
   EXPECT_FALSE(nan->Double("range-m").ok());
 }
 
+TEST(CliFlagsTest, ExactMessagesAndValueForms) {
+  const std::string command = "relayctl plan";
+  EXPECT_EQ(Message(CliFlags::Parse({"--nope=3"}, kAllowed, kBoolean, command).status()),
+            "relayctl plan: unknown flag --nope (relayctl plan --help lists the flags)");
+  EXPECT_EQ(Message(CliFlags::Parse({"-x"}, kAllowed, kBoolean, command).status()),
+            "relayctl plan: unexpected argument '-x' (flags start with --; see relayctl plan --help)");
+  EXPECT_EQ(Message(CliFlags::Parse({"--json", "--json"}, kAllowed, kBoolean, command).status()),
+            "relayctl plan: --json is given twice");
+  EXPECT_EQ(Message(CliFlags::Parse({"--map"}, kAllowed, kBoolean, command).status()), "--map: missing value");
+  EXPECT_EQ(Message(CliFlags::Parse({"--json=maybe"}, kAllowed, kBoolean, command).status()),
+            "--json: expected true or false, got 'maybe'");
+  EXPECT_EQ(Message(CliFlags::Parse({"--json="}, kAllowed, kBoolean, command).status()),
+            "--json: expected true or false, got ''");
+  // An empty value, a value that looks like a flag, a negative number.
+  auto flags = CliFlags::Parse({"--map=", "--bs", "--json", "--range-m", "-2.5", "--json=0"}, kAllowed, kBoolean,
+                               command);
+  ASSERT_TRUE(flags.ok()) << flags.status();
+  EXPECT_EQ(flags->String("map").value(), "");
+  EXPECT_EQ(flags->String("bs").value(), "--json");
+  EXPECT_EQ(flags->Double("range-m")->value(), -2.5);
+  EXPECT_TRUE(flags->Has("json"));
+  EXPECT_FALSE(flags->Bool("json"));
+}
+
 TEST(CliInputsTest, ReadsPointsCsv) {
   const std::string path = WriteTemp("goals.csv", "id,x,y\r\n# comment\na, 1.5, 2\n\nb,3,-4\n");
   auto points = ReadPointsCsv(path);

@@ -1,0 +1,58 @@
+// relayctl allocate: assigns robots and executes the order into a time-stamped
+// plan (paper Sect. 5.1).
+#include "client/cli_inputs.h"
+#include "client/cli_output.h"
+#include "client/progress.h"
+#include "client/relayctl/backend.h"
+#include "client/relayctl/command.h"
+#include "client/relayctl/outputs.h"
+#include "client/relayctl/request_flags.h"
+#include "core/common/status_macros.h"
+
+namespace relayplan::client {
+namespace {
+
+namespace v1 = relayplan::v1;
+
+absl::Status RunAllocate(const CliFlags& flags) {
+  RELAYPLAN_ASSIGN_OR_RETURN(const LoadedMap map, LoadMapFromFlags(flags));
+  const std::optional<std::string> tree_path = flags.String("tree");
+  if (!tree_path.has_value()) return absl::InvalidArgumentError("--tree: required (the JSON of relay-tree --json)");
+  const std::optional<std::string> order_path = flags.String("order");
+  if (!order_path.has_value()) return absl::InvalidArgumentError("--order: required (the JSON of order --json)");
+  RELAYPLAN_ASSIGN_OR_RETURN(const v1::RelayTree tree, ReadTreeJson(*tree_path));
+  RELAYPLAN_ASSIGN_OR_RETURN(v1::ClusterOrder order, ReadOrderJson(*order_path));
+  RELAYPLAN_ASSIGN_OR_RETURN(std::vector<v1::Robot> robots, RobotsFromFlags(flags, tree.base_station()));
+  RELAYPLAN_ASSIGN_OR_RETURN(const ExecutionFields execution, ExecutionFieldsFromFlags(flags));
+  Progress progress("allocate", !flags.Bool("quiet"));
+  RELAYPLAN_ASSIGN_OR_RETURN(Backend backend, BackendFromFlags(flags, &progress));
+
+  v1::AllocateRequest request;
+  SetMap(map, request);
+  *request.mutable_tree() = tree;
+  *request.mutable_order() = std::move(order);
+  for (v1::Robot& robot : robots) *request.add_robots() = std::move(robot);
+  SetExecutionFields(execution, request);
+  SetTimeout(backend.timeout, request.mutable_timeout());
+  progress.SetStage(backend.WaitingStage());
+  auto response = backend.client->Allocate(request);
+  progress.Stop();
+  if (!response.ok()) return response.status();
+  RELAYPLAN_RETURN_IF_ERROR(WritePlanFiles(flags, map, tree, response->plan()));
+  return PrintResponse(flags, *response, Summarise(*response, tree.goals_size()));
+}
+
+}  // namespace
+
+Command AllocateCommand() {
+  return {{"allocate"},
+          Union({kMapFlags, kRemoteFlags, kRobotFlags},
+                {"tree", "order", "speed-mps", "service-time-s", "execution", "svg", "png", "html"}),
+          "relayctl allocate (map flags) --tree TREE.json --order ORDER.json (--robots N | --robots-at FILE.csv)\n"
+          "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]\n"
+          "  [--html FILE] [--local | --server HOST:PORT]\n"
+          "  assigns robots and executes the order into a time-stamped plan (paper Sect. 5.1)\n",
+          RunAllocate};
+}
+
+}  // namespace relayplan::client

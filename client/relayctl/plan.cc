@@ -1,0 +1,58 @@
+// relayctl plan: the whole pipeline (Algorithm 1) in one call.
+#include "client/cli_inputs.h"
+#include "client/cli_output.h"
+#include "client/progress.h"
+#include "client/relayctl/backend.h"
+#include "client/relayctl/command.h"
+#include "client/relayctl/outputs.h"
+#include "client/relayctl/request_flags.h"
+#include "core/common/status_macros.h"
+
+namespace relayplan::client {
+namespace {
+
+namespace v1 = relayplan::v1;
+
+absl::Status RunPlan(const CliFlags& flags) {
+  RELAYPLAN_ASSIGN_OR_RETURN(const LoadedMap map, LoadMapFromFlags(flags));
+  RELAYPLAN_ASSIGN_OR_RETURN(v1::Point2 bs, BaseStationFromFlags(flags, map));
+  RELAYPLAN_ASSIGN_OR_RETURN(std::vector<v1::Goal> goals, GoalsFromFlags(flags, map, bs));
+  RELAYPLAN_ASSIGN_OR_RETURN(std::vector<v1::Robot> robots, RobotsFromFlags(flags, bs));
+  RELAYPLAN_ASSIGN_OR_RETURN(const v1::Strategy strategy, StrategyFromFlags(flags, /*allow_auto=*/true));
+  RELAYPLAN_ASSIGN_OR_RETURN(const double range, OptionalNonNegative(flags, "range-m", /*strictly_positive=*/true));
+  RELAYPLAN_ASSIGN_OR_RETURN(const ExecutionFields execution, ExecutionFieldsFromFlags(flags));
+  Progress progress("plan", !flags.Bool("quiet"));
+  RELAYPLAN_ASSIGN_OR_RETURN(Backend backend, BackendFromFlags(flags, &progress));
+
+  v1::PlanDeploymentRequest request;
+  SetMap(map, request);
+  *request.mutable_base_station() = std::move(bs);
+  for (v1::Goal& goal : goals) *request.add_goals() = std::move(goal);
+  for (v1::Robot& robot : robots) *request.add_robots() = std::move(robot);
+  request.set_strategy(strategy);
+  request.set_comm_range_m(range);
+  SetExecutionFields(execution, request);
+  SetTimeout(backend.timeout, request.mutable_timeout());
+  progress.SetStage(backend.WaitingStage());
+  auto response = backend.client->PlanDeployment(request);
+  progress.Stop();
+  if (!response.ok()) return response.status();
+  RELAYPLAN_RETURN_IF_ERROR(WritePlanFiles(flags, map, response->tree(), response->plan()));
+  return PrintResponse(flags, *response, Summarise(*response));
+}
+
+}  // namespace
+
+Command PlanCommand() {
+  return {{"plan"},
+          Union({kMapFlags, kRemoteFlags, kGoalFlags, kRobotFlags},
+                {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "svg", "png", "html"}),
+          "relayctl plan (map flags) --bs ... (goals) (robots) [--strategy S1..S8|C1..C9|auto] [--range-m R]\n"
+          "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]\n"
+          "  [--html FILE] [--local | --server HOST:PORT]\n"
+          "  the whole pipeline (Algorithm 1) in one call; the default strategy is auto, the default execution\n"
+          "  pipelined (auto then tries every strategy in both modes; paper: only in the paper's mode)\n",
+          RunPlan};
+}
+
+}  // namespace relayplan::client

@@ -1,0 +1,65 @@
+// The request fields that several relayctl subcommands read from their flags,
+// with the contract's defaults. Every error is InvalidArgument naming the
+// flag.
+//
+// Thread safety: free functions.
+#ifndef RELAYPLAN_CLIENT_RELAYCTL_REQUEST_FLAGS_H_
+#define RELAYPLAN_CLIENT_RELAYCTL_REQUEST_FLAGS_H_
+
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "client/cli_flags.h"
+#include "client/cli_inputs.h"
+#include "google/protobuf/duration.pb.h"
+#include "relayplan/v1/plan.pb.h"
+#include "relayplan/v1/common.pb.h"
+
+namespace relayplan::client {
+
+// --timeout-s T (0 < T <= 86400 s, rounded up to milliseconds); absent: none.
+[[nodiscard]] absl::StatusOr<std::optional<std::chrono::milliseconds>> TimeoutFromFlags(const CliFlags& flags);
+
+// The request's timeout field; unchanged when `timeout` is empty.
+void SetTimeout(std::optional<std::chrono::milliseconds> timeout, google::protobuf::Duration* duration);
+
+// --NAME V: 0 when absent (the server's default), otherwise V > 0 or
+// (strictly_positive false) V >= 0.
+[[nodiscard]] absl::StatusOr<double> OptionalNonNegative(const CliFlags& flags, const std::string& name,
+                                                         bool strictly_positive);
+
+// --execution pipelined|paper (default pipelined).
+[[nodiscard]] absl::StatusOr<relayplan::v1::ExecutionMode> ExecutionFromFlags(const CliFlags& flags);
+
+// --strategy S1..S8|C1..C9, or auto when `allow_auto` (plan; also its
+// default). Without `allow_auto` the flag is required.
+[[nodiscard]] absl::StatusOr<relayplan::v1::Strategy> StrategyFromFlags(const CliFlags& flags, bool allow_auto);
+
+// --speed-mps V, --service-time-s T and --execution (allocate and plan);
+// 0 means the server's default.
+struct ExecutionFields {
+  double speed_mps = 0.0;
+  double service_time_s = 0.0;
+  relayplan::v1::ExecutionMode execution = relayplan::v1::EXECUTION_MODE_PIPELINED;
+};
+[[nodiscard]] absl::StatusOr<ExecutionFields> ExecutionFieldsFromFlags(const CliFlags& flags);
+
+template <typename Request>
+void SetExecutionFields(const ExecutionFields& fields, Request& request) {
+  request.set_speed_mps(fields.speed_mps);
+  request.set_service_time_s(fields.service_time_s);
+  request.set_execution(fields.execution);
+}
+
+// The request's map: the full grid; the client library replaces it by the
+// digest and sends the grid only when the server asks.
+template <typename Request>
+void SetMap(const LoadedMap& map, Request& request) {
+  *request.mutable_map() = map.map_ref;
+}
+
+}  // namespace relayplan::client
+
+#endif  // RELAYPLAN_CLIENT_RELAYCTL_REQUEST_FLAGS_H_
