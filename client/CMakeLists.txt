@@ -23,8 +23,8 @@ relayplan_cc_library(NAME client
   PRIVATE_DEPS relayplan::grpc_health_proto gRPC::grpc++ absl::str_format)
 
 relayplan_cc_library(NAME picture
-  HDRS picture.h
-  SRCS picture.cc
+  HDRS picture.h picture_font.h
+  SRCS picture.cc picture_font.cc
   DEPS relayplan::proto_generated absl::status absl::statusor absl::span
   PRIVATE_DEPS PNG::PNG absl::strings absl::str_format)
 

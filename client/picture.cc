@@ -14,19 +14,33 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_format.h"
+#include "client/picture_font.h"
 
 namespace relayplan::client {
 namespace {
 
 namespace v1 = relayplan::v1;
 
-constexpr int kSvgHeaderPx = 26;
-constexpr int kSvgLegendRowPx = 16;
 constexpr size_t kMaxLegendEntries = 14;
 constexpr Rgb kBlack{0, 0, 0};
 constexpr Rgb kBaseStationColour{220, 30, 30};
-constexpr Rgb kServedColour{40, 170, 70};
+constexpr Rgb kRelayLegendColour{200, 200, 200};
+
+// "S3", "C1", "AUTO" from the enum's name (STRATEGY_S3_...); no api needed.
+std::string StrategyShortText(v1::Strategy strategy) {
+  std::string name = v1::Strategy_Name(strategy);
+  if (name.rfind("STRATEGY_", 0) != 0) return "unspecified";
+  name = name.substr(9);
+  return name.substr(0, name.find('_'));
+}
+
+std::string ExecutionText(v1::ExecutionMode mode) {
+  std::string name = v1::ExecutionMode_Name(mode);
+  if (name.rfind("EXECUTION_MODE_", 0) != 0) return "unspecified";
+  return absl::AsciiStrToLower(name.substr(15));
+}
 
 // World metres -> image pixels (x right, y down), undoing the origin yaw.
 struct Projection {
@@ -128,6 +142,160 @@ void AddUnserved(Scene& scene, const v1::RelayTree& tree,
                                    absl::StrCat("goal ", tree.goals(goal.goal_index()).id(), ": ",
                                                 ReasonText(goal.reason()))});
   }
+}
+
+int LegendHeightPx(const Scene& scene) {
+  return scene.legend.empty() ? 0 : kLegendGapPx + static_cast<int>(scene.legend.size()) * kLegendRowPx;
+}
+
+// The marker a legend entry shows, centred in its 12 x 12 px box.
+Marker LegendMarker(const LegendEntry& entry) {
+  Marker m;
+  m.fill = entry.colour;
+  m.stroke = kBlack;
+  m.radius_px = 5.0;
+  switch (entry.symbol) {
+    case LegendSymbol::kCircle:
+      m.shape = MarkerShape::kCircle;
+      break;
+    case LegendSymbol::kSquare:
+      m.shape = MarkerShape::kSquare;
+      break;
+    case LegendSymbol::kDiamond:
+      m.shape = MarkerShape::kDiamond;
+      m.radius_px = 4.5;
+      break;
+    case LegendSymbol::kCross:
+      m.shape = MarkerShape::kCross;
+      m.stroke = entry.colour;
+      break;
+    case LegendSymbol::kStar:
+      m.shape = MarkerShape::kStar;
+      m.radius_px = 4.2;
+      break;
+    case LegendSymbol::kBox:
+    case LegendSymbol::kLine:
+      break;
+  }
+  return m;
+}
+
+// One marker centred at (cx, cy) pixels.
+std::string SvgMarker(const Marker& m, double cx, double cy) {
+  std::string out;
+  const double r = m.radius_px;
+  const std::string paint = absl::StrFormat("fill=\"%s\" stroke=\"%s\"%s", SvgColour(m.fill), SvgColour(m.stroke),
+                                            m.opacity < 1.0 ? absl::StrFormat(" opacity=\"%.2f\"", m.opacity) : "");
+  const std::string title = m.label.empty() ? "" : absl::StrCat("<title>", XmlEscape(m.label), "</title>");
+  switch (m.shape) {
+    case MarkerShape::kCircle:
+      absl::StrAppendFormat(&out, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" %s>%s</circle>\n", cx, cy, r, paint,
+                            title);
+      break;
+    case MarkerShape::kSquare:
+      absl::StrAppendFormat(&out, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" %s>%s</rect>\n",
+                            cx - r, cy - r, 2 * r, 2 * r, paint, title);
+      break;
+    case MarkerShape::kDiamond: {
+      const double d = r * 1.3;
+      absl::StrAppendFormat(&out, "<polygon points=\"%.1f,%.1f %.1f,%.1f %.1f,%.1f %.1f,%.1f\" %s>%s</polygon>\n",
+                            cx, cy - d, cx + d, cy, cx, cy + d, cx - d, cy, paint, title);
+      break;
+    }
+    case MarkerShape::kCross:
+      absl::StrAppendFormat(&out,
+                            "<path d=\"M%.1f %.1fL%.1f %.1fM%.1f %.1fL%.1f %.1f\" stroke=\"%s\" "
+                            "stroke-width=\"2\">%s</path>\n",
+                            cx - r, cy - r, cx + r, cy + r, cx - r, cy + r, cx + r, cy - r, SvgColour(m.stroke),
+                            title);
+      break;
+    case MarkerShape::kStar: {
+      std::string points;
+      for (int k = 0; k < 10; ++k) {
+        const double angle = -M_PI / 2 + k * M_PI / 5;
+        const double radius = (k % 2 == 0) ? r * 1.4 : r * 0.6;
+        absl::StrAppendFormat(&points, "%s%.1f,%.1f", k == 0 ? "" : " ", cx + radius * std::cos(angle),
+                              cy + radius * std::sin(angle));
+      }
+      absl::StrAppendFormat(&out, "<polygon points=\"%s\" %s>%s</polygon>\n", points, paint, title);
+      break;
+    }
+  }
+  return out;
+}
+
+// The PNG's pixels with clipping and alpha blending.
+struct Canvas {
+  std::vector<uint8_t>& pixels;
+  int width;
+  int height;
+  void Set(int x, int y, const Rgb& c) { Blend(x, y, c, 1.0); }
+  void Blend(int x, int y, const Rgb& c, double alpha) {
+    if (x < 0 || y < 0 || x >= width || y >= height) return;
+    uint8_t* p = &pixels[(static_cast<size_t>(y) * width + x) * 3];
+    auto mix = [alpha](uint8_t under, uint8_t over) {
+      return static_cast<uint8_t>(std::lround(under + (over - under) * alpha));
+    };
+    p[0] = mix(p[0], c.r);
+    p[1] = mix(p[1], c.g);
+    p[2] = mix(p[2], c.b);
+  }
+};
+
+// A marker centred at (cx, cy) pixels, drawn only on rows [row_begin, row_end).
+void RasterMarker(Canvas& canvas, const Marker& m, double cx, double cy, int row_begin, int row_end) {
+  const double r = m.radius_px;
+  const double extent = r * 1.5 + 1;
+  const int x0 = std::max(0, static_cast<int>(std::floor(cx - extent)));
+  const int x1 = std::min(canvas.width - 1, static_cast<int>(std::ceil(cx + extent)));
+  const int y0 = std::max(row_begin, static_cast<int>(std::floor(cy - extent)));
+  const int y1 = std::min(row_end - 1, static_cast<int>(std::ceil(cy + extent)));
+  for (int py = y0; py <= y1; ++py) {
+    for (int px = x0; px <= x1; ++px) {
+      const double dx = px + 0.5 - cx;
+      const double dy = py + 0.5 - cy;
+      if (!InsideShape(m.shape, dx, dy, r)) continue;
+      const bool edge = m.shape == MarkerShape::kCross || !InsideShape(m.shape, dx, dy, r - 1.2);
+      canvas.Blend(px, py, edge ? m.stroke : m.fill, m.opacity);
+    }
+  }
+}
+
+bool TextFits(std::string_view text, int scale, int width_px) {
+  return static_cast<int>(text.size()) * kGlyphAdvance * scale <= width_px;
+}
+
+// `text` in the bitmap font, each font pixel a scale x scale block, from
+// (x, y) (top left); clipped at the canvas.
+void DrawText(Canvas& canvas, int x, int y, std::string_view text, int scale, const Rgb& colour) {
+  for (size_t i = 0; i < text.size(); ++i) {
+    const std::array<uint8_t, kGlyphHeight> glyph = Glyph(text[i]);
+    const int left = x + static_cast<int>(i) * kGlyphAdvance * scale;
+    for (int row = 0; row < kGlyphHeight; ++row) {
+      for (int col = 0; col < kGlyphWidth; ++col) {
+        if ((glyph[row] >> (kGlyphWidth - 1 - col) & 1) == 0) continue;
+        for (int dy = 0; dy < scale; ++dy) {
+          for (int dx = 0; dx < scale; ++dx) canvas.Set(left + col * scale + dx, y + row * scale + dy, colour);
+        }
+      }
+    }
+  }
+}
+
+// The title in the header: one line, large when it fits; otherwise two small
+// lines, broken after the last ", " that lets the first line fit.
+void DrawTitle(Canvas& canvas, std::string_view title) {
+  const int width = canvas.width - 8;
+  for (const int scale : {2, 1}) {
+    if (TextFits(title, scale, width)) {
+      DrawText(canvas, 4, (kHeaderPx - kGlyphHeight * scale) / 2, title, scale, kBlack);
+      return;
+    }
+  }
+  size_t split = title.rfind(", ", static_cast<size_t>(width / kGlyphAdvance));
+  if (split == std::string_view::npos) split = static_cast<size_t>(width / kGlyphAdvance);
+  DrawText(canvas, 4, 4, title.substr(0, split + 1), 1, kBlack);
+  DrawText(canvas, 4, 4 + kGlyphHeight + 4, title.substr(std::min(title.size(), split + 2)), 1, kBlack);
 }
 
 }  // namespace
@@ -304,14 +472,25 @@ void AddPlan(Scene& scene, const v1::Plan& plan, const v1::RelayTree* tree) {
       }
     }
   }
+  // The cluster of each goal, for its colour.
+  std::vector<int> cluster_of_goal(tree != nullptr ? tree->goals_size() : 0, 0);
+  if (tree != nullptr) {
+    for (const v1::Cluster& cluster : tree->clusters()) {
+      for (int g : cluster.goal_indices()) {
+        if (g >= 0 && g < tree->goals_size()) cluster_of_goal[g] = cluster.id();
+      }
+    }
+  }
   int served = 0;
   if (tree != nullptr) {
     for (const v1::GoalService& service : plan.services()) {
       if (service.goal_index() < 0 || service.goal_index() >= tree->goals_size()) continue;
       ++served;
       const v1::Point2& p = tree->goals(service.goal_index()).position();
-      scene.markers.push_back(Marker{p.x(), p.y(), MarkerShape::kCircle, 2.8, kServedColour, kBlack, 1.0,
-                                     absl::StrFormat("goal %s served by %s at %.1f s", service.goal_id(),
+      const Rgb colour = PaletteColour(cluster_of_goal[service.goal_index()]);
+      scene.markers.push_back(Marker{p.x(), p.y(), MarkerShape::kCircle, 2.8, colour, kBlack, 1.0,
+                                     absl::StrFormat("goal %s (cluster %d) served by %s at %.1f s",
+                                                     service.goal_id(), cluster_of_goal[service.goal_index()],
                                                      service.robot_id(), service.start_s())});
     }
   } else {
@@ -322,30 +501,66 @@ void AddPlan(Scene& scene, const v1::Plan& plan, const v1::RelayTree* tree) {
     AddUnserved(scene, *tree, plan.unserved());
     AddBaseStation(scene, tree->base_station());
   }
-  scene.title = absl::StrFormat("plan: %d robots, %d goals served, %d unserved, %d relays, mission %.1f s "
-                                "(lower bound %.1f s)",
-                                plan.robots_size(), served, plan.unserved_size(), plan.relays_used(),
-                                plan.mission_time_s(), plan.lower_bound_s());
-  scene.legend.push_back(LegendEntry{kServedColour, "served goal (circle); squares relay positions; crosses unserved"});
+  const int goals = tree != nullptr ? tree->goals_size() : served + plan.unserved_size();
+  scene.title = absl::StrFormat(
+      "plan%s: strategy %s %s, %d robots, %d goals (%d served, %d unserved), %d relay posts, mission %.1f s "
+      "(lower bound %.1f s)",
+      scene.map_name.empty() ? "" : absl::StrCat(" on ", scene.map_name), StrategyShortText(plan.strategy()),
+      ExecutionText(plan.execution()), plan.robots_size(), goals, served, plan.unserved_size(),
+      static_cast<int>(relay_positions.size()), plan.mission_time_s(), plan.lower_bound_s());
+
+  if (tree != nullptr) {
+    scene.legend.push_back(LegendEntry{kBaseStationColour, "base station", LegendSymbol::kStar});
+    int shown = 0;
+    for (const v1::Cluster& cluster : tree->clusters()) {
+      if (shown == kMaxLegendGroup) {
+        scene.legend.push_back(LegendEntry{
+            kBlack, absl::StrCat("... ", tree->clusters_size() - shown, " more clusters (colours repeat)"),
+            LegendSymbol::kCircle});
+        break;
+      }
+      ++shown;
+      scene.legend.push_back(LegendEntry{
+          PaletteColour(cluster.id()),
+          absl::StrCat("goals of cluster ", cluster.id(), cluster.at_base_station() ? " (at the BS)" : "", " (",
+                       cluster.goal_indices_size(), ")"),
+          LegendSymbol::kCircle});
+    }
+  }
+  scene.legend.push_back(LegendEntry{kRelayLegendColour,
+                                     absl::StrCat("relay posts (", relay_positions.size(), ", in the robot's colour)"),
+                                     LegendSymbol::kSquare});
+  if (plan.unserved_size() > 0) {
+    scene.legend.push_back(
+        LegendEntry{kBlack, absl::StrCat("unserved goals (", plan.unserved_size(), ")"), LegendSymbol::kCross});
+  }
   for (int r = 0; r < plan.robots_size(); ++r) {
-    if (scene.legend.size() >= kMaxLegendEntries) {
-      scene.legend.push_back(
-          LegendEntry{kBlack, absl::StrCat("… ", plan.robots_size() - r, " more robots (colours repeat)")});
+    if (r == kMaxLegendGroup) {
+      scene.legend.push_back(LegendEntry{
+          kBlack, absl::StrCat("... ", plan.robots_size() - r, " more robot paths (colours repeat)"),
+          LegendSymbol::kLine});
       break;
     }
-    scene.legend.push_back(LegendEntry{PaletteColour(r), absl::StrCat("robot ", plan.robots(r).robot_id())});
+    scene.legend.push_back(
+        LegendEntry{PaletteColour(r), absl::StrCat("path of robot ", plan.robots(r).robot_id()), LegendSymbol::kLine});
   }
 }
 
 int ImageWidth(const Scene& scene) { return scene.width * scene.pixels_per_cell; }
-int ImageHeight(const Scene& scene) { return scene.height * scene.pixels_per_cell; }
+int ImageHeight(const Scene& scene) {
+  return MapTopPx(scene) + scene.height * scene.pixels_per_cell + LegendHeightPx(scene);
+}
+int MapTopPx(const Scene& scene) { return scene.title.empty() ? 0 : kHeaderPx; }
+int LegendRowTopPx(const Scene& scene, int entry) {
+  return MapTopPx(scene) + scene.height * scene.pixels_per_cell + kLegendGapPx + entry * kLegendRowPx;
+}
 
 std::string RenderSvg(const Scene& scene) {
   const int w = ImageWidth(scene);
   const int h = ImageHeight(scene);
   const int ppc = scene.pixels_per_cell;
-  const int legend_h = static_cast<int>(scene.legend.size()) * kSvgLegendRowPx + (scene.legend.empty() ? 0 : 8);
-  const int total_h = kSvgHeaderPx + h + legend_h;
+  const int legend_h = LegendHeightPx(scene);
+  const int total_h = kHeaderPx + h + legend_h;
   const Projection project(scene);
   std::string out;
   absl::StrAppendFormat(&out,
@@ -355,7 +570,7 @@ std::string RenderSvg(const Scene& scene) {
   absl::StrAppend(&out, "<title>", XmlEscape(scene.title.empty() ? "relayplan map" : scene.title), "</title>\n");
   absl::StrAppendFormat(&out, "<rect x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" fill=\"#ffffff\"/>\n", w, total_h);
   absl::StrAppendFormat(&out, "<text x=\"4\" y=\"17\" font-size=\"14\">%s</text>\n", XmlEscape(scene.title));
-  absl::StrAppendFormat(&out, "<g id=\"map\" transform=\"translate(0,%d)\">\n", kSvgHeaderPx);
+  absl::StrAppendFormat(&out, "<g id=\"map\" transform=\"translate(0,%d)\">\n", kHeaderPx);
   absl::StrAppendFormat(&out, "<rect x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" fill=\"%s\"/>\n", w, h,
                         SvgColour(kFreeColour));
   absl::StrAppend(&out, "<g id=\"cells\" shape-rendering=\"crispEdges\">\n");
@@ -389,54 +604,24 @@ std::string RenderSvg(const Scene& scene) {
   absl::StrAppend(&out, "</g>\n<g id=\"marks\" stroke-width=\"1\">\n");
   for (const Marker& m : scene.markers) {
     const auto [cx, cy] = project(m.x, m.y);
-    const double r = m.radius_px;
-    const std::string paint = absl::StrFormat("fill=\"%s\" stroke=\"%s\"%s", SvgColour(m.fill), SvgColour(m.stroke),
-                                              m.opacity < 1.0 ? absl::StrFormat(" opacity=\"%.2f\"", m.opacity) : "");
-    const std::string title = m.label.empty() ? "" : absl::StrCat("<title>", XmlEscape(m.label), "</title>");
-    switch (m.shape) {
-      case MarkerShape::kCircle:
-        absl::StrAppendFormat(&out, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" %s>%s</circle>\n", cx, cy, r, paint,
-                              title);
-        break;
-      case MarkerShape::kSquare:
-        absl::StrAppendFormat(&out, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" %s>%s</rect>\n",
-                              cx - r, cy - r, 2 * r, 2 * r, paint, title);
-        break;
-      case MarkerShape::kDiamond: {
-        const double d = r * 1.3;
-        absl::StrAppendFormat(&out, "<polygon points=\"%.1f,%.1f %.1f,%.1f %.1f,%.1f %.1f,%.1f\" %s>%s</polygon>\n",
-                              cx, cy - d, cx + d, cy, cx, cy + d, cx - d, cy, paint, title);
-        break;
-      }
-      case MarkerShape::kCross:
-        absl::StrAppendFormat(&out,
-                              "<path d=\"M%.1f %.1fL%.1f %.1fM%.1f %.1fL%.1f %.1f\" stroke=\"%s\" "
-                              "stroke-width=\"2\">%s</path>\n",
-                              cx - r, cy - r, cx + r, cy + r, cx - r, cy + r, cx + r, cy - r, SvgColour(m.stroke),
-                              title);
-        break;
-      case MarkerShape::kStar: {
-        std::string points;
-        for (int k = 0; k < 10; ++k) {
-          const double angle = -M_PI / 2 + k * M_PI / 5;
-          const double radius = (k % 2 == 0) ? r * 1.4 : r * 0.6;
-          absl::StrAppendFormat(&points, "%s%.1f,%.1f", k == 0 ? "" : " ", cx + radius * std::cos(angle),
-                                cy + radius * std::sin(angle));
-        }
-        absl::StrAppendFormat(&out, "<polygon points=\"%s\" %s>%s</polygon>\n", points, paint, title);
-        break;
-      }
-    }
+    absl::StrAppend(&out, SvgMarker(m, cx, cy));
   }
   absl::StrAppend(&out, "</g>\n</g>\n");
   if (!scene.legend.empty()) {
-    absl::StrAppendFormat(&out, "<g id=\"legend\" transform=\"translate(4,%d)\">\n", kSvgHeaderPx + h + 8);
+    absl::StrAppendFormat(&out, "<g id=\"legend\" transform=\"translate(0,%d)\">\n", kHeaderPx + h + kLegendGapPx);
     for (size_t i = 0; i < scene.legend.size(); ++i) {
-      const int y = static_cast<int>(i) * kSvgLegendRowPx;
-      absl::StrAppendFormat(&out,
-                            "<rect x=\"0\" y=\"%d\" width=\"12\" height=\"12\" fill=\"%s\" stroke=\"#000000\"/>"
-                            "<text x=\"18\" y=\"%d\">%s</text>\n",
-                            y, SvgColour(scene.legend[i].colour), y + 11, XmlEscape(scene.legend[i].text));
+      const LegendEntry& entry = scene.legend[i];
+      const int y = static_cast<int>(i) * kLegendRowPx;
+      if (entry.symbol == LegendSymbol::kBox) {
+        absl::StrAppendFormat(&out, "<rect x=\"4\" y=\"%d\" width=\"12\" height=\"12\" fill=\"%s\" stroke=\"#000000\"/>",
+                              y + 1, SvgColour(entry.colour));
+      } else if (entry.symbol == LegendSymbol::kLine) {
+        absl::StrAppendFormat(&out, "<line x1=\"4\" y1=\"%d\" x2=\"16\" y2=\"%d\" stroke=\"%s\" stroke-width=\"3\"/>",
+                              y + 7, y + 7, SvgColour(entry.colour));
+      } else {
+        absl::StrAppend(&out, SvgMarker(LegendMarker(entry), 10, y + 7));
+      }
+      absl::StrAppendFormat(&out, "<text x=\"22\" y=\"%d\">%s</text>\n", y + 12, XmlEscape(entry.text));
     }
     absl::StrAppend(&out, "</g>\n");
   }
@@ -446,32 +631,22 @@ std::string RenderSvg(const Scene& scene) {
 
 std::vector<uint8_t> RenderRgb(const Scene& scene) {
   const int w = ImageWidth(scene);
-  const int h = ImageHeight(scene);
+  const int total_h = ImageHeight(scene);
+  const int top = MapTopPx(scene);
+  const int map_h = scene.height * scene.pixels_per_cell;
   const int ppc = scene.pixels_per_cell;
-  std::vector<uint8_t> pixels(static_cast<size_t>(w) * h * 3);
-  for (int py = 0; py < h; ++py) {
+  std::vector<uint8_t> pixels(static_cast<size_t>(w) * total_h * 3, 255);
+  Canvas canvas{pixels, w, total_h};
+  for (int py = 0; py < map_h; ++py) {
     const int row = scene.height - 1 - py / ppc;
     for (int px = 0; px < w; ++px) {
-      const Rgb& c = scene.cells[static_cast<size_t>(row) * scene.width + px / ppc];
-      uint8_t* p = &pixels[(static_cast<size_t>(py) * w + px) * 3];
-      p[0] = c.r;
-      p[1] = c.g;
-      p[2] = c.b;
+      canvas.Set(px, top + py, scene.cells[static_cast<size_t>(row) * scene.width + px / ppc]);
     }
   }
-  auto blend = [&](int px, int py, const Rgb& c, double alpha) {
-    uint8_t* p = &pixels[(static_cast<size_t>(py) * w + px) * 3];
-    auto mix = [alpha](uint8_t under, uint8_t over) {
-      return static_cast<uint8_t>(std::lround(under + (over - under) * alpha));
-    };
-    p[0] = mix(p[0], c.r);
-    p[1] = mix(p[1], c.g);
-    p[2] = mix(p[2], c.b);
-  };
   const Projection project(scene);
   // Each polyline paints a pixel at most once (stamps), so translucent lines
   // do not darken where their segments overlap.
-  std::vector<int32_t> stamp(static_cast<size_t>(w) * h, -1);
+  std::vector<int32_t> stamp(static_cast<size_t>(w) * map_h, -1);
   int32_t line_id = 0;
   for (const Polyline& line : scene.lines) {
     ++line_id;
@@ -482,7 +657,7 @@ std::vector<uint8_t> RenderRgb(const Scene& scene) {
       const int x0 = std::max(0, static_cast<int>(std::floor(std::min(ax, bx) - half)));
       const int x1 = std::min(w - 1, static_cast<int>(std::ceil(std::max(ax, bx) + half)));
       const int y0 = std::max(0, static_cast<int>(std::floor(std::min(ay, by) - half)));
-      const int y1 = std::min(h - 1, static_cast<int>(std::ceil(std::max(ay, by) + half)));
+      const int y1 = std::min(map_h - 1, static_cast<int>(std::ceil(std::max(ay, by) + half)));
       const double vx = bx - ax;
       const double vy = by - ay;
       const double length2 = vx * vx + vy * vy;
@@ -497,28 +672,37 @@ std::vector<uint8_t> RenderRgb(const Scene& scene) {
           int32_t& mark = stamp[static_cast<size_t>(py) * w + px];
           if (mark == line_id) continue;
           mark = line_id;
-          blend(px, py, line.colour, line.opacity);
+          canvas.Blend(px, top + py, line.colour, line.opacity);
         }
       }
     }
   }
   for (const Marker& m : scene.markers) {
     const auto [cx, cy] = project(m.x, m.y);
-    const double r = m.radius_px;
-    const double extent = r * 1.5 + 1;
-    const int x0 = std::max(0, static_cast<int>(std::floor(cx - extent)));
-    const int x1 = std::min(w - 1, static_cast<int>(std::ceil(cx + extent)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(cy - extent)));
-    const int y1 = std::min(h - 1, static_cast<int>(std::ceil(cy + extent)));
-    for (int py = y0; py <= y1; ++py) {
-      for (int px = x0; px <= x1; ++px) {
-        const double dx = px + 0.5 - cx;
-        const double dy = py + 0.5 - cy;
-        if (!InsideShape(m.shape, dx, dy, r)) continue;
-        const bool edge = m.shape == MarkerShape::kCross || !InsideShape(m.shape, dx, dy, r - 1.2);
-        blend(px, py, edge ? m.stroke : m.fill, m.opacity);
+    RasterMarker(canvas, m, cx, top + cy, top, top + map_h);
+  }
+  if (top > 0) DrawTitle(canvas, scene.title);
+  for (size_t i = 0; i < scene.legend.size(); ++i) {
+    const LegendEntry& entry = scene.legend[i];
+    const int row_top = LegendRowTopPx(scene, static_cast<int>(i));
+    const int box_top = row_top + 1;
+    if (entry.symbol == LegendSymbol::kBox) {
+      for (int y = 0; y < kLegendSymbolPx; ++y) {
+        for (int x = 0; x < kLegendSymbolPx; ++x) {
+          const bool edge = x == 0 || y == 0 || x == kLegendSymbolPx - 1 || y == kLegendSymbolPx - 1;
+          canvas.Set(4 + x, box_top + y, edge ? kBlack : entry.colour);
+        }
       }
+    } else if (entry.symbol == LegendSymbol::kLine) {
+      for (int y = 5; y < 8; ++y) {
+        for (int x = 0; x < kLegendSymbolPx; ++x) canvas.Set(4 + x, box_top + y, entry.colour);
+      }
+    } else {
+      RasterMarker(canvas, LegendMarker(entry), 4 + kLegendSymbolPx / 2.0, box_top + kLegendSymbolPx / 2.0, box_top,
+                   box_top + kLegendSymbolPx);
     }
+    const int scale = TextFits(entry.text, 2, w - 26) ? 2 : 1;
+    DrawText(canvas, 22, row_top + (kLegendRowPx - kGlyphHeight * scale) / 2, entry.text, scale, kBlack);
   }
   return pixels;
 }

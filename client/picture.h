@@ -9,11 +9,19 @@
 //
 // A Scene holds the map raster and vector marks in metres (map frame); it is
 // rendered either as hand-written SVG text (the map as run-length rectangles,
-// marks as SVG elements, a title and a legend) or as an 8-bit RGB PNG through
-// libpng (marks rasterised with alpha blending; no text). Both use the same
-// scale: `pixels_per_cell` (chosen so that the longer side is about 1000 px).
-// Image row 0 is the top of the map (grid row height - 1), as in map files.
-// A non-zero origin yaw is undone, so the picture shows the grid frame.
+// marks as SVG elements) or as an 8-bit RGB PNG through libpng (marks
+// rasterised with alpha blending, text in a 5 x 7 bitmap font,
+// client/picture_font.h). Both use the same scale: `pixels_per_cell` (chosen
+// so that the longer side is about 1000 px), and the same layout, top to
+// bottom: a header band of kHeaderPx with the title, the map (map row 0 is
+// the top of the map, grid row height - 1, as in map files), then, when there
+// is a legend, kLegendGapPx and one row of kLegendRowPx per entry: its symbol
+// in a 12 x 12 px box at x = 4, y = row top + 1, then its text from x = 22.
+// (The PNG leaves the header out when the title is empty; its title is one
+// line at font scale 2 when that fits in the width less 8 px, else one line
+// at scale 1, else two lines at scale 1 from y = 4 and y = 15, broken after a
+// comma; always from x = 4.) A non-zero origin
+// yaw is undone, so the picture shows the grid frame.
 //
 // Depends on the wire messages only (no core, no gRPC).
 // Thread safety: plain values and free functions.
@@ -61,10 +69,20 @@ struct Polyline {
   bool dashed = false;  // SVG only
 };
 
+// How a legend entry shows what it names: a filled box (the default), a
+// marker's shape, or a line (a path).
+enum class LegendSymbol : uint8_t { kBox, kCircle, kSquare, kDiamond, kCross, kStar, kLine };
+
 struct LegendEntry {
   Rgb colour;
   std::string text;
+  LegendSymbol symbol = LegendSymbol::kBox;
 };
+
+inline constexpr int kHeaderPx = 26;
+inline constexpr int kLegendGapPx = 8;
+inline constexpr int kLegendRowPx = 18;
+inline constexpr int kLegendSymbolPx = 12;
 
 struct Scene {
   int width = 0;   // cells
@@ -78,8 +96,9 @@ struct Scene {
   std::vector<Rgb> cells;
   std::vector<Polyline> lines;     // drawn first
   std::vector<Marker> markers;     // drawn over the lines, in order
-  std::string title;               // SVG only
-  std::vector<LegendEntry> legend; // SVG only
+  std::string map_name;            // e.g. the map file; in the plan's title
+  std::string title;
+  std::vector<LegendEntry> legend;
 };
 
 inline constexpr Rgb kFreeColour{245, 245, 245};
@@ -106,16 +125,28 @@ inline constexpr Rgb kBlockedColour{55, 55, 55};
 // The relay tree of paper Fig. 1b.
 void AddRelayTree(Scene& scene, const relayplan::v1::RelayTree& tree);
 
-// The plan of paper Fig. 2; `tree`, when not null, adds the BS, the cluster
-// colours of the served goals and the unserved goals' positions.
+// The plan of paper Fig. 2: every robot's path in its colour and the relay
+// posts; `tree`, when not null, adds the BS, the goals in their cluster's
+// colour and the unserved goals' positions. The title is the mission summary
+// ("plan on MAP: strategy S3 pipelined, 10 robots, 30 goals (30 served, 0
+// unserved), 55 relay posts, mission 1391.1 s (lower bound 161.3 s)"); the
+// legend names the BS, the goals of each cluster, the relay posts, the
+// unserved goals and each robot's path (at most kMaxLegendGroup clusters and
+// robots each; one line says how many more).
+inline constexpr int kMaxLegendGroup = 8;
 void AddPlan(Scene& scene, const relayplan::v1::Plan& plan, const relayplan::v1::RelayTree* tree);
 
 // The picture as SVG text, starting with "<svg".
 [[nodiscard]] std::string RenderSvg(const Scene& scene);
-// The picture as RGB pixels, row 0 at the top: image_width() * image_height() * 3 bytes.
+// The PNG's pixels, RGB, row 0 at the top: ImageWidth() * ImageHeight() * 3
+// bytes, laid out as above.
 [[nodiscard]] std::vector<uint8_t> RenderRgb(const Scene& scene);
 [[nodiscard]] int ImageWidth(const Scene& scene);
 [[nodiscard]] int ImageHeight(const Scene& scene);
+// The PNG's first map row (kHeaderPx, or 0 without a title) and the top of
+// legend row `entry`.
+[[nodiscard]] int MapTopPx(const Scene& scene);
+[[nodiscard]] int LegendRowTopPx(const Scene& scene, int entry);
 
 // Writes the files. InvalidArgument naming the path when it cannot be
 // written (or libpng fails).

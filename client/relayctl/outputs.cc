@@ -51,6 +51,7 @@ absl::Status WritePictures(const CliFlags& flags, const LoadedMap& map, const st
   if (!flags.Has("svg") && !flags.Has("png")) return absl::OkStatus();
   auto scene = MapScene(map.map_ref.grid(), map.unknown_is_free);
   if (!scene.ok()) return scene.status();
+  scene->map_name = map.source;
   draw(*scene);
   if (flags.Has("svg")) {
     if (absl::Status status = WriteSvg(*scene, *flags.String("svg")); !status.ok()) return status;

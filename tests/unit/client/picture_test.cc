@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -120,8 +121,10 @@ TEST(PictureTest, TreeSvgHasTheExpectedElements) {
   EXPECT_EQ(opened, closed);
 }
 
-TEST(PictureTest, PlanDrawsPathsRelaysAndServices) {
+v1::Plan SmallPlan() {
   v1::Plan plan;
+  plan.set_strategy(v1::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS);
+  plan.set_execution(v1::EXECUTION_MODE_PIPELINED);
   plan.set_mission_time_s(42.0);
   v1::RobotSchedule* robot = plan.add_robots();
   robot->set_robot_id("r0");
@@ -136,15 +139,101 @@ TEST(PictureTest, PlanDrawsPathsRelaysAndServices) {
   service->set_goal_index(1);
   service->set_goal_id("g1");
   service->set_robot_id("r0");
+  v1::UnservedGoal* unserved = plan.add_unserved();
+  unserved->set_goal_index(2);
+  unserved->set_reason(v1::UNSERVED_REASON_BLOCKED_CELL);
+  return plan;
+}
+
+// The plan's title (the mission summary) and legend, as the SVG's text.
+constexpr char kPlanTitle[] =
+    "plan on small.yaml: strategy C1 pipelined, 1 robots, 3 goals (1 served, 1 unserved), 1 relay posts, "
+    "mission 42.0 s (lower bound 0.0 s)";
+const std::vector<std::string> kPlanLegend = {
+    "base station",
+    "goals of cluster 0 (at the BS) (1)",
+    "goals of cluster 1 (1)",
+    "relay posts (1, in the robot's colour)",
+    "unserved goals (1)",
+    "path of robot r0",
+};
+
+absl::StatusOr<Scene> SmallPlanScene() {
   auto scene = MapScene(SmallGrid());
-  ASSERT_TRUE(scene.ok());
+  if (!scene.ok()) return scene.status();
+  scene->map_name = "small.yaml";
   const v1::RelayTree tree = SmallTree();
-  AddPlan(*scene, plan, &tree);
+  AddPlan(*scene, SmallPlan(), &tree);
+  return scene;
+}
+
+TEST(PictureTest, PlanDrawsPathsRelaysAndServices) {
+  auto scene = SmallPlanScene();
+  ASSERT_TRUE(scene.ok());
   const std::string svg = RenderSvg(*scene);
-  EXPECT_THAT(svg, HasSubstr("mission 42.0 s"));
   EXPECT_THAT(svg, HasSubstr("relay: robot r0"));
-  EXPECT_THAT(svg, HasSubstr("goal g1 served by r0"));
+  // Served goals in their cluster's colour.
+  EXPECT_THAT(svg, HasSubstr(absl::StrFormat("fill=\"#%02x%02x%02x\" stroke=\"#000000\"><title>goal g1 (cluster 1) "
+                                             "served by r0 at 0.0 s</title>",
+                                             PaletteColour(1).r, PaletteColour(1).g, PaletteColour(1).b)));
   EXPECT_THAT(svg, HasSubstr("<polyline"));
+}
+
+TEST(PictureTest, PlanSvgHasTitleAndLegendText) {
+  auto scene = SmallPlanScene();
+  ASSERT_TRUE(scene.ok());
+  EXPECT_EQ(scene->title, kPlanTitle);
+  const std::string svg = RenderSvg(*scene);
+  EXPECT_THAT(svg, HasSubstr(absl::StrCat("<text x=\"4\" y=\"17\" font-size=\"14\">", kPlanTitle, "</text>")));
+  ASSERT_EQ(scene->legend.size(), kPlanLegend.size());
+  for (size_t i = 0; i < kPlanLegend.size(); ++i) {
+    EXPECT_EQ(scene->legend[i].text, kPlanLegend[i]);
+    EXPECT_THAT(svg, HasSubstr(absl::StrFormat("<text x=\"22\" y=\"%d\">%s</text>", i * kLegendRowPx + 12,
+                                               kPlanLegend[i])));
+  }
+  EXPECT_THAT(svg, HasSubstr("<g id=\"legend\""));
+}
+
+TEST(PictureTest, PlanPngHasTitleTextAndLegendSwatches) {
+  auto scene = SmallPlanScene();
+  ASSERT_TRUE(scene.ok());
+  const std::vector<uint8_t> rgb = RenderRgb(*scene);
+  const int w = ImageWidth(*scene);
+  const int map_h = scene->height * scene->pixels_per_cell;
+  // Header, map, gap, one row per legend entry.
+  EXPECT_EQ(ImageHeight(*scene), 26 + map_h + 8 + 18 * static_cast<int>(kPlanLegend.size()));
+  ASSERT_EQ(rgb.size(), static_cast<size_t>(w) * ImageHeight(*scene) * 3);
+  auto pixel = [&](int x, int y) {
+    const size_t at = (static_cast<size_t>(y) * w + x) * 3;
+    return Rgb{rgb[at], rgb[at + 1], rgb[at + 2]};
+  };
+  // The legend symbols: the centre of each 12 x 12 box (x = 4, y = row top + 1)
+  // has the entry's colour.
+  const std::vector<Rgb> colours = {Rgb{220, 30, 30}, PaletteColour(0), PaletteColour(1), Rgb{200, 200, 200},
+                                    Rgb{0, 0, 0}, PaletteColour(0)};
+  for (size_t i = 0; i < colours.size(); ++i) {
+    const int row_top = 26 + map_h + 8 + 18 * static_cast<int>(i);
+    EXPECT_EQ(LegendRowTopPx(*scene, static_cast<int>(i)), row_top);
+    EXPECT_EQ(scene->legend[i].colour, colours[i]) << i;
+    EXPECT_EQ(pixel(4 + 6, row_top + 1 + 6), colours[i]) << "legend entry " << i;
+    // Left of the box is background.
+    EXPECT_EQ(pixel(1, row_top + 7), (Rgb{255, 255, 255})) << i;
+  }
+  // The title's first letter, "P", in the 5 x 7 font: one line at scale 2 or
+  // 1 when it fits in the width less 8 px (centred in the header), else two
+  // lines at scale 1 from y = 4.
+  const int title_px = static_cast<int>(std::string(kPlanTitle).size()) * 6;
+  const int scale = title_px * 2 <= w - 8 ? 2 : 1;
+  const int top = title_px <= w - 8 ? (26 - 7 * scale) / 2 : 4;
+  const char* kP[7] = {"####.", "#...#", "#...#", "####.", "#....", "#....", "#...."};
+  for (int row = 0; row < 7; ++row) {
+    for (int col = 0; col < 5; ++col) {
+      const Rgb expected = kP[row][col] == '#' ? Rgb{0, 0, 0} : Rgb{255, 255, 255};
+      EXPECT_EQ(pixel(4 + col * scale, top + row * scale), expected) << row << "," << col;
+    }
+  }
+  // The map starts below the header: its top-left cell is grid cell (0, 9), unknown.
+  EXPECT_EQ(pixel(0, 26), kUnknownColour);
 }
 
 TEST(PictureTest, PngFileHasSignatureAndSize) {
