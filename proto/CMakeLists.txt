@@ -50,6 +50,7 @@ endfunction()
 add_library(relayplan_proto_generated STATIC
   relayplan/v1/common.proto
   relayplan/v1/grid.proto
+  relayplan/v1/map_info.proto
   relayplan/v1/order.proto
   relayplan/v1/plan.proto
   relayplan/v1/planner_service.proto

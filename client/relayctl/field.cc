@@ -1,20 +1,25 @@
 // relayctl field: one Fast Marching field from a point of the map (local only).
+// Its repeated timing is a Google Benchmark now: tests/benchmark/fmm
+// (BM_FastMarching_DefaultMap, BM_FastMarching_DefaultMapClearance,
+// BM_ClearanceDomain_DefaultMap).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <vector>
 
-#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/cli_inputs.h"
 #include "client/picture.h"
 #include "client/progress.h"
 #include "client/relayctl/command.h"
 #include "client/relayctl/outputs.h"
+#include "core/common/status_macros.h"
 #include "core/fmm/fast_marching.h"
 #include "core/fmm/obstacle_distance.h"
+#include "relayplan/v1/map_info.pb.h"
 
 namespace relayplan::client {
 namespace {
@@ -22,22 +27,25 @@ namespace {
 namespace v1 = relayplan::v1;
 using Clock = std::chrono::steady_clock;
 
-constexpr int64_t kMaxRepeat = 1000;
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// The speed domain of the field: uniform, or (clearance) the distance to the
+// obstacles.
+absl::StatusOr<std::shared_ptr<const SpeedGrid>> FieldDomain(const OccupancyGrid& grid, bool clearance) {
+  if (!clearance) return std::shared_ptr<const SpeedGrid>(SpeedGrid::Uniform(grid));
+  RELAYPLAN_ASSIGN_OR_RETURN(auto speed, ClearanceSpeed(grid));
+  RELAYPLAN_ASSIGN_OR_RETURN(auto domain, SpeedGrid::WithSpeed(grid, speed));
+  return std::shared_ptr<const SpeedGrid>(std::move(domain));
+}
 
 absl::Status RunField(const CliFlags& flags) {
-  auto map = LoadMapFromFlags(flags);
-  if (!map.ok()) return map.status();
-  auto from = flags.Point("from");
-  if (!from.ok()) return from.status();
-  if (!from->has_value()) return absl::InvalidArgumentError("--from: required (X,Y in metres)");
-  auto repeat = flags.Int("repeat");
-  if (!repeat.ok()) return repeat.status();
-  const int64_t repeats = repeat->value_or(1);
-  if (repeats < 1 || repeats > kMaxRepeat) {
-    return absl::InvalidArgumentError(absl::StrCat("--repeat: must be 1 .. ", kMaxRepeat));
-  }
-  const OccupancyGrid& grid = map->grid();
-  const Point2 point{(*from)->x(), (*from)->y()};
+  RELAYPLAN_ASSIGN_OR_RETURN(const LoadedMap map, LoadMapFromFlags(flags));
+  RELAYPLAN_ASSIGN_OR_RETURN(const std::optional<v1::Point2> from, flags.Point("from"));
+  if (!from.has_value()) return absl::InvalidArgumentError("--from: required (X,Y in metres)");
+  const OccupancyGrid& grid = map.grid();
+  const Point2 point{from->x(), from->y()};
   const std::optional<Cell> cell = grid.WorldToCell(point);
   if (!cell.has_value()) {
     return absl::InvalidArgumentError(absl::StrFormat("--from: (%g, %g) is outside the map", point.x, point.y));
@@ -51,34 +59,17 @@ absl::Status RunField(const CliFlags& flags) {
   Progress progress("field", !flags.Bool("quiet"));
   progress.SetStage(clearance ? "obstacle distance and clearance speed" : "uniform speed");
   const Clock::time_point domain_start = Clock::now();
-  std::shared_ptr<const SpeedGrid> domain;
-  if (clearance) {
-    auto speed = ClearanceSpeed(grid);
-    if (!speed.ok()) return speed.status();
-    auto with_speed = SpeedGrid::WithSpeed(grid, *speed);
-    if (!with_speed.ok()) return with_speed.status();
-    domain = *std::move(with_speed);
-  } else {
-    domain = SpeedGrid::Uniform(grid);
-  }
-  const double domain_ms = std::chrono::duration<double, std::milli>(Clock::now() - domain_start).count();
-  std::vector<double> solve_ms;
-  std::vector<float> values;
-  for (int64_t k = 0; k < repeats; ++k) {
-    progress.SetStage(absl::StrCat("solve ", k + 1, " of ", repeats));
-    const Clock::time_point start = Clock::now();
-    auto marcher = FastMarcher::Create(domain, {&source, 1});
-    if (!marcher.ok()) return marcher.status();
-    if (absl::Status status = marcher->Complete(); !status.ok()) return status;
-    solve_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-    if (k + 1 == repeats) values = marcher->FrozenValues();
-  }
+  RELAYPLAN_ASSIGN_OR_RETURN(const std::shared_ptr<const SpeedGrid> domain, FieldDomain(grid, clearance));
+  const double domain_ms = MillisecondsSince(domain_start);
+  progress.SetStage("solve");
+  const Clock::time_point solve_start = Clock::now();
+  RELAYPLAN_ASSIGN_OR_RETURN(FastMarcher marcher, FastMarcher::Create(domain, {&source, 1}));
+  RELAYPLAN_RETURN_IF_ERROR(marcher.Complete());
+  const double solve_ms = MillisecondsSince(solve_start);
+  const std::vector<float> values = marcher.FrozenValues();
   progress.Stop();
-  std::vector<double> sorted = solve_ms;
-  std::sort(sorted.begin(), sorted.end());
-  const double median = sorted.size() % 2 == 1 ? sorted[sorted.size() / 2]
-                                                : (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]) / 2.0;
-  int64_t reached = 0;
+
+  int reached = 0;
   double max_value = 0.0;
   for (float v : values) {
     if (!std::isfinite(v)) continue;
@@ -87,64 +78,47 @@ absl::Status RunField(const CliFlags& flags) {
   }
   const Point2 centre = grid.CellCentre(*cell);
 
-  if (flags.Has("png") || flags.Has("svg")) {
-    v1::Point2 source_point;
-    source_point.set_x(centre.x);
-    source_point.set_y(centre.y);
-    absl::Status heat = absl::OkStatus();
-    if (absl::Status status = WritePictures(flags, *map,
-                                            [&](Scene& scene) {
-                                              heat = AddFieldHeat(scene, values, source_point);
-                                              scene.title = absl::StrFormat(
-                                                  "%s field from (%.2f, %.2f): %lld cells reached, max %.2f%s",
-                                                  clearance ? "clearance" : "distance", centre.x, centre.y,
-                                                  static_cast<long long>(reached), max_value, clearance ? "" : " m");
-                                            });
-        !status.ok()) {
-      return status;
-    }
-    if (!heat.ok()) return heat;
-  }
+  v1::FieldInfo info;
+  info.mutable_source()->set_x(centre.x);
+  info.mutable_source()->set_y(centre.y);
+  *info.mutable_requested() = *from;
+  info.mutable_source_cell()->set_x(cell->x);
+  info.mutable_source_cell()->set_y(cell->y);
+  info.set_speed(clearance ? "clearance" : "uniform");
+  info.set_units(clearance ? "dimensionless (metres per metre of clearance)" : "m");
+  info.set_reached_cells(reached);
+  info.set_free_cells(grid.free_cells());
+  info.set_max_distance_m(max_value);
+  info.set_solve_ms_median(solve_ms);
+  info.set_domain_ms(domain_ms);
+  info.set_digest(grid.digest());
 
-  if (flags.Bool("json")) {
-    std::cout << "{\n"
-              << "  \"source\": {\"x\": " << JsonNumber(centre.x) << ", \"y\": " << JsonNumber(centre.y) << "},\n"
-              << "  \"requested\": {\"x\": " << JsonNumber(point.x) << ", \"y\": " << JsonNumber(point.y) << "},\n"
-              << "  \"source_cell\": {\"x\": " << cell->x << ", \"y\": " << cell->y << "},\n"
-              << "  \"speed\": " << JsonString(clearance ? "clearance" : "uniform") << ",\n"
-              << "  \"units\": " << JsonString(clearance ? "dimensionless (metres per metre of clearance)" : "m")
-              << ",\n"
-              << "  \"reached_cells\": " << reached << ",\n"
-              << "  \"free_cells\": " << grid.free_cells() << ",\n"
-              << "  \"max_distance_m\": " << JsonNumber(max_value) << ",\n"
-              << "  \"repeat\": " << repeats << ",\n"
-              << "  \"solve_ms_median\": " << JsonNumber(median) << ",\n"
-              << "  \"solve_ms_min\": " << JsonNumber(sorted.front()) << ",\n"
-              << "  \"domain_ms\": " << JsonNumber(domain_ms) << ",\n"
-              << "  \"digest\": " << JsonString(grid.digest()) << "\n"
-              << "}\n";
-  } else {
-    std::cout << absl::StrFormat("field: %s speed from (%.2f, %.2f) m (cell %d, %d) on %s\n",
-                                 clearance ? "clearance" : "uniform", centre.x, centre.y, cell->x, cell->y,
-                                 map->source)
-              << absl::StrFormat("reached %lld of %d free cells, max %s %.3f%s\n", static_cast<long long>(reached),
-                                 grid.free_cells(), clearance ? "value" : "distance", max_value,
-                                 clearance ? "" : " m")
-              << absl::StrFormat("solve: median %.3f ms, min %.3f ms over %lld uncached solve%s (domain %.3f ms)\n",
-                                 median, sorted.front(), static_cast<long long>(repeats), repeats == 1 ? "" : "s",
-                                 domain_ms);
-    PrintPictureNote(flags);
-  }
-  return absl::OkStatus();
+  absl::Status heat = absl::OkStatus();
+  RELAYPLAN_RETURN_IF_ERROR(WritePictures(flags, map, [&](Scene& scene) {
+    heat = AddFieldHeat(scene, values, info.source());
+    scene.title = absl::StrFormat("%s field from (%.2f, %.2f): %d cells reached, max %.2f%s",
+                                  clearance ? "clearance" : "distance", centre.x, centre.y, reached, max_value,
+                                  clearance ? "" : " m");
+  }));
+  RELAYPLAN_RETURN_IF_ERROR(heat);
+
+  const std::string summary =
+      absl::StrFormat("field: %s speed from (%.2f, %.2f) m (cell %d, %d) on %s\n", info.speed(), centre.x, centre.y,
+                      cell->x, cell->y, map.source) +
+      absl::StrFormat("reached %d of %d free cells, max %s %.3f%s\n", reached, grid.free_cells(),
+                      clearance ? "value" : "distance", max_value, clearance ? "" : " m") +
+      absl::StrFormat("solve: %.3f ms, uncached (domain %.3f ms)\n", solve_ms, domain_ms);
+  return PrintResponse(flags, info, summary);
 }
+
 }  // namespace
 
 Command FieldCommand() {
   return {{"field"},
-          Union({kMapFlags}, {"from", "clearance", "repeat", "png", "svg"}),
-          "relayctl field (map flags) --from X,Y [--clearance] [--repeat K] [--png FILE] [--svg FILE] [--json]\n"
+          Union({kMapFlags}, {"from", "clearance", "png", "svg"}),
+          "relayctl field (map flags) --from X,Y [--clearance] [--png FILE] [--svg FILE] [--json]\n"
           "  one Fast Marching field from X,Y (metres); --clearance: speed = distance to obstacles (the\n"
-          "  Voronoi-path field); --repeat K: median time of K uncached solves; --png: heat map (local only)\n",
+          "  Voronoi-path field); --png: heat map (local only)\n",
           RunField};
 }
 

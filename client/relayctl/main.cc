@@ -33,7 +33,7 @@ usage: relayctl COMMAND [FLAGS]   (relayctl COMMAND --help for details)
 
   map info    (map flags) [--json]            size, resolution, origin, cell counts, digest
   map export  (map flags) --out FILE.yaml     write the map as a ROS map (YAML + PGM)
-  field       (map flags) --from X,Y [--clearance] [--repeat K] [--png FILE] [--json]
+  field       (map flags) --from X,Y [--clearance] [--png FILE] [--json]
   relay-tree  (map flags) --bs ... (goals) [--range-m R] [--json] [--svg FILE] [--png FILE]
   order       (map flags) --tree TREE.json (robots) --strategy S1..S8|C1..C9 [--json]
   allocate    (map flags) --tree TREE.json --order ORDER.json (robots) [--speed-mps V]

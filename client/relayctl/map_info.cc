@@ -1,50 +1,55 @@
 // relayctl map info: size, resolution, origin, cell counts and digest of a map
 // (local only).
 #include <iostream>
+#include <string_view>
 
-#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/cli_inputs.h"
 #include "client/relayctl/command.h"
 #include "client/relayctl/outputs.h"
 #include "core/grid/scenarios.h"
+#include "relayplan/v1/map_info.pb.h"
 
 namespace relayplan::client {
 namespace {
+
+namespace v1 = relayplan::v1;
+
+v1::MapInfo MapInfoMessage(const LoadedMap& map) {
+  const OccupancyGrid& grid = map.grid();
+  v1::MapInfo info;
+  info.set_source(map.source);
+  info.set_width(grid.width());
+  info.set_height(grid.height());
+  info.set_resolution(grid.resolution());
+  info.mutable_origin()->set_x(grid.origin().x);
+  info.mutable_origin()->set_y(grid.origin().y);
+  info.mutable_origin()->set_yaw(grid.origin().yaw);
+  info.set_width_m(grid.width() * grid.resolution());
+  info.set_height_m(grid.height() * grid.resolution());
+  info.set_free_cells(grid.free_cells());
+  info.set_blocked_cells(grid.blocked_cells());
+  info.set_unknown_cells(grid.unknown_cells());
+  info.set_unknown_is_free(map.unknown_is_free);
+  if (map.is_default) {
+    for (const char* name : {"centre", "extreme"}) {
+      auto bs = DefaultBaseStation(name);
+      if (!bs.ok()) continue;
+      v1::Point2* point = std::string_view(name) == "centre" ? info.mutable_base_stations()->mutable_centre()
+                                                              : info.mutable_base_stations()->mutable_extreme();
+      point->set_x(bs->x);
+      point->set_y(bs->y);
+    }
+  }
+  info.set_digest(grid.digest());
+  return info;
+}
 
 absl::Status RunMapInfo(const CliFlags& flags) {
   auto map = LoadMapFromFlags(flags);
   if (!map.ok()) return map.status();
   const OccupancyGrid& grid = map->grid();
-  if (flags.Bool("json")) {
-    std::string json = "{\n";
-    absl::StrAppend(&json, "  \"source\": ", JsonString(map->source), ",\n");
-    absl::StrAppend(&json, "  \"width\": ", grid.width(), ",\n  \"height\": ", grid.height(), ",\n");
-    absl::StrAppend(&json, "  \"resolution\": ", JsonNumber(grid.resolution()), ",\n");
-    absl::StrAppend(&json, "  \"origin\": {\"x\": ", JsonNumber(grid.origin().x), ", \"y\": ",
-                    JsonNumber(grid.origin().y), ", \"yaw\": ", JsonNumber(grid.origin().yaw), "},\n");
-    absl::StrAppend(&json, "  \"width_m\": ", JsonNumber(grid.width() * grid.resolution()), ",\n");
-    absl::StrAppend(&json, "  \"height_m\": ", JsonNumber(grid.height() * grid.resolution()), ",\n");
-    absl::StrAppend(&json, "  \"free_cells\": ", grid.free_cells(), ",\n");
-    absl::StrAppend(&json, "  \"blocked_cells\": ", grid.blocked_cells(), ",\n");
-    absl::StrAppend(&json, "  \"unknown_cells\": ", grid.unknown_cells(), ",\n");
-    absl::StrAppend(&json, "  \"unknown_is_free\": ", map->unknown_is_free ? "true" : "false", ",\n");
-    if (map->is_default) {
-      absl::StrAppend(&json, "  \"base_stations\": {");
-      bool first = true;
-      for (const char* name : {"centre", "extreme"}) {
-        auto bs = DefaultBaseStation(name);
-        if (!bs.ok()) continue;
-        absl::StrAppend(&json, first ? "" : ", ", "\"", name, "\": {\"x\": ", JsonNumber(bs->x),
-                        ", \"y\": ", JsonNumber(bs->y), "}");
-        first = false;
-      }
-      absl::StrAppend(&json, "},\n");
-    }
-    absl::StrAppend(&json, "  \"digest\": ", JsonString(grid.digest()), "\n}\n");
-    std::cout << json;
-    return absl::OkStatus();
-  }
+  if (flags.Bool("json")) return PrintJson(MapInfoMessage(*map));
   std::cout << absl::StrFormat("map: %s\n", map->source)
             << absl::StrFormat("size: %d x %d cells, %.2f x %.2f m at %.3f m/cell\n", grid.width(), grid.height(),
                                grid.width() * grid.resolution(), grid.height() * grid.resolution(),

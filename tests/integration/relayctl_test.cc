@@ -20,6 +20,7 @@
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
 #include "proto/api/json.h"
+#include "relayplan/v1/map_info.pb.h"
 #include "relayplan/v1/planner_service.pb.h"
 #include "tests/integration/server_process.h"
 #include "tests/testing/paths.h"
@@ -162,6 +163,10 @@ TEST_F(RelayctlTest, CommandWordsHelpAndExactErrors) {
       {{"map", "export", "--default-map", "--out="},
        "relayctl map export: INVALID_ARGUMENT: --out: required (FILE.yaml)\n"},
       {{"map", "info", "--map", "--json"}, "relayctl map info: INVALID_ARGUMENT: --map: --json: no such file\n"},
+      // The --repeat micro-benchmark is tests/benchmark/fmm's now.
+      {{"field", "--default-map", "--from", "5,5", "--repeat", "3"},
+       "relayctl field: INVALID_ARGUMENT: relayctl field: unknown flag --repeat (relayctl field --help lists the "
+       "flags)\n"},
       {{"health", "--local"},
        "relayctl health: INVALID_ARGUMENT: relayctl health: unknown flag --local (relayctl health --help lists the "
        "flags)\n"},
@@ -192,6 +197,16 @@ TEST_F(RelayctlTest, MapInfoOnTheDefaultMap) {
                 info.fields().at("unknown_cells").number_value(),
             229 * 328);
   EXPECT_EQ(info.fields().at("digest").string_value().size(), 64u);
+
+  // The JSON is the MapInfo message (relayplan/v1/map_info.proto), field for field.
+  v1::MapInfo message;
+  ASSERT_TRUE(api::FromJson(run.out, message).ok()) << run.out;
+  EXPECT_EQ(message.source(), "default map");
+  EXPECT_EQ(message.width(), 229);
+  EXPECT_EQ(message.free_cells() + message.blocked_cells() + message.unknown_cells(), 229 * 328);
+  EXPECT_DOUBLE_EQ(message.base_stations().centre().x(), 22.9);
+  EXPECT_DOUBLE_EQ(message.base_stations().extreme().y(), 0.7);
+  EXPECT_EQ(message.digest(), info.fields().at("digest").string_value());
 
   const RunResult human = Relayctl({"map", "info", "--default-map"});
   ASSERT_EQ(human.exit_code, 0);
@@ -237,13 +252,23 @@ TEST_F(RelayctlTest, MapExportReloadsWithTheSameDigest) {
 
 TEST_F(RelayctlTest, FieldJsonAndHeatMap) {
   const std::string png = absl::StrCat(dir_, "/field.png");
-  const RunResult run = Relayctl({"field", "--default-map", "--from", "22.9,32.9", "--repeat", "3", "--json", "--png", png});
+  const RunResult run = Relayctl({"field", "--default-map", "--from", "22.9,32.9", "--json", "--png", png});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const google::protobuf::Struct field = ParseObject(run.out);
   ExpectKeys(field, {"source", "reached_cells", "max_distance_m", "solve_ms_median"});
   ExpectKeys(field.fields().at("source").struct_value(), {"x", "y"});
   EXPECT_GT(field.fields().at("reached_cells").number_value(), 60000);
   EXPECT_GT(field.fields().at("max_distance_m").number_value(), 10);
+  // The JSON is the FieldInfo message (relayplan/v1/map_info.proto).
+  v1::FieldInfo info;
+  ASSERT_TRUE(api::FromJson(run.out, info).ok()) << run.out;
+  EXPECT_EQ(info.source_cell().x(), 114);
+  EXPECT_EQ(info.source_cell().y(), 164);
+  EXPECT_DOUBLE_EQ(info.source().x(), 22.9);
+  EXPECT_DOUBLE_EQ(info.requested().y(), 32.9);
+  EXPECT_EQ(info.speed(), "uniform");
+  EXPECT_EQ(info.reached_cells(), info.free_cells());  // the default map's free space is connected
+  EXPECT_GT(info.solve_ms_median(), 0.0);
   const std::string bytes = ReadAll(png);
   ASSERT_GT(bytes.size(), 24u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");

@@ -2,6 +2,10 @@
 // (229 x 328, BS "centre") and the large scenario (2000 x 2000). Counters:
 // cells/s over all map cells. With RELAYPLAN_BENCHMARK_SMOKE set, the large
 // cases run on a 500 x 500 crop so the smoke run stays quick.
+// BM_FastMarching_DefaultMap, BM_FastMarching_DefaultMapClearance and
+// BM_ClearanceDomain_DefaultMap time what `relayctl field` does once (the
+// uncached solve, and the clearance domain it is built on); they replace the
+// former `relayctl field --repeat K`.
 #include <cstdlib>
 #include <memory>
 #include <vector>
@@ -120,6 +124,15 @@ void BM_ObstacleDistance_DefaultMap(benchmark::State& state) {
   SetCells(state, grid);
 }
 BENCHMARK(BM_ObstacleDistance_DefaultMap)->Unit(benchmark::kMillisecond);
+
+// The domain of `relayctl field --clearance`: obstacle distance, clearance
+// speed and the speed grid over it.
+void BM_ClearanceDomain_DefaultMap(benchmark::State& state) {
+  const OccupancyGrid& grid = DefaultMap();
+  for (auto _ : state) benchmark::DoNotOptimize(*SpeedGrid::WithSpeed(grid, *ClearanceSpeed(grid)));
+  SetCells(state, grid);
+}
+BENCHMARK(BM_ClearanceDomain_DefaultMap)->Unit(benchmark::kMillisecond);
 
 // A cached partial field answering one nearby goal (the allocation stage's
 // pattern): create + march until the target is frozen.
