@@ -20,6 +20,7 @@
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
 #include "proto/api/json.h"
+#include "relayplan/v1/map_info.pb.h"
 #include "relayplan/v1/planner_service.pb.h"
 #include "tests/integration/server_process.h"
 #include "tests/testing/paths.h"
@@ -114,6 +115,74 @@ class RelayctlTest : public ::testing::Test {
   std::string dir_;
 };
 
+// The command words, help and the one-line errors of the contract, exactly
+// (CLI11 reads the command line; the texts are relayctl's own).
+TEST_F(RelayctlTest, CommandWordsHelpAndExactErrors) {
+  const RunResult none = Relayctl({});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_TRUE(none.err.rfind("relayctl: plan robot relay-chain deployments (relayplan)\n", 0) == 0) << none.err;
+  const RunResult usage = Relayctl({"--help"});
+  EXPECT_EQ(usage.exit_code, 0);
+  EXPECT_EQ(usage.out, none.err);
+  EXPECT_EQ(Relayctl({"help"}).out, none.err);
+
+  const RunResult map_help = Relayctl({"map", "--help"});
+  EXPECT_EQ(map_help.exit_code, 0);
+  EXPECT_EQ(map_help.out, "relayctl map info | relayctl map export (see --help of each)\n");
+  const RunResult health_help = Relayctl({"health", "--nope", "--help"});
+  EXPECT_EQ(health_help.exit_code, 0);
+  EXPECT_EQ(health_help.out,
+            "relayctl health [--server HOST:PORT] [--service NAME] [--timeout-s T] [--json]\n"
+            "  grpc.health.v1 Check; exit 0 when SERVING, 1 otherwise\n");
+  // A flag that takes a value takes the next word, whatever it is: --help
+  // still wins.
+  EXPECT_EQ(Relayctl({"health", "--server", "--help"}).out, health_help.out);
+
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"nope"}, "relayctl: unknown command 'nope' (relayctl --help lists the commands)\n"},
+      {{"nope", "plan"}, "relayctl: unknown command 'nope' (relayctl --help lists the commands)\n"},
+      {{"map"}, "relayctl map: expected a subcommand: info or export\n"},
+      {{"map", "--json"}, "relayctl map: expected a subcommand: info or export\n"},
+      {{"map", "foo"}, "relayctl: unknown command 'map foo' (relayctl --help lists the commands)\n"},
+      {{"map", "info", "--map"}, "relayctl map info: INVALID_ARGUMENT: --map: missing value\n"},
+      {{"map", "info", "--default-map", "--default-map"},
+       "relayctl map info: INVALID_ARGUMENT: relayctl map info: --default-map is given twice\n"},
+      {{"map", "info", "--default-map", "--nope=3"},
+       "relayctl map info: INVALID_ARGUMENT: relayctl map info: unknown flag --nope (relayctl map info --help lists "
+       "the flags)\n"},
+      {{"map", "info", "--default-map", "info"},
+       "relayctl map info: INVALID_ARGUMENT: relayctl map info: unexpected argument 'info' (flags start with --; see "
+       "relayctl map info --help)\n"},
+      {{"map", "info", "--default-map", "--"},
+       "relayctl map info: INVALID_ARGUMENT: relayctl map info: unexpected argument '--' (flags start with --; see "
+       "relayctl map info --help)\n"},
+      {{"map", "info", "--default-map", "--json=maybe"},
+       "relayctl map info: INVALID_ARGUMENT: --json: expected true or false, got 'maybe'\n"},
+      {{"map", "info", "--default-map", "--json="},
+       "relayctl map info: INVALID_ARGUMENT: --json: expected true or false, got ''\n"},
+      {{"map", "export", "--default-map", "--out="},
+       "relayctl map export: INVALID_ARGUMENT: --out: required (FILE.yaml)\n"},
+      {{"map", "info", "--map", "--json"}, "relayctl map info: INVALID_ARGUMENT: --map: --json: no such file\n"},
+      // The --repeat micro-benchmark is tests/benchmark/fmm's now.
+      {{"field", "--default-map", "--from", "5,5", "--repeat", "3"},
+       "relayctl field: INVALID_ARGUMENT: relayctl field: unknown flag --repeat (relayctl field --help lists the "
+       "flags)\n"},
+      {{"health", "--local"},
+       "relayctl health: INVALID_ARGUMENT: relayctl health: unknown flag --local (relayctl health --help lists the "
+       "flags)\n"},
+  };
+  for (const auto& [args, err] : cases) {
+    const RunResult run = Relayctl(args);
+    EXPECT_EQ(run.exit_code, 2) << absl::StrJoin(args, " ");
+    EXPECT_EQ(run.err, err) << absl::StrJoin(args, " ");
+    EXPECT_EQ(run.out, "") << absl::StrJoin(args, " ");
+  }
+  // A boolean flag's value; a negative number as a value.
+  EXPECT_THAT(Relayctl({"map", "info", "--default-map", "--json=0"}).out, HasSubstr("size: 229 x 328 cells"));
+  const RunResult outside = Relayctl({"field", "--default-map", "--from", "-5,5", "--quiet"});
+  EXPECT_EQ(outside.err, "relayctl field: INVALID_ARGUMENT: --from: (-5, 5) is outside the map\n");
+}
+
 TEST_F(RelayctlTest, MapInfoOnTheDefaultMap) {
   const RunResult run = Relayctl({"map", "info", "--default-map", "--json"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -128,6 +197,16 @@ TEST_F(RelayctlTest, MapInfoOnTheDefaultMap) {
                 info.fields().at("unknown_cells").number_value(),
             229 * 328);
   EXPECT_EQ(info.fields().at("digest").string_value().size(), 64u);
+
+  // The JSON is the MapInfo message (relayplan/v1/map_info.proto), field for field.
+  v1::MapInfo message;
+  ASSERT_TRUE(api::FromJson(run.out, message).ok()) << run.out;
+  EXPECT_EQ(message.source(), "default map");
+  EXPECT_EQ(message.width(), 229);
+  EXPECT_EQ(message.free_cells() + message.blocked_cells() + message.unknown_cells(), 229 * 328);
+  EXPECT_DOUBLE_EQ(message.base_stations().centre().x(), 22.9);
+  EXPECT_DOUBLE_EQ(message.base_stations().extreme().y(), 0.7);
+  EXPECT_EQ(message.digest(), info.fields().at("digest").string_value());
 
   const RunResult human = Relayctl({"map", "info", "--default-map"});
   ASSERT_EQ(human.exit_code, 0);
@@ -173,13 +252,23 @@ TEST_F(RelayctlTest, MapExportReloadsWithTheSameDigest) {
 
 TEST_F(RelayctlTest, FieldJsonAndHeatMap) {
   const std::string png = absl::StrCat(dir_, "/field.png");
-  const RunResult run = Relayctl({"field", "--default-map", "--from", "22.9,32.9", "--repeat", "3", "--json", "--png", png});
+  const RunResult run = Relayctl({"field", "--default-map", "--from", "22.9,32.9", "--json", "--png", png});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const google::protobuf::Struct field = ParseObject(run.out);
   ExpectKeys(field, {"source", "reached_cells", "max_distance_m", "solve_ms_median"});
   ExpectKeys(field.fields().at("source").struct_value(), {"x", "y"});
   EXPECT_GT(field.fields().at("reached_cells").number_value(), 60000);
   EXPECT_GT(field.fields().at("max_distance_m").number_value(), 10);
+  // The JSON is the FieldInfo message (relayplan/v1/map_info.proto).
+  v1::FieldInfo info;
+  ASSERT_TRUE(api::FromJson(run.out, info).ok()) << run.out;
+  EXPECT_EQ(info.source_cell().x(), 114);
+  EXPECT_EQ(info.source_cell().y(), 164);
+  EXPECT_DOUBLE_EQ(info.source().x(), 22.9);
+  EXPECT_DOUBLE_EQ(info.requested().y(), 32.9);
+  EXPECT_EQ(info.speed(), "uniform");
+  EXPECT_EQ(info.reached_cells(), info.free_cells());  // the default map's free space is connected
+  EXPECT_GT(info.solve_ms_median(), 0.0);
   const std::string bytes = ReadAll(png);
   ASSERT_GT(bytes.size(), 24u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
