@@ -53,8 +53,15 @@ relayplan_cc_library(NAME relayctl_lib
        absl::strings
   PRIVATE_DEPS absl::str_format Threads::Threads)
 
+# relayctl plan --vda5050-out (issue 14)
+relayplan_cc_library(NAME vda5050_out
+  HDRS vda5050_out.h
+  SRCS vda5050_out.cc
+  DEPS relayplan::proto_generated absl::status
+  PRIVATE_DEPS relayplan::api absl::strings)
+
 add_executable(relayctl relayctl.cc)
-target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::plan_viewer relayplan::api
+target_link_libraries(relayctl PRIVATE relayplan::relayctl_lib relayplan::vda5050_out relayplan::allocator_tuning relayplan::client relayplan::picture relayplan::plan_viewer relayplan::api
                       relayplan::server_runtime spdlog::spdlog
                       relayplan::mission relayplan::comm relayplan::fmm relayplan::grid absl::str_format absl::strings Threads::Threads)
 relayplan_warnings(relayctl)

@@ -32,6 +32,7 @@
 #include "client/plan_viewer.h"
 #include "client/progress.h"
 #include "client/status_text.h"
+#include "client/vda5050_out.h"
 #include "core/comm/line_of_sight_model.h"
 #include "core/common/allocator_tuning.h"
 #include "core/fmm/fast_marching.h"
@@ -664,6 +665,11 @@ absl::Status RunPlan(const CliFlags& flags) {
   request.set_speed_mps(*speed);
   request.set_service_time_s(*service);
   request.set_execution(*execution);
+  const std::optional<std::string> vda5050_out = flags.String("vda5050-out");
+  if (vda5050_out.has_value()) {
+    request.mutable_vda5050()->set_include_orders(true);
+    request.mutable_vda5050()->set_map_id(flags.String("vda5050-map-id").value_or(""));
+  }
   SetTimeout(backend->timeout, request.mutable_timeout());
   progress.SetStage(backend->local ? "in process" : "waiting for " + backend->where);
   auto response = backend->client->PlanDeployment(request);
@@ -676,6 +682,9 @@ absl::Status RunPlan(const CliFlags& flags) {
   }
   if (absl::Status status = WriteViewer(flags, *map, response->tree(), response->plan()); !status.ok()) {
     return status;
+  }
+  if (vda5050_out.has_value()) {
+    if (absl::Status status = client::WriteVda5050Orders(*vda5050_out, *response); !status.ok()) return status;
   }
   if (flags.Bool("json")) return PrintJson(*response);
   std::cout << Summarise(*response);
@@ -819,10 +828,11 @@ std::vector<Command> Commands() {
        RunAllocate},
       {"plan",
        Union({kMapFlags, kRemoteFlags, kGoalFlags, kRobotFlags},
-             {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "svg", "png", "html"}),
+             {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "svg", "png", "html",
+              "vda5050-out", "vda5050-map-id"}),
        "relayctl plan (map flags) --bs ... (goals) (robots) [--strategy S1..S8|C1..C9|auto] [--range-m R]\n"
        "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]\n"
-       "  [--html FILE] [--local | --server HOST:PORT]\n"
+       "  [--html FILE] [--vda5050-out DIR [--vda5050-map-id ID]] [--local | --server HOST:PORT]\n"
        "  the whole pipeline (Algorithm 1) in one call; the default strategy is auto, the default execution\n"
        "  pipelined (auto then tries every strategy in both modes; paper: only in the paper's mode)\n",
        RunPlan},

@@ -99,10 +99,12 @@ relayplan_cc_library(NAME proto
 # The relay tree and plan value types are used header-only; the order's
 # strategy names and GraphOrder come from relayplan::order, the planner's
 # StageTiming and StrategyOutcome from relayplan::planner's header.
-set(RELAYPLAN_API_CORE_DEPS relayplan::common relayplan::memory_budget relayplan::grid relayplan::order relayplan::planner)
+set(RELAYPLAN_API_CORE_DEPS relayplan::common relayplan::memory_budget relayplan::grid relayplan::order relayplan::planner
+    relayplan::vda5050)
 relayplan_cc_library(NAME api
   HDRS api/field_violations.h api/fleet_conversion.h api/grid_conversion.h api/relay_tree_conversion.h
        api/order_conversion.h api/plan_conversion.h api/request_defaults.h api/strategy.h api/json.h
+       api/vda5050_orders.h
   SRCS api/field_violations.cc api/fleet_conversion.cc api/grid_conversion.cc api/relay_tree_conversion.cc
-       api/order_conversion.cc api/plan_conversion.cc api/strategy.cc api/json.cc
-  DEPS relayplan::proto ${RELAYPLAN_API_CORE_DEPS} absl::flat_hash_set absl::strings)
+       api/order_conversion.cc api/plan_conversion.cc api/strategy.cc api/json.cc api/vda5050_orders.cc
+  DEPS relayplan::proto ${RELAYPLAN_API_CORE_DEPS} absl::flat_hash_set absl::strings absl::time)

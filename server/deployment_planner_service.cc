@@ -15,6 +15,7 @@
 #include "proto/api/plan_conversion.h"
 #include "proto/api/relay_tree_conversion.h"
 #include "proto/api/strategy.h"
+#include "proto/api/vda5050_orders.h"
 #include "relayplan/v1/planner_service.grpc.pb.h"
 #include "server/call_budget.h"
 #include "server/json_log.h"
@@ -254,7 +255,8 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                     response.set_automatic(result.automatic);
                     for (const StrategyOutcome& outcome : result.runners_up)
                       *response.add_runners_up() = api::ToProto(outcome);
-                    return absl::OkStatus();
+                    return api::WithFieldViolation(
+                        api::AddVda5050Orders(request, api::Vda5050Timestamp(), response));
                   });
   }
 

@@ -42,6 +42,7 @@ WELL_KNOWN = {
     "google.protobuf.Duration": {"type": "string", "description": "seconds with an 's' suffix, e.g. \"2.5s\""},
     "google.protobuf.Any": {"type": "object", "additionalProperties": True,
                             "properties": {"@type": {"type": "string"}}},
+    "google.protobuf.Struct": {"type": "object", "additionalProperties": True},
 }
 
 
