@@ -8,7 +8,8 @@
 #           nginx for the map-affinity test of deploy/, matplotlib for the
 #           evaluation plots of tests/eval/plot.py, pip/setuptools/pytest
 #           for the Python client package, pypng, curl for the HTTP examples,
-#           chromium for the plan viewer's headless test)
+#           chromium for the plan viewer's headless test, mosquitto + node/npm
+#           for the VDA 5050 end-to-end test of tests/vda5050)
 #   runtime the shared libraries the server binary needs (used by the container)
 set -euo pipefail
 
@@ -21,12 +22,20 @@ build_packages=(
   libyaml-cpp-dev libpng-dev libssl-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   golang-github-gogo-googleapis-dev
+  libmosquitto-dev
 )
 test_packages=(
   python3 python3-grpcio python3-grpc-tools python3-protobuf openssl procps
   nginx clang libclang-rt-14-dev python3-matplotlib
   python3-pip python3-setuptools python3-pytest python3-png curl chromium
+  mosquitto nodejs
 )
+# relayplan-dispatch's end-to-end test runs virtual VDA 5050 vehicles on node
+# (tests/vda5050/e2e, npm ci). Debian's npm only when no npm is present, so a
+# nodejs that bundles its own npm (e.g. from NodeSource) is left alone.
+if ! command -v npm >/dev/null 2>&1; then
+  test_packages+=(npm)
+fi
 runtime_packages=(
   libgrpc++1.51 libprotobuf32 libprometheus-cpp-pull1.0 libprometheus-cpp-core1.0
   libspdlog1.10 libyaml-cpp0.7 libpng16-16 libssl3 ca-certificates

@@ -14,3 +14,16 @@ if(TARGET relayplan-dispatch)
                         relayplan::comm relayplan::grid absl::strings absl::str_format)
   relayplan_warnings(vda5050_check_realised)
 endif()
+
+# The end-to-end run on virtual VDA 5050 vehicles (label "e2e"; about a
+# minute): mosquitto, relayplan-dispatch, vda-5050-lib's virtual AGVs (npm ci
+# into this test's build folder). Exit 77 (mosquitto/node/npm missing) is a
+# skip.
+if(TARGET relayplan-dispatch)
+  add_test(NAME vda5050_e2e
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/run_e2e.sh
+            --relayctl $<TARGET_FILE:relayctl> --dispatch $<TARGET_FILE:relayplan-dispatch>
+            --checker $<TARGET_FILE:vda5050_check_realised> --npm-dir ${CMAKE_CURRENT_BINARY_DIR}/e2e-npm
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(vda5050_e2e PROPERTIES LABELS "integration;e2e" TIMEOUT 400 SKIP_RETURN_CODE 77)
+endif()
