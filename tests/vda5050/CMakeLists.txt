@@ -9,6 +9,10 @@ target_compile_definitions(vda5050_api_test PRIVATE
 add_dependencies(vda5050_api_test relayplan-server)
 
 if(TARGET relayplan-dispatch)
+  relayplan_cc_test(NAME vehicle_state_test
+    SRCS vehicle_state_test.cc
+    DEPS relayplan::vehicle_state)
+
   add_executable(vda5050_check_realised check_realised.cc)
   target_link_libraries(vda5050_check_realised PRIVATE relayplan::api relayplan::mission relayplan::vda5050
                         relayplan::comm relayplan::grid absl::strings absl::str_format)
