@@ -48,6 +48,7 @@ absl::Status FleetRelease::NodeReached(int order, std::string_view node_id, int 
     if (o.nodes[i].ends_task && plan_.tasks[task].kind == TaskKind::kGo && !ended_[task]) {
       ended_[task] = true;
       end_s_[task] = t;
+      changed_ = true;
     }
   }
   return absl::OkStatus();
@@ -64,6 +65,7 @@ absl::Status FleetRelease::ActionFinished(int order, std::string_view action_id,
       if (action.task >= 0 && !ended_[action.task]) {
         ended_[action.task] = true;
         end_s_[action.task] = t;
+        changed_ = true;
       }
       return absl::OkStatus();
     }
@@ -73,6 +75,10 @@ absl::Status FleetRelease::ActionFinished(int order, std::string_view action_id,
 }
 
 std::vector<FleetRelease::Update> FleetRelease::Advance(double t) {
+  last_released_.clear();
+  // Only a task that ended can end a HOLD or release anything.
+  if (!changed_) return {};
+  changed_ = false;
   // HOLDs end when their robot is on the post and their services are done.
   for (const Task& task : plan_.tasks) {
     if (task.kind != TaskKind::kHold || ended_[task.id]) continue;
@@ -92,7 +98,6 @@ std::vector<FleetRelease::Update> FleetRelease::Advance(double t) {
     end_s_[task.id] = end;
   }
   const std::vector<bool> releasable = ReleasableTasks(plan_, ended_);
-  last_released_.clear();
   for (size_t i = 0; i < releasable.size(); ++i) {
     if (releasable[i] && !released_[i]) {
       released_[i] = true;

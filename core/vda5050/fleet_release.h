@@ -61,7 +61,8 @@ class FleetRelease {
     size_t first_node = 0;  // the stitching node: the previous base's last node
   };
   // Ends the HOLDs whose conditions are met, releases what may be released
-  // at time t, and returns one update per order whose base grew (its
+  // at time t (nothing new unless a task ended since the last call; O(tasks
+  // + dependencies) when one did), and returns one update per order whose base grew (its
   // order_update_id already incremented; send OrderJson(orders()[u.order],
   // header, u.first_node)).
   std::vector<Update> Advance(double t);
@@ -89,6 +90,7 @@ class FleetRelease {
   std::vector<double> release_s_;
   std::vector<int> previous_task_;  // the robot's task before each task, -1 for its first
   std::vector<int> last_released_;
+  bool changed_ = true;  // a task ended since the last Advance (true: the first one)
 };
 
 }  // namespace relayplan::vda5050

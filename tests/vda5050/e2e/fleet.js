@@ -2,7 +2,7 @@
 // (run_e2e.sh), and the check of every order message on the broker.
 //
 // usage: node fleet.js --broker-port P --interface NAME --manufacturer NAME
-//          --orders DIR --speed V --time-lapse K --slow-every N --seed S
+//          --orders DIR --plan PLAN.json --speed V --time-lapse K --slow-every N --seed S
 //          --report FILE
 // - one AgvController + VirtualAgvAdapter (vda-5050-lib) per DIR/*.json (the
 //   first orders written by `relayctl plan --vda5050-out`), placed on the
@@ -10,7 +10,11 @@
 //   drawn uniformly from [0.5 V, 0.9 V]; the others drive at V;
 // - a monitor client subscribed to <interface>/v2/<manufacturer>/+/order
 //   checks every order the dispatcher publishes with the library's VDA 5050
-//   2.0 validator (validateOrder), and records the vehicles' states;
+//   2.0 validator (validateOrder), every state with validateState, and, from
+//   the positions the vehicles report, that every vehicle of a service's
+//   chain stands still on its post from the state in which the visitor
+//   reports the service action RUNNING until the one reporting it FINISHED
+//   (--plan: relayctl plan --json output; action ids "t<task>.serve");
 // - on SIGTERM it writes FILE (JSON: orders seen, invalid orders with the
 //   validator's errors, order errors the vehicles reported, slow vehicles)
 //   and exits 0.
@@ -76,10 +80,59 @@ async function main() {
   const slowEvery = Number(args["slow-every"] || 0);
   const seed = Number(args["seed"] || 1);
   const orders = readOrders(args["orders"]);
+  const plan = JSON.parse(fs.readFileSync(args["plan"], "utf8")).plan;
+  // actionId -> the service's chain (serial = robot id), and its progress.
+  const services = new Map();
+  for (const service of plan.services) {
+    services.set(`t${service.task_index}.serve`, {
+      goal: service.goal_id, visitor: service.robot_id, state: "pending",
+      chain: service.chain.map(link => ({ serial: link.robot_id, x: link.position.x || 0, y: link.position.y || 0 })),
+    });
+  }
+  const lastSeen = new Map();  // serial -> {x, y, driving}
 
   const report = {
     vehicles: orders.length, slow_vehicles: [], orders_seen: 0, order_updates_seen: 0, invalid_orders: [],
     states_seen: 0, invalid_states: 0, vehicle_errors: [], max_order_update_id: {},
+    services_total: services.size, services_checked: 0, services_seen_finished: 0, chain_violations: [],
+  };
+  const onPost = (link, where) => {
+    const seen = lastSeen.get(link.serial);
+    if (!seen || seen.driving || Math.hypot(seen.x - link.x, seen.y - link.y) > 0.01) {
+      return `${link.serial} not standing on (${link.x}, ${link.y}) ${where}: ${JSON.stringify(seen)}`;
+    }
+    return "";
+  };
+  const checkChains = (serial, object) => {
+    for (const a of object.actionStates || []) {
+      const service = services.get(a.actionId);
+      if (!service || service.visitor !== serial) continue;
+      if (a.actionStatus === "RUNNING" && service.state === "pending") {
+        service.state = "running";
+        report.services_checked++;
+        for (const link of service.chain) {
+          const v = onPost(link, `when ${a.actionId} (goal ${service.goal}) starts`);
+          if (v) report.chain_violations.push(v);
+        }
+      } else if (a.actionStatus === "FINISHED" && service.state !== "finished") {
+        if (service.state === "pending") report.chain_violations.push(`${a.actionId}: FINISHED, never seen RUNNING`);
+        service.state = "finished";
+        report.services_seen_finished++;
+        for (const link of service.chain) {
+          const v = onPost(link, `when ${a.actionId} (goal ${service.goal}) ends`);
+          if (v) report.chain_violations.push(v);
+        }
+      }
+    }
+    // A chain vehicle that moves while a service it carries runs.
+    for (const [actionId, service] of services) {
+      if (service.state !== "running") continue;
+      for (const link of service.chain) {
+        if (link.serial !== serial) continue;
+        const v = onPost(link, `while ${actionId} (goal ${service.goal}) runs`);
+        if (v) report.chain_violations.push(v);
+      }
+    }
   };
   const monitor = mqtt.connect(brokerUrl, { clientId: `relayplan-e2e-monitor-${process.pid}` });
   await new Promise((resolve, reject) => { monitor.once("connect", resolve); monitor.once("error", reject); });
@@ -105,6 +158,10 @@ async function main() {
     } else {
       report.states_seen++;
       if (!validators.validateState(object)) report.invalid_states++;
+      if (object.agvPosition) {
+        lastSeen.set(object.serialNumber, { x: object.agvPosition.x, y: object.agvPosition.y, driving: object.driving });
+      }
+      checkChains(object.serialNumber, object);
       for (const e of object.errors || []) {
         const key = `${object.serialNumber}: ${e.errorType}: ${e.errorDescription}`;
         if (!report.vehicle_errors.includes(key)) report.vehicle_errors.push(key);

@@ -112,6 +112,7 @@ grep -q "connected to" "$work/dispatch.log" || { cat "$work/dispatch.log"; fail 
 
 # --- 4. the fleet ---------------------------------------------------------------
 node "$here/fleet.js" --broker-port "$port" --interface uagv --manufacturer relayplan --orders "$work/orders" \
+  --plan "$work/plan.json" \
   --speed "$speed" --time-lapse "$time_lapse" --slow-every "$slow_every" --seed 1 --report "$work/report.json" \
   >"$work/fleet.log" 2>&1 &
 fleet_pid=$!
@@ -142,12 +143,18 @@ if report["order_updates_seen"] != summary["order_updates"]:
     problems.append(f"the monitor saw {report['order_updates_seen']} updates, the dispatcher sent {summary['order_updates']}")
 if report["vehicle_errors"]:
     problems.append(f"vehicles reported errors: {report['vehicle_errors'][:5]}")
+if report["chain_violations"]:
+    problems.append(f"{len(report['chain_violations'])} chain violations seen in reported positions: {report['chain_violations'][:5]}")
+if not (report["services_checked"] == report["services_seen_finished"] == report["services_total"] > 0):
+    problems.append(f"of {report['services_total']} services, seen running {report['services_checked']}, "
+                    f"finished {report['services_seen_finished']}")
 if report["invalid_states"]:
     problems.append(f"{report['invalid_states']} state messages fail the validator")
 for p in problems:
     print("  " + p)
 print(f"PASS  {report['orders_seen']} orders ({report['order_updates_seen']} updates) validated on the broker, "
-      f"{report['states_seen']} states, slow vehicles {report['slow_vehicles']}" if not problems else "")
+      f"{report['states_seen']} states, {report['services_checked']} services with their chains standing in the "
+      f"reported positions, slow vehicles {report['slow_vehicles']}" if not problems else "")
 sys.exit(1 if problems else 0)
 EOF
 "$checker" "$map" --resolution 1 "$work/plan.json" "$work/realised.json" --speed-mps "$speed" \
