@@ -176,7 +176,9 @@ class Dispatcher {
         plan_(std::move(plan)),
         release_(std::move(release)),
         online_(release_.orders().size(), false),
-        header_ids_(release_.orders().size(), 0) {
+        header_ids_(release_.orders().size(), 0),
+        base_ends_(release_.orders().size()),
+        last_publish_(release_.orders().size()) {
     for (size_t o = 0; o < release_.orders().size(); ++o) {
       const std::string& robot = release_.orders()[o].robot_id;
       auto it = options_.serials.find(robot);
@@ -245,7 +247,10 @@ class Dispatcher {
         return;
       }
     }
-    if (state->order_id != order.order_id) return;
+    if (state->order_id != order.order_id || state->order_update_id < order.order_update_id) {
+      ResendIfLost(o, *state);
+      if (state->order_id != order.order_id) return;
+    }
     const double now = Now();
     for (const ActionState& action : state->action_states) {
       if (action.action_status == "FAILED") {
@@ -265,6 +270,25 @@ class Dispatcher {
       }
     }
     AdvanceAndPublish(now);
+  }
+
+  // Orders go out with QoS 0: when a vehicle still reports an older order or
+  // orderUpdateId some seconds after the last publication, the order (or an
+  // update stitched on the base the vehicle has) is sent again under the
+  // current orderUpdateId.
+  void ResendIfLost(int o, const VehicleState& state) {
+    constexpr std::chrono::seconds kPatience{3};
+    if (std::chrono::steady_clock::now() - last_publish_[o] < kPatience) return;
+    const vda5050::Order& order = release_.orders()[o];
+    size_t first_node = 0;
+    if (state.order_id == order.order_id) {
+      if (state.order_update_id < 0 || static_cast<size_t>(state.order_update_id) >= base_ends_[o].size()) return;
+      first_node = base_ends_[o][state.order_update_id];
+    }
+    Log(absl::StrFormat("resend to vehicle %s: it reports order %s update %d, the current one is update %d",
+                        serials_[o], state.order_id, state.order_update_id, order.order_update_id));
+    ++resends_;
+    Publish(o, first_node);
   }
 
   void StartMission() {
@@ -290,6 +314,11 @@ class Dispatcher {
   }
 
   void Publish(int o, size_t first_node) {
+    const vda5050::Order& order = release_.orders()[o];
+    // The base each orderUpdateId leaves the vehicle with ends on this node.
+    base_ends_[o].resize(order.order_update_id + 1);
+    base_ends_[o][order.order_update_id] = static_cast<size_t>(release_.released_nodes(o) - 1);
+    last_publish_[o] = std::chrono::steady_clock::now();
     vda5050::MessageHeader header;
     header.header_id = header_ids_[o]++;
     header.timestamp = api::Vda5050Timestamp();
@@ -347,12 +376,12 @@ class Dispatcher {
     std::cout << absl::StrFormat(
                      "{\"result\":%s,\"vehicles\":%d,\"tasks\":%d,\"tasks_ended\":%d,\"planned_mission_s\":%.6f,"
                      "\"realised_mission_s\":%.6f,\"realised_over_planned\":%.6f,\"order_updates\":%d,"
-                     "\"order_updates_per_vehicle\":%.3f,\"order_updates_max\":%d,\"orders_sent\":%d,"
+                     "\"order_updates_per_vehicle\":%.3f,\"order_updates_max\":%d,\"orders_sent\":%d,\"resends\":%d,"
                      "\"states_received\":%d,\"wall_s\":%.3f,\"cpu_s\":%.3f,\"cpu_share_of_one_core\":%.5f}",
                      vda5050::JsonQuote(why), vehicles, plan_.tasks.size(), release_.ended_tasks(),
                      plan_.mission_time_s, realised_mission,
                      plan_.mission_time_s > 0 ? realised_mission / plan_.mission_time_s : 0.0, updates,
-                     vehicles > 0 ? static_cast<double>(updates) / vehicles : 0.0, max_updates, orders_sent_,
+                     vehicles > 0 ? static_cast<double>(updates) / vehicles : 0.0, max_updates, orders_sent_, resends_,
                      states_received_, wall, cpu, wall > 0 ? cpu / wall : 0.0)
               << std::endl;
     return exit_code;
@@ -385,12 +414,15 @@ class Dispatcher {
   std::map<std::string, int> order_of_serial_;
   std::vector<bool> online_;
   std::vector<int> header_ids_;
+  std::vector<std::vector<size_t>> base_ends_;  // per order, by orderUpdateId
+  std::vector<std::chrono::steady_clock::time_point> last_publish_;
   int online_count_ = 0;
   bool started_ = false;
   std::chrono::steady_clock::time_point start_;
   double cpu_at_start_ = 0.0;
   mosquitto* mosq_ = nullptr;
   int orders_sent_ = 0;
+  int resends_ = 0;
   int states_received_ = 0;
   std::string failure_;
 };

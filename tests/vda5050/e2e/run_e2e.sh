@@ -14,7 +14,9 @@
 #      from the vehicles' reports goes through the plan validator
 #      (vda5050_check_realised: dependencies, durations, every service's chain
 #      standing); every goal served; no invalid message, no vehicle error;
-#   6. SIGTERM: a dispatcher waiting for vehicles stops with exit code 4.
+#   6. a vehicle that still reports no order 3 s after it was sent gets it
+#      again (lost_order.js stands in for the fleet); SIGTERM then stops the
+#      dispatcher with exit code 4.
 # Every process is started here and stopped by its PID. Exit 0 pass, 1 fail,
 # 77 skipped (mosquitto, node or npm missing; RELAYPLAN_VDA5050_STRICT=1
 # makes that a failure).
@@ -139,8 +141,9 @@ if report["invalid_orders"]:
     problems.append(f"{len(report['invalid_orders'])} orders fail the VDA 5050 2.0 validator: {report['invalid_orders'][:3]}")
 if report["orders_seen"] != summary["orders_sent"]:
     problems.append(f"the monitor saw {report['orders_seen']} orders, the dispatcher sent {summary['orders_sent']}")
-if report["order_updates_seen"] != summary["order_updates"]:
-    problems.append(f"the monitor saw {report['order_updates_seen']} updates, the dispatcher sent {summary['order_updates']}")
+if not summary["order_updates"] <= report["order_updates_seen"] <= summary["order_updates"] + summary["resends"]:
+    problems.append(f"the monitor saw {report['order_updates_seen']} updates, the dispatcher sent "
+                    f"{summary['order_updates']} (+ {summary['resends']} resent)")
 if report["vehicle_errors"]:
     problems.append(f"vehicles reported errors: {report['vehicle_errors'][:5]}")
 if report["chain_violations"]:
@@ -161,11 +164,14 @@ EOF
   --service-time-s "$service" >"$work/check.json" || { cat "$work/check.json"; fail "the realised timeline"; }
 echo "PASS  realised timeline: $(cat "$work/check.json")"
 
-# --- 6. SIGTERM -------------------------------------------------------------------
+# --- 6. a lost order is sent again; SIGTERM ----------------------------------------
 "$dispatch" --plan "$work/plan.json" --broker-port "$port" --timeout-s 60 >"$work/term.json" 2>"$work/term.log" &
 term_pid=$!
 pids+=("$term_pid")
 for _ in $(seq 100); do grep -q "connected to" "$work/term.log" && break; sleep 0.1; done
+node "$here/lost_order.js" --broker-port "$port" --interface uagv --manufacturer relayplan --orders "$work/orders" \
+  >"$work/lost.json" 2>&1 || { cat "$work/lost.json" "$work/term.log"; fail "a lost order was not sent again"; }
+echo "PASS  a vehicle still without its order gets it again: $(cat "$work/lost.json")"
 kill -TERM "$term_pid"
 term_rc=""
 for _ in $(seq 100); do
@@ -173,7 +179,7 @@ for _ in $(seq 100); do
   sleep 0.1
 done
 [ "$term_rc" = 4 ] || { cat "$work/term.log"; fail "SIGTERM: the dispatcher exit code is '$term_rc', expected 4"; }
-echo "PASS  SIGTERM stops a waiting dispatcher with exit code 4"
+echo "PASS  SIGTERM stops a running dispatcher with exit code 4"
 
 kill -TERM "$broker_pid"; wait "$broker_pid" 2>/dev/null
 echo "PASS  vda5050 end-to-end"
