@@ -87,6 +87,11 @@ absl::StatusOr<std::vector<Order>> BuildOrders(const Plan& plan, const OrderOpti
     if (task.robot < 0 || task.robot >= robot_count) {
       return absl::FailedPreconditionError(absl::StrCat("tasks[", i, "]: robot ", task.robot, " is out of range"));
     }
+    for (int dep : task.depends_on) {
+      if (dep < 0 || static_cast<size_t>(dep) >= plan.tasks.size() || dep == task.id) {
+        return absl::FailedPreconditionError(absl::StrCat("tasks[", i, "]: dependency ", dep, " is no other task"));
+      }
+    }
     if (task.kind == TaskKind::kGo && task.path.size() < 2) {
       return absl::FailedPreconditionError(absl::StrCat("tasks[", i, "]: a GO needs at least two path points"));
     }

@@ -106,8 +106,8 @@ struct OrderOptions {
 // except the start node; apply Release() for the base of the first order.
 // InvalidArgument naming the field for an empty map_id or
 // service_action_type; FailedPrecondition naming the task for a task whose
-// id is not its index, whose robot is out of range, or a GO with fewer than
-// two points.
+// id is not its index, whose robot is out of range, with a dependency that is
+// no other task of the plan, or a GO with fewer than two points.
 [[nodiscard]] absl::StatusOr<std::vector<Order>> BuildOrders(const Plan& plan, const OrderOptions& options);
 
 // Which tasks may be released when the tasks with ended[id] have ended

@@ -255,6 +255,10 @@ TEST(BuildOrders, RefusesBadOptionsAndGraphs) {
   EXPECT_THAT(BuildOrders(plan, Options()).status(),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("tasks[2]: robot 5")));
   plan = TwoRobotPlan();
+  plan.tasks[1].depends_on = {9};
+  EXPECT_THAT(BuildOrders(plan, Options()).status(),
+              StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("tasks[1]: dependency 9 is no other task")));
+  plan = TwoRobotPlan();
   plan.tasks[0].path.resize(1);
   EXPECT_THAT(BuildOrders(plan, Options()).status(),
               StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("tasks[0]: a GO needs")));
