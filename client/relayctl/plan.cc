@@ -1,4 +1,7 @@
 // relayctl plan: the whole pipeline (Algorithm 1) in one call.
+#include <optional>
+#include <string>
+
 #include "client/cli_inputs.h"
 #include "client/cli_output.h"
 #include "client/progress.h"
@@ -6,6 +9,7 @@
 #include "client/relayctl/command.h"
 #include "client/relayctl/outputs.h"
 #include "client/relayctl/request_flags.h"
+#include "client/vda5050_out.h"
 #include "core/common/status_macros.h"
 
 namespace relayplan::client {
@@ -32,12 +36,18 @@ absl::Status RunPlan(const CliFlags& flags) {
   request.set_strategy(strategy);
   request.set_comm_range_m(range);
   SetExecutionFields(execution, request);
+  const std::optional<std::string> vda5050_out = flags.String("vda5050-out");
+  if (vda5050_out.has_value()) {
+    request.mutable_vda5050()->set_include_orders(true);
+    request.mutable_vda5050()->set_map_id(flags.String("vda5050-map-id").value_or(""));
+  }
   SetTimeout(backend.timeout, request.mutable_timeout());
   progress.SetStage(backend.WaitingStage());
   auto response = backend.client->PlanDeployment(request);
   progress.Stop();
   if (!response.ok()) return response.status();
   RELAYPLAN_RETURN_IF_ERROR(WritePlanFiles(flags, map, response->tree(), response->plan()));
+  if (vda5050_out.has_value()) RELAYPLAN_RETURN_IF_ERROR(WriteVda5050Orders(*vda5050_out, *response));
   return PrintResponse(flags, *response, Summarise(*response));
 }
 
@@ -46,10 +56,11 @@ absl::Status RunPlan(const CliFlags& flags) {
 Command PlanCommand() {
   return {{"plan"},
           Union({kMapFlags, kRemoteFlags, kGoalFlags, kRobotFlags},
-                {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "svg", "png", "html"}),
+                {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "svg", "png", "html",
+                 "vda5050-out", "vda5050-map-id"}),
           "relayctl plan (map flags) --bs ... (goals) (robots) [--strategy S1..S8|C1..C9|auto] [--range-m R]\n"
           "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]\n"
-          "  [--html FILE] [--local | --server HOST:PORT]\n"
+          "  [--html FILE] [--vda5050-out DIR [--vda5050-map-id ID]] [--local | --server HOST:PORT]\n"
           "  the whole pipeline (Algorithm 1) in one call; the default strategy is auto, the default execution\n"
           "  pipelined (auto then tries every strategy in both modes; paper: only in the paper's mode)\n",
           RunPlan};
