@@ -102,7 +102,8 @@ relayplan_cc_library(NAME proto
 set(RELAYPLAN_API_CORE_DEPS relayplan::common relayplan::memory_budget relayplan::grid relayplan::order relayplan::planner)
 relayplan_cc_library(NAME api
   HDRS api/field_violations.h api/fleet_conversion.h api/grid_conversion.h api/relay_tree_conversion.h
-       api/order_conversion.h api/plan_conversion.h api/request_defaults.h api/strategy.h api/json.h
+       api/order_conversion.h api/plan_conversion.h api/request_conversion.h api/request_defaults.h api/request_limits.h api/strategy.h api/json.h
   SRCS api/field_violations.cc api/fleet_conversion.cc api/grid_conversion.cc api/relay_tree_conversion.cc
-       api/order_conversion.cc api/plan_conversion.cc api/strategy.cc api/json.cc
-  DEPS relayplan::proto ${RELAYPLAN_API_CORE_DEPS} absl::flat_hash_set absl::strings)
+       api/order_conversion.cc api/plan_conversion.cc api/request_conversion.cc api/request_limits.cc api/strategy.cc api/json.cc
+  DEPS relayplan::proto ${RELAYPLAN_API_CORE_DEPS} absl::flat_hash_map absl::flat_hash_set absl::str_format absl::strings
+       absl::status absl::statusor)

@@ -2,9 +2,9 @@
 # server_runner.cc, http_gateway.cc, status_conversion.cc, call_budget.cc and main.cc include
 # gRPC headers; the rest is plain C++ on absl and protobuf messages.
 relayplan_cc_library(NAME server_components
-  HDRS concurrency_limiter.h json_log.h map_cache.h request_limits.h request_validation.h
+  HDRS concurrency_limiter.h json_log.h map_cache.h request_limits.h
        server_metrics.h status_conversion.h call_budget.h
-  SRCS concurrency_limiter.cc json_log.cc map_cache.cc request_limits.cc request_validation.cc
+  SRCS concurrency_limiter.cc json_log.cc map_cache.cc request_limits.cc
        server_metrics.cc status_conversion.cc call_budget.cc
   DEPS relayplan::api relayplan::proto relayplan::planner relayplan::relay relayplan::comm relayplan::fmm relayplan::grid relayplan::common absl::flat_hash_map absl::flat_hash_set
        absl::str_format absl::strings absl::status absl::statusor gRPC::grpc++ prometheus-cpp::pull

@@ -1,29 +1,8 @@
 #include "server/call_budget.h"
 
-#include "absl/strings/str_cat.h"
 #include "grpcpp/server_context.h"
 
 namespace relayplan::server {
-
-std::optional<std::chrono::nanoseconds> TimeoutFromProto(const google::protobuf::Duration& timeout, bool present,
-                                                         std::string_view path, api::ViolationCollector& violations) {
-  if (!present) return std::nullopt;
-  const int64_t seconds = timeout.seconds();
-  const int32_t nanos = timeout.nanos();
-  if (nanos <= -1000000000 || nanos >= 1000000000 || (seconds > 0 && nanos < 0) || (seconds < 0 && nanos > 0) ||
-      seconds > 315576000000 || seconds < -315576000000) {
-    violations.Add(std::string(path), absl::StrCat("is not a valid duration (seconds ", seconds, ", nanos ", nanos, ")"));
-    return std::nullopt;
-  }
-  if (seconds < 0 || nanos < 0) {
-    violations.Add(std::string(path), "must not be negative");
-    return std::nullopt;
-  }
-  if (seconds == 0 && nanos == 0) return std::nullopt;
-  // Beyond ~292 years nanoseconds overflow; such a budget is no budget.
-  if (seconds > int64_t{9000000000}) return std::nullopt;
-  return std::chrono::seconds(seconds) + std::chrono::nanoseconds(nanos);
-}
 
 StopCondition::Clock::time_point EffectiveDeadline(std::chrono::system_clock::time_point grpc_deadline,
                                                    std::optional<std::chrono::nanoseconds> timeout,

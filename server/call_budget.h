@@ -9,23 +9,14 @@
 
 #include <chrono>
 #include <optional>
-#include <string_view>
 
 #include "core/common/stop_condition.h"
-#include "google/protobuf/duration.pb.h"
-#include "proto/api/field_violations.h"
 
 namespace grpc {
 class ServerContext;
 }  // namespace grpc
 
 namespace relayplan::server {
-
-// The request's `timeout`: nullopt when unset or zero; a violation at `path`
-// when negative or malformed (nanos outside ±999999999 or of the other sign).
-[[nodiscard]] std::optional<std::chrono::nanoseconds> TimeoutFromProto(const google::protobuf::Duration& timeout,
-                                                                       bool present, std::string_view path,
-                                                                       api::ViolationCollector& violations);
 
 // The earlier of `grpc_deadline` (system clock; time_point::max() for none)
 // and steady_now + timeout, on the steady clock.

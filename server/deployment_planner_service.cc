@@ -18,7 +18,7 @@
 #include "relayplan/v1/planner_service.grpc.pb.h"
 #include "server/call_budget.h"
 #include "server/json_log.h"
-#include "server/request_validation.h"
+#include "proto/api/request_conversion.h"
 #include "server/status_conversion.h"
 
 namespace relayplan::server {
@@ -175,7 +175,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
   absl::Status Handle(grpc::ServerContext& context, const Request& request, Response& response,
                       CallScope& scope, Solve solve) {
     RELAYPLAN_ASSIGN_OR_RETURN(ConcurrencyLimiter::Permit permit, deps_.limiter->TryAcquire());
-    RELAYPLAN_ASSIGN_OR_RETURN(auto call, ValidateRequest(request, deps_.limits, *deps_.map_cache));
+    RELAYPLAN_ASSIGN_OR_RETURN(auto call, api::FromProto(request, *deps_.map_cache, deps_.limits));
     scope.set_digest(call.map.grid->digest());
     relayplan::v1::Metrics& metrics = *response.mutable_metrics();
     AddStage(metrics, "validate", MillisecondsSince(scope.start()), call.map.cache_hit ? 1 : 0,
@@ -192,7 +192,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                                   const relayplan::v1::ComputeRelayTreeRequest& request,
                                   relayplan::v1::ComputeRelayTreeResponse& response, CallScope& scope) {
     return Handle(context, request, response, scope,
-                  [&](const ComputeRelayTreeCall& call, const StopCondition& stop,
+                  [&](const api::ComputeRelayTreeCall& call, const StopCondition& stop,
                       relayplan::v1::Metrics& metrics) -> absl::Status {
                     RELAYPLAN_ASSIGN_OR_RETURN(TreeResult result,
                                                api::WithFieldViolation(deps_.pipeline->ComputeRelayTree(
@@ -207,7 +207,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                                const relayplan::v1::OrderClustersRequest& request,
                                relayplan::v1::OrderClustersResponse& response, CallScope& scope) {
     return Handle(context, request, response, scope,
-                  [&](const OrderClustersCall& call, const StopCondition& stop,
+                  [&](const api::OrderClustersCall& call, const StopCondition& stop,
                       relayplan::v1::Metrics& metrics) -> absl::Status {
                     RELAYPLAN_ASSIGN_OR_RETURN(OrderResult result,
                                                api::WithFieldViolation(deps_.pipeline->OrderClusters(
@@ -223,7 +223,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
   absl::Status DoAllocate(grpc::ServerContext& context, const relayplan::v1::AllocateRequest& request,
                           relayplan::v1::AllocateResponse& response, CallScope& scope) {
     return Handle(context, request, response, scope,
-                  [&](const AllocateCall& call, const StopCondition& stop,
+                  [&](const api::AllocateCall& call, const StopCondition& stop,
                       relayplan::v1::Metrics& metrics) -> absl::Status {
                     RELAYPLAN_ASSIGN_OR_RETURN(
                         AllocateResult result,
@@ -239,7 +239,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                                 const relayplan::v1::PlanDeploymentRequest& request,
                                 relayplan::v1::PlanDeploymentResponse& response, CallScope& scope) {
     return Handle(context, request, response, scope,
-                  [&](const PlanDeploymentCall& call, const StopCondition& stop,
+                  [&](const api::PlanDeploymentCall& call, const StopCondition& stop,
                       relayplan::v1::Metrics& metrics) -> absl::Status {
                     RELAYPLAN_ASSIGN_OR_RETURN(PlanResult result,
                                                api::WithFieldViolation(deps_.pipeline->PlanDeployment(

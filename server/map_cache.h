@@ -21,6 +21,7 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "core/grid/occupancy_grid.h"
+#include "proto/api/request_conversion.h"
 
 namespace relayplan::server {
 
@@ -34,7 +35,8 @@ struct MapCacheStats {
   int64_t max_bytes = 0;
 };
 
-class MapCache {
+// The server's api::MapResolver: requests resolve their maps through it.
+class MapCache final : public api::MapResolver {
  public:
   explicit MapCache(int64_t max_bytes);
   MapCache(const MapCache&) = delete;
@@ -45,12 +47,12 @@ class MapCache {
 
   // The grid with this digest (made most recently used), or null; counts a
   // hit or a miss.
-  [[nodiscard]] std::shared_ptr<const OccupancyGrid> Find(std::string_view digest);
+  [[nodiscard]] std::shared_ptr<const OccupancyGrid> Find(std::string_view digest) override;
 
   // Adds `grid` under its digest and returns the cached entry (an equal grid
   // already cached is kept and returned). Evicts least recently used entries
   // to stay within the bound.
-  std::shared_ptr<const OccupancyGrid> Insert(OccupancyGrid grid);
+  std::shared_ptr<const OccupancyGrid> Insert(OccupancyGrid grid) override;
 
   [[nodiscard]] MapCacheStats stats() const;
 

@@ -3,29 +3,9 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
-#include "google/rpc/error_details.pb.h"
 #include "proto/status_details.h"
 
 namespace relayplan::server {
-
-absl::Status CheckLimit(std::string_view field, std::string_view limit, int64_t requested, int64_t maximum) {
-  if (requested <= maximum) return absl::OkStatus();
-  const absl::string_view field_view(field.data(), field.size());
-  const absl::string_view limit_view(limit.data(), limit.size());
-  const std::string description =
-      absl::StrCat("has ", requested, ", above this server's limit of ", maximum, " (--", limit_view, ")");
-  absl::Status status = ErrorWithInfo(absl::StatusCode::kInvalidArgument, absl::StrCat(field_view, ": ", description),
-                                      error_reason::kLimitExceeded,
-                                      {{"limit", std::string(limit_view)},
-                                       {"maximum", absl::StrCat(maximum)},
-                                       {"requested", absl::StrCat(requested)}});
-  google::rpc::BadRequest bad_request;
-  auto* violation = bad_request.add_field_violations();
-  violation->set_field(std::string(field_view));
-  violation->set_description(description);
-  AttachDetail(status, bad_request);
-  return status;
-}
 
 absl::Status CheckResponseSize(size_t response_bytes, int64_t max_message_bytes) {
   if (static_cast<int64_t>(response_bytes) <= max_message_bytes) return absl::OkStatus();

@@ -1,7 +1,6 @@
-// Request limits (flags --max_cells, --max_goals, --max_robots): a request
-// beyond one is INVALID_ARGUMENT with ErrorInfo LIMIT_EXCEEDED, metadata
-// "limit" (the flag name), "maximum" and "requested", and a BadRequest field
-// violation on the field (DESIGN.md "Service").
+// The server's limits: the request limits (flags --max_cells, --max_goals,
+// --max_robots; checked by the request conversion, proto/api/request_limits.h)
+// and the response size (--max_message_bytes).
 //
 // Thread safety: plain values and free functions.
 #ifndef RELAYPLAN_SERVER_REQUEST_LIMITS_H_
@@ -9,23 +8,15 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <string_view>
 
 #include "absl/status/status.h"
+#include "proto/api/request_limits.h"
 
 namespace relayplan::server {
 
-struct RequestLimits {
-  int64_t max_cells = int64_t{16} << 20;  // width x height of a grid
-  int64_t max_goals = 10000;
-  int64_t max_robots = 1000;
-};
-
-// OK when requested <= maximum; else the LIMIT_EXCEEDED error for `field`
-// (a request field path such as "goals") and `limit` (the flag name without
-// dashes, e.g. "max_goals").
-[[nodiscard]] absl::Status CheckLimit(std::string_view field, std::string_view limit, int64_t requested,
-                                      int64_t maximum);
+// The request conversion checks these (proto/api); the server's flags set them.
+using api::CheckLimit;
+using api::RequestLimits;
 
 // OK when a response of `response_bytes` (serialized) fits in
 // `max_message_bytes` (--max_message_bytes); else INVALID_ARGUMENT with

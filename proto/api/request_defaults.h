@@ -1,5 +1,5 @@
 // The defaults of relayplan.v1 requests: what a field left at 0 (proto3's
-// default) means. The request conversion (server/request_validation.h) is
+// default) means. The request conversion (request_conversion.h) is
 // the one place that applies them; relayctl --local goes through the same
 // service, so it applies the same.
 #ifndef RELAYPLAN_PROTO_API_REQUEST_DEFAULTS_H_

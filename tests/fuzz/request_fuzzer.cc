@@ -12,7 +12,7 @@
 #include "relayplan/v1/planner_service.pb.h"
 #include "server/map_cache.h"
 #include "server/request_limits.h"
-#include "server/request_validation.h"
+#include "proto/api/request_conversion.h"
 
 namespace {
 
@@ -36,7 +36,7 @@ void Validate(const uint8_t* data, size_t size, MapCache& cache) {
   if (!request.ParseFromArray(data, static_cast<int>(size))) return;  // the transport refuses these (see server)
   RequestLimits limits;
   limits.max_cells = int64_t{1} << 20;  // keep each input quick
-  CheckCode(relayplan::server::ValidateRequest(request, limits, cache).status());
+  CheckCode(relayplan::api::FromProto(request, cache, limits).status());
 }
 
 }  // namespace
