@@ -1,9 +1,16 @@
 # relayplan::mission: event-driven execution of a cluster order, the plan
 # validator and the mission-time lower bound (paper Sect. 5.1 and 6).
+# relayplan::plan: the plan's value types (robots, schedules, tasks) and their
+# names, shared by core/team and the executor.
+relayplan_cc_library(NAME plan
+  HDRS plan.h
+  SRCS plan.cc
+  DEPS relayplan::relay relayplan::common)
+
 relayplan_cc_library(NAME mission
-  HDRS plan.h delay_simulator.h dispatch_policy.h executor.h lower_bound.h plan_validator.h task_graph.h travel_table.h
+  HDRS delay_simulator.h dispatch_policy.h executor.h lower_bound.h plan_validator.h task_graph.h travel_table.h
   SRCS delay_simulator.cc dispatch_policy.cc executor.cc lower_bound.cc plan_validator.cc task_graph.cc travel_table.cc
-  DEPS relayplan::relay relayplan::order relayplan::allocate relayplan::fmm relayplan::comm relayplan::grid
+  DEPS relayplan::plan relayplan::team relayplan::relay relayplan::order relayplan::allocate relayplan::fmm relayplan::comm relayplan::grid
        relayplan::common relayplan::memory_budget Eigen3::Eigen absl::status absl::statusor absl::span
        absl::flat_hash_map
   PRIVATE_DEPS absl::strings)

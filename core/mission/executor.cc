@@ -20,6 +20,7 @@
 #include "core/mission/lower_bound.h"
 #include "core/mission/task_graph.h"
 #include "core/mission/travel_table.h"
+#include "core/team/team_admission.h"
 
 namespace relayplan {
 namespace {
@@ -749,147 +750,18 @@ class Mission {
   Plan plan_;
 };
 
+// The order covers the tree (core/order) and `cluster_distance` is its CD.
 absl::Status ValidateOrderForTree(const RelayTree& tree, const ClusterOrder& order,
                                   const Eigen::MatrixXd& cluster_distance) {
   const int k = static_cast<int>(tree.clusters.size());
-  if (order.map_digest != tree.map_digest) {
-    return absl::InvalidArgumentError("order: it was made for another map than the tree");
-  }
   if (cluster_distance.rows() != k + 1 || cluster_distance.cols() != k + 1) {
     return absl::InvalidArgumentError(
         absl::StrCat("cluster_distance: must be ", k + 1, " x ", k + 1, " for a tree of ", k, " clusters"));
   }
-  if (order.graph) {
-    if (!order.policy) return absl::InvalidArgumentError("order.policy: a concurrent order needs a policy");
-    if (static_cast<int>(order.graph->parent.size()) != k || static_cast<int>(order.graph->level.size()) != k) {
-      return absl::InvalidArgumentError(absl::StrCat("order.graph: must have a parent and a level for each of the ",
-                                                     k, " clusters"));
-    }
-    for (int c = 0; c < k; ++c) {
-      const int parent = order.graph->parent[c];
-      if (parent != kBaseStationParent && (parent < 0 || parent >= k || parent == c)) {
-        return absl::InvalidArgumentError(absl::StrCat("order.graph.parent[", c, "]: ", parent, " is not a cluster"));
-      }
-    }
-    return absl::OkStatus();
-  }
-  std::vector<int> seen(k, 0);
-  if (static_cast<int>(order.sequence.size()) != k) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("order.sequence: has ", order.sequence.size(), " clusters, the tree ", k));
-  }
-  for (int c : order.sequence) {
-    if (c < 0 || c >= k || seen[c]++) {
-      return absl::InvalidArgumentError(absl::StrCat("order.sequence: cluster ", c, " is unknown or repeated"));
-    }
-  }
-  return absl::OkStatus();
+  return CheckOrderCoversTree(order, tree);
 }
 
 }  // namespace
-
-const char* RobotRoleName(RobotRole role) {
-  switch (role) {
-    case RobotRole::kIdle:
-      return "idle";
-    case RobotRole::kRelay:
-      return "relay";
-    case RobotRole::kPrimary:
-      return "primary";
-  }
-  return "unknown";
-}
-
-absl::Status ValidateMissionInput(const OccupancyGrid& grid, absl::Span<const Robot> robots,
-                                  const MissionOptions& options) {
-  if (!std::isfinite(options.speed_mps) || options.speed_mps <= 0.0) {
-    return absl::InvalidArgumentError(absl::StrCat("speed_mps: must be a positive number of m/s, got ",
-                                                   options.speed_mps));
-  }
-  if (!std::isfinite(options.service_time_s) || options.service_time_s < 0.0) {
-    return absl::InvalidArgumentError(absl::StrCat("service_time_s: must be zero or more seconds, got ",
-                                                   options.service_time_s));
-  }
-  if (robots.empty()) return absl::InvalidArgumentError("robots: at least one robot is required");
-  std::unordered_map<std::string, size_t> seen;
-  for (size_t i = 0; i < robots.size(); ++i) {
-    const Robot& robot = robots[i];
-    if (robot.id.empty()) return absl::InvalidArgumentError(absl::StrCat("robots[", i, "].id: must not be empty"));
-    auto [it, inserted] = seen.emplace(robot.id, i);
-    if (!inserted) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("robots[", i, "].id: \"", robot.id, "\" repeats robots[", it->second, "].id"));
-    }
-    if (!IsFinite(robot.start)) {
-      return absl::InvalidArgumentError(absl::StrCat("robots[", i, "].start: coordinates must be finite numbers"));
-    }
-    const std::optional<Cell> cell = grid.WorldToCell(robot.start);
-    if (!cell) return absl::InvalidArgumentError(absl::StrCat("robots[", i, "].start: is outside the map"));
-    if (grid.IsBlocked(cell->x, cell->y)) {
-      return absl::InvalidArgumentError(absl::StrCat("robots[", i, "].start: is on a blocked cell"));
-    }
-  }
-  return absl::OkStatus();
-}
-
-std::vector<bool> RobotsReachingBaseStation(const OccupancyGrid& grid, const RelayTree& tree,
-                                            absl::Span<const Robot> robots) {
-  // Breadth-first search from the BS that stops once every robot's cell is
-  // met (robots usually start at the BS, so it rarely leaves the first cell).
-  std::vector<uint8_t> state(grid.cell_count(), 0);  // 1 seen, bit 2: a robot's cell
-  constexpr uint8_t kSeen = 1;
-  constexpr uint8_t kWanted = 2;
-  std::vector<CellIndex> robot_cells(robots.size(), -1);
-  int wanted = 0;
-  for (size_t r = 0; r < robots.size(); ++r) {
-    const std::optional<Cell> cell = grid.WorldToCell(robots[r].start);
-    if (!cell) continue;
-    robot_cells[r] = grid.Index(*cell);
-    if (!(state[robot_cells[r]] & kWanted)) {
-      state[robot_cells[r]] |= kWanted;
-      ++wanted;
-    }
-  }
-  const CellIndex bs = tree.base_station_cell.index;
-  std::vector<CellIndex> queue;
-  if (bs >= 0 && bs < grid.cell_count() && grid.IsFree(bs)) {
-    queue.push_back(bs);
-    state[bs] |= kSeen;
-  }
-  for (size_t head = 0; head < queue.size() && wanted > 0; ++head) {
-    const CellIndex c = queue[head];
-    if (state[c] & kWanted) --wanted;
-    const Cell cell = grid.CellOf(c);
-    for (const Cell& n : {Cell{cell.x + 1, cell.y}, Cell{cell.x - 1, cell.y}, Cell{cell.x, cell.y + 1},
-                          Cell{cell.x, cell.y - 1}}) {
-      if (!grid.InBounds(n.x, n.y)) continue;
-      const CellIndex index = grid.Index(n);
-      if ((state[index] & kSeen) || grid.IsBlocked(index)) continue;
-      state[index] |= kSeen;
-      queue.push_back(index);
-    }
-  }
-  std::vector<bool> result(robots.size(), false);
-  for (size_t r = 0; r < robots.size(); ++r) result[r] = robot_cells[r] >= 0 && (state[robot_cells[r]] & kSeen);
-  return result;
-}
-
-RelayTree PruneClustersForTeam(const RelayTree& tree, int usable_robots) {
-  RelayTree pruned = tree;
-  pruned.clusters.clear();
-  for (const Cluster& cluster : tree.clusters) {
-    if (cluster.relays_required() + 1 > usable_robots) {
-      for (int goal : cluster.goals) pruned.unserved.push_back({goal, UnservedReason::kTeamTooSmall});
-      continue;
-    }
-    Cluster kept = cluster;
-    kept.id = static_cast<int>(pruned.clusters.size());
-    pruned.clusters.push_back(std::move(kept));
-  }
-  std::sort(pruned.unserved.begin(), pruned.unserved.end(),
-            [](const UnservedGoal& a, const UnservedGoal& b) { return a.goal < b.goal; });
-  return pruned;
-}
 
 namespace {
 
@@ -897,17 +769,15 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
                                      const ClusterOrder& order, const Eigen::MatrixXd& cluster_distance,
                                      const MissionOptions& options, FieldCache& cache, const StopCondition& stop,
                                      const TravelTable* table, bool paper, bool pipelined) {
-  RELAYPLAN_RETURN_IF_ERROR(ValidateMissionInput(grid, robots, options));
+  RELAYPLAN_RETURN_IF_ERROR(ValidateTeamInput(robots, options));
   if (tree.map_digest != grid.digest()) return absl::InvalidArgumentError("tree: it was made for another map");
   RELAYPLAN_RETURN_IF_ERROR(ValidateOrderForTree(tree, order, cluster_distance));
-  const std::vector<bool> reaching = RobotsReachingBaseStation(grid, tree, robots);
-  const int usable = static_cast<int>(std::count(reaching.begin(), reaching.end(), true));
-  for (size_t c = 0; c < tree.clusters.size(); ++c) {
-    if (tree.clusters[c].relays_required() + 1 > usable) {
-      return absl::InvalidArgumentError(absl::StrCat("tree.clusters[", c, "]: needs ",
-                                                     tree.clusters[c].relays_required() + 1, " robots, only ",
-                                                     usable, " reach the BS (prune it first)"));
-    }
+  const TeamAdmission admission = AdmitTeam(grid, tree, robots);
+  RELAYPLAN_RETURN_IF_ERROR(CheckTeamPlaced(admission));
+  for (const int c : PruneClustersForTeam(tree, admission.usable).removed_clusters) {
+    return absl::InvalidArgumentError(absl::StrCat("tree.clusters[", c, "]: needs ",
+                                                   tree.clusters[c].relays_required() + 1, " robots, only ",
+                                                   admission.usable, " reach the BS (prune it first)"));
   }
   std::optional<TravelTable> own_table;
   if (table == nullptr) {

@@ -6,7 +6,7 @@
 // Rules, as DESIGN.md fixes them:
 // - Robots whose start cell is not connected to the BS take no part.
 //   Every cluster must fit the rest of the team (relays + 1 visitor); use
-//   PruneClustersForTeam first.
+//   PruneClustersForTeam (core/team) first.
 // - A cluster is open from the moment robots are sent to all its relay
 //   positions (the chain BS -> x_mc, then x_mc); it is ready once they all
 //   stand there, and done when all its primary goals are served; then all its
@@ -75,21 +75,6 @@
 #include "core/relay/relay_tree.h"
 
 namespace relayplan {
-
-// Checks robots and options (InvalidArgument naming "robots[i].start",
-// "robots[i].id", "robots", "speed_mps", "service_time_s").
-[[nodiscard]] absl::Status ValidateMissionInput(const OccupancyGrid& grid, absl::Span<const Robot> robots,
-                                                const MissionOptions& options);
-
-// Per robot: whether its start cell is 4-connected by free cells to the BS
-// cell of `tree`. Preconditions: ValidateMissionInput is OK.
-[[nodiscard]] std::vector<bool> RobotsReachingBaseStation(const OccupancyGrid& grid, const RelayTree& tree,
-                                                          absl::Span<const Robot> robots);
-
-// The tree without the clusters whose relays + 1 exceed `usable_robots`;
-// their goals become unserved "team too small", the remaining clusters are
-// renumbered in order (ids stay their indices). usable_robots >= 0.
-[[nodiscard]] RelayTree PruneClustersForTeam(const RelayTree& tree, int usable_robots);
 
 // Runs the mission. `cluster_distance` is the (K+1)×(K+1) CD matrix the order
 // was made from (vertex 0 the BS), used for graph-order ties. `table` is the

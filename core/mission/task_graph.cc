@@ -9,28 +9,6 @@
 
 namespace relayplan {
 
-const char* TaskKindName(TaskKind kind) {
-  switch (kind) {
-    case TaskKind::kGo:
-      return "go";
-    case TaskKind::kHold:
-      return "hold";
-    case TaskKind::kServe:
-      return "serve";
-  }
-  return "unknown";
-}
-
-const char* ExecutionModeName(ExecutionMode mode) {
-  switch (mode) {
-    case ExecutionMode::kPipelined:
-      return "pipelined";
-    case ExecutionMode::kPaper:
-      return "paper";
-  }
-  return "unknown";
-}
-
 std::vector<double> NominalDurations(absl::Span<const Task> tasks, const MissionOptions& options) {
   std::vector<double> durations(tasks.size(), 0.0);
   for (size_t i = 0; i < tasks.size(); ++i) {

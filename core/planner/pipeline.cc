@@ -107,8 +107,9 @@ absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitAndCost(const OccupancyGrid& g
   admitted.admission = AdmitTeam(grid, tree, robots);
   admitted.placed = PlacedRobots(robots, admitted.admission);
   admitted.team.usable_robots = admitted.admission.usable;
-  admitted.team.removed_clusters = ClustersTooBigForTeam(tree, admitted.team.usable_robots);
-  admitted.team.tree = PruneClustersForTeam(tree, admitted.team.usable_robots);
+  PrunedTree pruned = PruneClustersForTeam(tree, admitted.team.usable_robots);
+  admitted.team.tree = std::move(pruned.tree);
+  admitted.team.removed_clusters = std::move(pruned.removed_clusters);
   if (admitted.team.tree.clusters.empty()) return admitted;
   StageTimer timer(kStageClusterCosts, [this] { return Counts(); }, &timings);
   RELAYPLAN_ASSIGN_OR_RETURN(admitted.table,

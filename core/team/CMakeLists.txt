@@ -3,5 +3,5 @@
 relayplan_cc_library(NAME team
   HDRS team_admission.h
   SRCS team_admission.cc
-  DEPS relayplan::mission relayplan::relay relayplan::grid relayplan::common absl::status absl::span
+  DEPS relayplan::plan relayplan::relay relayplan::grid relayplan::common absl::status absl::span
   PRIVATE_DEPS absl::strings absl::flat_hash_map)

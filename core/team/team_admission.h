@@ -13,7 +13,7 @@
 // outside the map or on a blocked cell is not bad input: it is excluded.
 //
 // Cost: AdmitTeam is one breadth-first search from the BS that stops once
-// every robot's cell is met.
+// every robot's cell is met (RobotsReachingBaseStation).
 // Thread safety: free functions on values.
 #ifndef RELAYPLAN_CORE_TEAM_TEAM_ADMISSION_H_
 #define RELAYPLAN_CORE_TEAM_TEAM_ADMISSION_H_
@@ -46,15 +46,36 @@ struct TeamAdmission {
 [[nodiscard]] TeamAdmission AdmitTeam(const OccupancyGrid& grid, const RelayTree& tree,
                                       absl::Span<const Robot> robots);
 
-// Ids (indices into tree.clusters) of the clusters whose relays + 1 exceed
-// `usable_robots`, ascending.
-[[nodiscard]] std::vector<int> ClustersTooBigForTeam(const RelayTree& tree, int usable_robots);
+// OK when every robot of the admission stands on a free cell of the map;
+// else InvalidArgument naming {"robots", r, "start"} of the first that does
+// not (for callers that take an admitted team, such as the executor).
+[[nodiscard]] absl::Status CheckTeamPlaced(const TeamAdmission& admission);
+
+// Per robot: whether its start cell is 4-connected by free cells to the BS
+// cell of `tree` (false outside the map or on a blocked cell). One
+// breadth-first search from the BS that stops once every robot's cell is met.
+[[nodiscard]] std::vector<bool> RobotsReachingBaseStation(const OccupancyGrid& grid, const RelayTree& tree,
+                                                          absl::Span<const Robot> robots);
+
+struct PrunedTree {
+  // The tree without the removed clusters; their goals unserved "team too
+  // small" (sorted by goal), the remaining clusters renumbered in order (ids
+  // stay their indices).
+  RelayTree tree;
+  // Ids in the input tree of the clusters whose relays + 1 exceed the usable
+  // robots, ascending.
+  std::vector<int> removed_clusters;
+};
+
+// The clusters a team of `usable_robots` (>= 0) can serve.
+[[nodiscard]] PrunedTree PruneClustersForTeam(const RelayTree& tree, int usable_robots);
 
 // `plan`, made for the robots admission.placed (in that order), restated for
 // the whole team of the request: one schedule per robot in request order,
 // robot indices in services and chains renumbered, the excluded robots
 // without segments and with their reason.
-[[nodiscard]] Plan PlanForWholeTeam(Plan plan, absl::Span<const Robot> robots, const TeamAdmission& admission);
+[[nodiscard]] Plan PlanForWholeTeam(Plan plan, absl::Span<const Robot> robots,
+                                    const TeamAdmission& admission);
 
 // The robots admission.placed names, in that order.
 [[nodiscard]] std::vector<Robot> PlacedRobots(absl::Span<const Robot> robots, const TeamAdmission& admission);

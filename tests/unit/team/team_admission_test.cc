@@ -42,17 +42,25 @@ TEST(TeamAdmissionTest, ExcludesRobotsOutsideOnBlockedCellsAndCutOffInThatOrder)
                                      {"cut_off", {8.5, 1.5}},
                                      {"also_in", {0.5, 0.5}}};
   const TeamAdmission admission = AdmitTeam(grid, TreeAtBaseStation(grid), robots);
-  EXPECT_THAT(admission.exclusion, ElementsAre(RobotExclusion::kNone, RobotExclusion::kOutsideMap,
-                                               RobotExclusion::kBlockedCell, RobotExclusion::kUnreachable,
-                                               RobotExclusion::kNone));
+  EXPECT_THAT(admission.exclusion,
+              ElementsAre(RobotExclusion::kNone, RobotExclusion::kOutsideMap, RobotExclusion::kBlockedCell,
+                          RobotExclusion::kUnreachable, RobotExclusion::kNone));
   EXPECT_THAT(admission.placed, ElementsAre(0, 3, 4));
   EXPECT_EQ(admission.usable, 2);
   const std::vector<Robot> placed = PlacedRobots(robots, admission);
   ASSERT_EQ(placed.size(), 3u);
   EXPECT_EQ(placed[1].id, "cut_off");
+  EXPECT_THAT(RobotsReachingBaseStation(grid, TreeAtBaseStation(grid), robots),
+              ElementsAre(true, false, false, false, true));
+  // A team with robots off the free cells is refused where an admitted team
+  // is required; the first such robot is named.
+  EXPECT_EQ(GetBadInput(CheckTeamPlaced(admission)), (InputField{"robots", 1, "start"}));
+  EXPECT_THAT(CheckTeamPlaced(admission),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("outside the map")));
+  EXPECT_OK(CheckTeamPlaced(AdmitTeam(grid, TreeAtBaseStation(grid), placed)));
 }
 
-TEST(TeamAdmissionTest, ClustersTooBigForTheTeam) {
+TEST(TeamAdmissionTest, PrunesClustersTooBigForTheTeam) {
   const OccupancyGrid grid = WalledGrid();
   RelayTree tree = TreeAtBaseStation(grid);
   Cluster at_bs;
@@ -61,16 +69,26 @@ TEST(TeamAdmissionTest, ClustersTooBigForTheTeam) {
   Cluster far;
   far.id = 1;
   far.chain.resize(2);  // needs 3 relays + 1 visitor
+  far.goals = {2, 0};
   tree.clusters = {at_bs, far};
-  EXPECT_THAT(ClustersTooBigForTeam(tree, 3), ElementsAre(1));
-  EXPECT_THAT(ClustersTooBigForTeam(tree, 4), ElementsAre());
-  EXPECT_THAT(ClustersTooBigForTeam(tree, 0), ElementsAre(0, 1));
+  const PrunedTree three = PruneClustersForTeam(tree, 3);
+  EXPECT_THAT(three.removed_clusters, ElementsAre(1));
+  ASSERT_EQ(three.tree.clusters.size(), 1u);
+  EXPECT_EQ(three.tree.clusters[0].id, 0);
+  ASSERT_EQ(three.tree.unserved.size(), 2u);
+  EXPECT_EQ(three.tree.unserved[0].goal, 0);
+  EXPECT_EQ(three.tree.unserved[1].goal, 2);
+  EXPECT_EQ(three.tree.unserved[1].reason, UnservedReason::kTeamTooSmall);
+  EXPECT_THAT(PruneClustersForTeam(tree, 4).removed_clusters, ElementsAre());
+  EXPECT_EQ(PruneClustersForTeam(tree, 4).tree.clusters.size(), 2u);
+  EXPECT_THAT(PruneClustersForTeam(tree, 0).removed_clusters, ElementsAre(0, 1));
+  EXPECT_TRUE(PruneClustersForTeam(tree, 0).tree.clusters.empty());
 }
 
 TEST(TeamAdmissionTest, PlanForWholeTeamRenumbersRobots) {
   const OccupancyGrid grid = WalledGrid();
-  const std::vector<Robot> robots = {{"outside", {-5.0, 1.5}}, {"a", {1.5, 1.5}}, {"on_wall", {6.5, 1.5}},
-                                     {"b", {2.5, 1.5}}};
+  const std::vector<Robot> robots = {
+      {"outside", {-5.0, 1.5}}, {"a", {1.5, 1.5}}, {"on_wall", {6.5, 1.5}}, {"b", {2.5, 1.5}}};
   const TeamAdmission admission = AdmitTeam(grid, TreeAtBaseStation(grid), robots);
   ASSERT_THAT(admission.placed, ElementsAre(1, 3));
   Plan plan;
@@ -115,7 +133,8 @@ TEST(TeamAdmissionTest, BadTeamInputNamesTheField) {
   EXPECT_OK(ValidateTeamInput(far, MissionOptions{}));
   MissionOptions slow;
   slow.speed_mps = 0.0;
-  EXPECT_THAT(ValidateTeamInput(good, slow), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speed_mps: ")));
+  EXPECT_THAT(ValidateTeamInput(good, slow),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("speed_mps: ")));
   MissionOptions negative;
   negative.service_time_s = -1.0;
   EXPECT_EQ(GetBadInput(ValidateTeamInput(good, negative)), (InputField{"", -1, "service_time_s"}));
