@@ -1,6 +1,6 @@
 # One sub-folder per stage; dependencies run one way:
-# common -> grid -> {fmm, comm} -> relay -> order -> allocate -> plan (mission/plan.h) -> team -> mission
+# common -> grid -> {fmm, comm} -> relay -> order -> {allocate, travel} -> plan (mission/plan.h) -> team -> mission
 # -> planner
-foreach(module common grid fmm comm relay order allocate mission team planner)
+foreach(module common grid fmm comm relay order allocate travel mission team planner)
   add_subdirectory(${module})
 endforeach()

@@ -96,10 +96,12 @@ relayplan_cc_library(NAME proto
   PRIVATE_DEPS OpenSSL::Crypto)
 
 # --- relayplan::api (messages <-> core values) ---------------------------------
-# The relay tree and plan value types are used header-only; the order's
-# strategy names and GraphOrder come from relayplan::order, the planner's
-# StageTiming and StrategyOutcome from relayplan::planner's header.
-set(RELAYPLAN_API_CORE_DEPS relayplan::common relayplan::memory_budget relayplan::grid relayplan::order relayplan::planner)
+# The relay tree value types are used header-only; the order's strategy names
+# and GraphOrder come from relayplan::order, the plan's names from
+# relayplan::plan, the Pipeline's requests and results from
+# relayplan::planner_requests (values only: api does not link the planner).
+set(RELAYPLAN_API_CORE_DEPS relayplan::common relayplan::memory_budget relayplan::grid relayplan::order relayplan::plan
+    relayplan::planner_requests)
 relayplan_cc_library(NAME api
   HDRS api/field_violations.h api/fleet_conversion.h api/grid_conversion.h api/relay_tree_conversion.h
        api/order_conversion.h api/plan_conversion.h api/request_conversion.h api/request_defaults.h api/request_limits.h api/strategy.h api/json.h

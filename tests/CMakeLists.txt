@@ -2,7 +2,7 @@ relayplan_cc_library(NAME testing
   HDRS testing/status_matchers.h testing/paths.h testing/random_maps.h testing/wire_fixtures.h
   DEPS relayplan::common GTest::gmock)
 if(RELAYPLAN_BUILD_TESTS)
-  foreach(module common grid fmm comm relay order allocate mission team planner api)
+  foreach(module common grid fmm comm relay order allocate travel mission team planner api)
     add_subdirectory(unit/${module})
   endforeach()
   add_subdirectory(integration)

@@ -8,9 +8,9 @@ relayplan_cc_library(NAME plan
   DEPS relayplan::relay relayplan::common)
 
 relayplan_cc_library(NAME mission
-  HDRS delay_simulator.h dispatch_policy.h executor.h lower_bound.h plan_validator.h task_graph.h travel_table.h
-  SRCS delay_simulator.cc dispatch_policy.cc executor.cc lower_bound.cc plan_validator.cc task_graph.cc travel_table.cc
-  DEPS relayplan::plan relayplan::team relayplan::relay relayplan::order relayplan::allocate relayplan::fmm relayplan::comm relayplan::grid
+  HDRS delay_simulator.h dispatch_policy.h executor.h lower_bound.h plan_validator.h task_graph.h
+  SRCS delay_simulator.cc dispatch_policy.cc executor.cc lower_bound.cc plan_validator.cc task_graph.cc
+  DEPS relayplan::plan relayplan::team relayplan::travel relayplan::relay relayplan::order relayplan::allocate relayplan::fmm relayplan::comm relayplan::grid
        relayplan::common relayplan::memory_budget Eigen3::Eigen absl::status absl::statusor absl::span
        absl::flat_hash_map
   PRIVATE_DEPS absl::strings)

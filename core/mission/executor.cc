@@ -19,7 +19,7 @@
 #include "core/mission/dispatch_policy.h"
 #include "core/mission/lower_bound.h"
 #include "core/mission/task_graph.h"
-#include "core/mission/travel_table.h"
+#include "core/travel/travel_table.h"
 #include "core/team/team_admission.h"
 
 namespace relayplan {

@@ -70,7 +70,7 @@
 #include "core/fmm/field_cache.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/mission/plan.h"
-#include "core/mission/travel_table.h"
+#include "core/travel/travel_table.h"
 #include "core/order/cluster_order.h"
 #include "core/relay/relay_tree.h"
 

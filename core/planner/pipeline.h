@@ -56,10 +56,12 @@
 #include "core/fmm/field_cache.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/mission/plan.h"
-#include "core/mission/travel_table.h"
+#include "core/travel/travel_costs.h"
+#include "core/travel/travel_table.h"
 #include "core/order/cluster_costs.h"
 #include "core/order/cluster_order.h"
 #include "core/order/strategy.h"
+#include "core/planner/requests.h"
 #include "core/relay/relay_tree.h"
 
 namespace relayplan {
@@ -79,85 +81,6 @@ struct PipelineOptions {
   // travel table, travel_table.h); 0: none. A call that cannot fit is
   // InvalidArgument "request_memory_bytes: …" (core/common/memory_budget.h).
   int64_t request_memory_bytes = 0;
-};
-
-struct TreeRequest {
-  Point2 base_station;      // metres, finite, on a free cell
-  std::vector<Goal> goals;  // ids unique and non-empty
-  double range_m = 10.0;    // metres; at least one cell diagonal
-};
-
-struct TreeResult {
-  RelayTree tree;
-  std::vector<StageTiming> timings;
-};
-
-struct OrderRequest {
-  RelayTree tree;  // as ComputeRelayTree (or an earlier OrderClusters) made it
-  std::vector<Robot> robots;
-  Strategy strategy = Strategy::kS1ClusterDistance;
-};
-
-struct AllocateRequest {
-  RelayTree tree;      // as OrderClusters returned it
-  ClusterOrder order;  // as OrderClusters returned it for that tree and team
-  std::vector<Robot> robots;
-  MissionOptions mission;
-};
-
-struct PlanRequest {
-  Point2 base_station;
-  std::vector<Goal> goals;
-  std::vector<Robot> robots;
-  // nullopt: AUTO.
-  std::optional<Strategy> strategy;
-  double range_m = 10.0;
-  MissionOptions mission;
-};
-
-// What one strategy produced inside AUTO.
-struct StrategyOutcome {
-  Strategy strategy = Strategy::kS1ClusterDistance;
-  bool ok = false;
-  double mission_time_s = 0.0;
-  std::string error;  // when !ok
-  ExecutionMode execution = ExecutionMode::kPipelined;
-};
-
-// The tree a team can serve and its costs (the common part of the results).
-struct TeamTree {
-  RelayTree tree;                     // clusters too big for the team removed, renumbered
-  std::vector<int> removed_clusters;  // ids of the clusters removed, in the tree given
-  int usable_robots = 0;              // robots that reach the BS
-  ClusterCosts costs;                 // of `tree`
-};
-
-struct OrderResult {
-  TeamTree team;
-  ClusterOrder order;
-  std::vector<StageTiming> timings;
-};
-
-struct AllocateResult {
-  TeamTree team;
-  Plan plan;
-  std::vector<StageTiming> timings;
-};
-
-struct PlanResult {
-  RelayTree tree;                     // as planned: team-too-small clusters removed
-  std::vector<int> removed_clusters;  // ids in the tree as built
-  ClusterCosts costs;                 // of `tree`
-  ClusterOrder order;                 // the chosen strategy's
-  Plan plan;
-  Strategy strategy = Strategy::kS1ClusterDistance;  // chosen (AUTO) or requested
-  ExecutionMode execution = ExecutionMode::kPipelined;  // the plan's mode (AUTO: chosen)
-  bool automatic = false;
-  // AUTO: the other (strategy, mode) pairs, best first (failed ones last).
-  // With mission.execution PIPELINED, AUTO tries every strategy in both modes
-  // (ties: the earlier strategy, then PIPELINED); with PAPER only in PAPER.
-  std::vector<StrategyOutcome> runners_up;
-  std::vector<StageTiming> timings;
 };
 
 class Pipeline {
@@ -206,19 +129,6 @@ class Pipeline {
   std::unique_ptr<FieldCache> own_cache_;
   FieldCache* cache_;
 };
-
-// The CD matrix and CMD/CWD inputs, read from the tree's travel table
-// (vertex 0 the BS; CD(v, w) for v < w is vertex v's field at w, mirrored).
-// InvalidArgument ("travel table") when the table is another tree's.
-[[nodiscard]] absl::StatusOr<ClusterCosts> ClusterCostsFromTravelTable(const RelayTree& tree,
-                                                                       const TravelTable& table);
-
-// The same from the fields of `cache`: ComputeTravelTable on `threads`
-// threads, then ClusterCostsFromTravelTable. DeadlineExceeded / Cancelled
-// from `stop`.
-[[nodiscard]] absl::StatusOr<ClusterCosts> ComputeClusterCosts(const OccupancyGrid& grid, const RelayTree& tree,
-                                                               FieldCache& cache, int threads,
-                                                               const StopCondition& stop = StopCondition());
 
 }  // namespace relayplan
 

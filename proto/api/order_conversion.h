@@ -4,7 +4,7 @@
 // The wire order carries what a later Allocate call needs to check that it
 // fits: the map digest, blocking rule, base station and range of the tree it
 // was made for. It does not carry the cluster costs: Allocate recomputes them
-// from the tree (core/planner's ComputeClusterCosts, from cached fields), so
+// from the tree (core/travel's ComputeClusterCosts, from cached fields), so
 // a client never hands the executor costs of another tree.
 //
 // Thread safety: free functions on values.

@@ -1,6 +1,6 @@
 // FromProto/ToProto between relayplan.v1.Plan and core's Plan
 // (core/mission/plan.h), and the planner facade's by-products: AUTO's
-// runners-up and the stage timings (core/planner/pipeline.h).
+// runners-up and the stage timings (core/planner/requests.h).
 //
 // Thread safety: free functions on values.
 #ifndef RELAYPLAN_PROTO_API_PLAN_CONVERSION_H_
@@ -11,7 +11,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "core/mission/plan.h"
-#include "core/planner/pipeline.h"
+#include "core/planner/requests.h"
 #include "core/relay/relay_tree.h"
 #include "relayplan/v1/common.pb.h"
 #include "relayplan/v1/plan.pb.h"

@@ -1,5 +1,5 @@
 // The request-level conversion of every RPC: a relayplan.v1 request becomes
-// validated core values (core/planner/pipeline.h's request structs) with the
+// validated core values (core/planner/requests.h) with the
 // defaults of request_defaults.h applied, or the one error DESIGN.md's
 // "Service" assigns. The server resolves maps through its cache, a client
 // that plans in-process through the grids it holds (HeldGrids).
@@ -31,7 +31,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "core/grid/occupancy_grid.h"
-#include "core/planner/pipeline.h"
+#include "core/planner/requests.h"
 #include "google/protobuf/duration.pb.h"
 #include "proto/api/field_violations.h"
 #include "proto/api/request_defaults.h"

@@ -18,7 +18,7 @@
 #include "tests/benchmark/large_scenario_crop.h"
 #include "core/comm/line_of_sight_model.h"
 #include "core/common/parallel_for.h"
-#include "core/mission/travel_table.h"
+#include "core/travel/travel_table.h"
 
 namespace relayplan {
 namespace {

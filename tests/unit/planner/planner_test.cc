@@ -8,6 +8,7 @@
 #include "core/grid/scenarios.h"
 #include "core/mission/plan_validator.h"
 #include "core/planner/planner.h"
+#include "core/relay/relay_tree_builder.h"
 #include "core/relay/relay_tree_validator.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -114,6 +115,27 @@ TEST(PlannerPropertyTest, SharedMaps) {
       CheckAllStrategies(grid, request, cache);
     }
   }
+}
+
+TEST(PlannerTest, AnotherTreesTravelTableIsRefused) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  const Point2 bs = DefaultBaseStation("centre").value();
+  const auto tree_of = [&](int goals) {
+    RelayTreeRequest request{bs, {}};
+    const std::vector<Point2> positions = RandomReachableGoals(grid, bs, goals, 3);
+    for (size_t i = 0; i < positions.size(); ++i) request.goals.push_back({absl::StrCat("g", i), positions[i]});
+    return BuildRelayTree(grid, request, LineOfSightModel::Create(10.0).value(), cache).value();
+  };
+  const RelayTree tree = tree_of(100);
+  ASSERT_OK_AND_ASSIGN(const TravelTable table, ComputeTravelTable(grid, tree_of(60), cache, 1));
+  PlanRequest request;
+  request.base_station = bs;
+  for (int r = 0; r < 20; ++r) request.robots.push_back({absl::StrCat("r", r), request.base_station});
+  request.strategy = Strategy::kC1RelayLevelLowestChains;
+  ASSERT_OK_AND_ASSIGN(const ClusterCosts costs, ComputeClusterCosts(grid, tree, cache, 1));
+  EXPECT_THAT(PlanFromTree(grid, tree, costs, request, cache, StopCondition(), &table),
+              StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("travel table")));
 }
 
 TEST(PlannerTest, ExpiredDeadlineIsReported) {

@@ -1,4 +1,4 @@
-#include "core/mission/travel_table.h"
+#include "core/travel/travel_table.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,9 +9,8 @@
 #include "core/comm/line_of_sight_model.h"
 #include "core/fmm/field_cache.h"
 #include "core/grid/scenarios.h"
-#include "core/mission/executor.h"
-#include "core/planner/planner.h"
 #include "core/relay/relay_tree_builder.h"
+#include "core/travel/travel_costs.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/status_matchers.h"
@@ -95,13 +94,6 @@ TEST(TravelTableTest, AnotherTreesTableIsRefused) {
   ASSERT_OK_AND_ASSIGN(const TravelTable table, ComputeTravelTable(grid, other, cache, 1));
   EXPECT_FALSE(table.Fits(tree));
   EXPECT_THAT(ClusterCostsFromTravelTable(tree, table),
-              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("travel table")));
-  PlanRequest request;
-  request.base_station = DefaultBaseStation("centre").value();
-  for (int r = 0; r < 20; ++r) request.robots.push_back({absl::StrCat("r", r), request.base_station});
-  request.strategy = Strategy::kC1RelayLevelLowestChains;
-  ASSERT_OK_AND_ASSIGN(const ClusterCosts costs, ComputeClusterCosts(grid, tree, cache, 1));
-  EXPECT_THAT(PlanFromTree(grid, tree, costs, request, cache, StopCondition(), &table),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("travel table")));
 
   RelayTree moved = tree;

@@ -1,4 +1,4 @@
-#include "core/mission/travel_table.h"
+#include "core/travel/travel_table.h"
 
 #include <algorithm>
 #include <atomic>

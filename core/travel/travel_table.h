@@ -35,8 +35,8 @@
 // discretisation), so callers say which end is the field's source.
 //
 // Thread safety: an immutable value once built.
-#ifndef RELAYPLAN_CORE_MISSION_TRAVEL_TABLE_H_
-#define RELAYPLAN_CORE_MISSION_TRAVEL_TABLE_H_
+#ifndef RELAYPLAN_CORE_TRAVEL_TRAVEL_TABLE_H_
+#define RELAYPLAN_CORE_TRAVEL_TRAVEL_TABLE_H_
 
 #include <memory>
 #include <string>
@@ -128,4 +128,4 @@ class TravelTable {
 
 }  // namespace relayplan
 
-#endif  // RELAYPLAN_CORE_MISSION_TRAVEL_TABLE_H_
+#endif  // RELAYPLAN_CORE_TRAVEL_TRAVEL_TABLE_H_
