@@ -70,7 +70,12 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
   int solves = options.max_concurrent_solves;
   if (solves <= 0) solves = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   server->limiter_ = std::make_unique<ConcurrencyLimiter>(solves, options.retry_delay);
+  // One pool for every solve: a call uses its handler thread and borrows
+  // helpers from the Pipeline's hardware_threads - 1 workers, so the solves
+  // never run more than solves + hardware_threads - 1 threads (they started
+  // two threads each before).
   PipelineOptions pipeline;
+  pipeline.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   pipeline.field_cache_bytes = options.cache_bytes;
   pipeline.request_memory_bytes = options.request_memory_bytes;
   server->pipeline_ = std::make_unique<Pipeline>(pipeline);

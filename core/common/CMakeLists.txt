@@ -1,6 +1,6 @@
 relayplan_cc_library(NAME common
-  HDRS bad_input.h geometry.h parallel_for.h stage_timing.h status_macros.h stop_condition.h
-  SRCS bad_input.cc
+  HDRS bad_input.h geometry.h parallel_for.h stage_timing.h status_macros.h stop_condition.h thread_pool.h
+  SRCS bad_input.cc thread_pool.cc
   DEPS absl::status absl::statusor absl::strings absl::cord Threads::Threads)
 
 relayplan_cc_library(NAME allocator_tuning

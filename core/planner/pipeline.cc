@@ -75,10 +75,12 @@ ClusterOrder EmptyOrder(const OccupancyGrid& grid, Strategy strategy) {
 
 Pipeline::Pipeline(PipelineOptions options)
     : options_(options),
+      pool_(std::make_unique<ThreadPool>(std::max(0, options.threads - 1))),
       own_cache_(std::make_unique<FieldCache>(FieldCacheOptions{options.field_cache_bytes})),
       cache_(own_cache_.get()) {}
 
-Pipeline::Pipeline(FieldCache& cache, PipelineOptions options) : options_(options), cache_(&cache) {}
+Pipeline::Pipeline(FieldCache& cache, PipelineOptions options)
+    : options_(options), pool_(std::make_unique<ThreadPool>(std::max(0, options.threads - 1))), cache_(&cache) {}
 
 Pipeline::~Pipeline() = default;
 
@@ -273,7 +275,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   std::vector<StrategyRun> runs(strategies.size());
   {
     StageTimer timer(kStageAuto, [this] { return Counts(); }, &result.timings);
-    (void)ParallelFor(static_cast<int>(strategies.size()), options_.threads, [&](int i) -> absl::Status {
+    (void)ParallelFor(pool_.get(), static_cast<int>(strategies.size()), options_.threads,
+                      [&](int i) -> absl::Status {
       runs[i] = run_strategy(strategies[i], nullptr, both_modes);
       return absl::OkStatus();
     });

@@ -53,6 +53,7 @@
 #include "absl/status/statusor.h"
 #include "core/common/stage_timing.h"
 #include "core/common/stop_condition.h"
+#include "core/common/thread_pool.h"
 #include "core/fmm/field_cache.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/mission/plan.h"
@@ -75,7 +76,9 @@ struct PipelineOptions {
   // The tour solver's budget per ordering (it also stops at the call's
   // budget); > 0.
   std::chrono::nanoseconds tour_budget = kDefaultTourBudget;
-  // Threads one call uses for the travel table and AUTO's strategies (>= 1).
+  // Threads one call uses for the travel table and AUTO's strategies (>= 1):
+  // the caller's and helpers of the Pipeline's one pool of threads - 1
+  // workers, shared by concurrent calls (no thread is started per call).
   int threads = 2;
   // Bound, in bytes, on one call's buffers outside the field cache (the
   // travel table, travel_table.h); 0: none. A call that cannot fit is
@@ -122,10 +125,12 @@ class Pipeline {
                                                       const StopCondition& stop) const;
   [[nodiscard]] CacheCounts Counts() const;
   [[nodiscard]] TravelTableOptions TableOptions() const {
-    return TravelTableOptions{options_.threads, options_.request_memory_bytes};
+    return TravelTableOptions{options_.threads, pool_.get(), options_.request_memory_bytes};
   }
 
   PipelineOptions options_;
+  // options_.threads - 1 workers, shared by every call (ParallelFor).
+  std::unique_ptr<ThreadPool> pool_;
   std::unique_ptr<FieldCache> own_cache_;
   FieldCache* cache_;
 };

@@ -76,8 +76,10 @@ int64_t TravelTableFixedBytes(const OccupancyGrid& grid, int64_t anchors, int64_
 
 absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const RelayTree& tree, FieldCache& cache,
                                                int threads, const StopCondition& stop) {
+  ThreadPool pool(std::max(0, threads - 1));
   TravelTableOptions options;
   options.threads = threads;
+  options.pool = &pool;
   return ComputeTravelTable(grid, tree, cache, options, stop);
 }
 
@@ -116,7 +118,8 @@ absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const 
   std::mutex scratch_mutex;
   std::vector<std::vector<int32_t>> scratch_pool;
   std::atomic<int64_t> tree_bytes{0};
-  RELAYPLAN_RETURN_IF_ERROR(ParallelFor(static_cast<int>(anchors), options.threads, [&](int row) -> absl::Status {
+  RELAYPLAN_RETURN_IF_ERROR(ParallelFor(options.pool, static_cast<int>(anchors), options.threads,
+                                        [&](int row) -> absl::Status {
     std::vector<int32_t> scratch;
     {
       std::lock_guard<std::mutex> lock(scratch_mutex);

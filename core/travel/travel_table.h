@@ -48,6 +48,7 @@
 #include "core/common/geometry.h"
 #include "core/common/memory_budget.h"
 #include "core/common/stop_condition.h"
+#include "core/common/thread_pool.h"
 #include "core/fmm/field_cache.h"
 #include "core/fmm/path_descent.h"
 #include "core/grid/occupancy_grid.h"
@@ -56,7 +57,10 @@
 namespace relayplan {
 
 struct TravelTableOptions {
-  int threads = 1;  // marches run on this many threads (at least 1)
+  // Marches run on up to this many threads (at least 1): the caller's and
+  // helpers from `pool`; with no pool, on the caller's only.
+  int threads = 1;
+  ThreadPool* pool = nullptr;  // not owned; outlives the call
   // Upper bound, in bytes, on what the build holds at once (see the file
   // comment); 0: no bound.
   int64_t max_bytes = 0;
@@ -121,7 +125,8 @@ class TravelTable {
 [[nodiscard]] absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const RelayTree& tree,
                                                              FieldCache& cache, const TravelTableOptions& options,
                                                              const StopCondition& stop = StopCondition());
-// The same with no memory bound, on `threads` threads.
+// The same with no memory bound, on `threads` threads (a pool of threads - 1
+// workers for this call; callers planning repeatedly pass their pool instead).
 [[nodiscard]] absl::StatusOr<TravelTable> ComputeTravelTable(const OccupancyGrid& grid, const RelayTree& tree,
                                                              FieldCache& cache, int threads,
                                                              const StopCondition& stop = StopCondition());

@@ -121,7 +121,8 @@ double CpuSeconds() {
 // table's two threads. Returns wall milliseconds.
 double BreadthFirstFloorMs(const OccupancyGrid& grid, absl::Span<const CellIndex> sources, int threads) {
   const auto start = std::chrono::steady_clock::now();
-  (void)ParallelFor(static_cast<int>(sources.size()), threads, [&](int i) -> absl::Status {
+  ThreadPool pool(threads - 1);
+  (void)ParallelFor(&pool, static_cast<int>(sources.size()), threads, [&](int i) -> absl::Status {
     const int w = grid.width();
     const int h = grid.height();
     std::vector<int32_t> hops(static_cast<size_t>(grid.cell_count()), -1);

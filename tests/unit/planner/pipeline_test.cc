@@ -227,5 +227,39 @@ TEST(PipelineTest, AutoOnTheOwnCacheMatchesEveryStrategyAndReportsTimings) {
   EXPECT_GT(pipeline.cache().stats().misses, 0);
 }
 
+TEST(PipelineTest, OneThreadAndManyGiveTheSameResults) {
+  const OccupancyGrid grid = Corridor(30);
+  PlanRequest request = CorridorRequest(grid, 5);
+  request.strategy.reset();  // AUTO: 17 strategies x 2 modes on the pool
+  std::vector<PlanResult> results;
+  for (const int threads : {1, 4}) {
+    PipelineOptions options;
+    options.threads = threads;
+    options.tour_budget = std::chrono::seconds(30);  // the solvers stop on their effort limits
+    const Pipeline pipeline(options);
+    ASSERT_OK_AND_ASSIGN(PlanResult result, pipeline.PlanDeployment(grid, request));
+    results.push_back(std::move(result));
+  }
+  const PlanResult& one = results[0];
+  const PlanResult& many = results[1];
+  EXPECT_EQ(one.strategy, many.strategy);
+  EXPECT_EQ(one.execution, many.execution);
+  EXPECT_EQ(one.plan.mission_time_s, many.plan.mission_time_s);
+  EXPECT_EQ(one.order.sequence, many.order.sequence);
+  EXPECT_EQ(one.costs.distance, many.costs.distance);
+  ASSERT_EQ(one.plan.services.size(), many.plan.services.size());
+  for (size_t i = 0; i < one.plan.services.size(); ++i) {
+    EXPECT_EQ(one.plan.services[i].goal, many.plan.services[i].goal);
+    EXPECT_EQ(one.plan.services[i].robot, many.plan.services[i].robot);
+    EXPECT_EQ(one.plan.services[i].start_s, many.plan.services[i].start_s);
+  }
+  ASSERT_EQ(one.runners_up.size(), many.runners_up.size());
+  for (size_t i = 0; i < one.runners_up.size(); ++i) {
+    EXPECT_EQ(one.runners_up[i].strategy, many.runners_up[i].strategy);
+    EXPECT_EQ(one.runners_up[i].execution, many.runners_up[i].execution);
+    EXPECT_EQ(one.runners_up[i].mission_time_s, many.runners_up[i].mission_time_s);
+  }
+}
+
 }  // namespace
 }  // namespace relayplan
