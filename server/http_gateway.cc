@@ -22,6 +22,7 @@
 #include "proto/status_details.h"
 #include "relayplan/v1/planner_service.grpc.pb.h"
 #include "server/json_log.h"
+#include "server/status_conversion.h"
 
 namespace relayplan::server {
 namespace {
@@ -45,25 +46,9 @@ double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-const char* CodeName(int code) {
-  static const char* const kNames[] = {"OK",
-                                       "CANCELLED",
-                                       "UNKNOWN",
-                                       "INVALID_ARGUMENT",
-                                       "DEADLINE_EXCEEDED",
-                                       "NOT_FOUND",
-                                       "ALREADY_EXISTS",
-                                       "PERMISSION_DENIED",
-                                       "RESOURCE_EXHAUSTED",
-                                       "FAILED_PRECONDITION",
-                                       "ABORTED",
-                                       "OUT_OF_RANGE",
-                                       "UNIMPLEMENTED",
-                                       "INTERNAL",
-                                       "UNAVAILABLE",
-                                       "DATA_LOSS",
-                                       "UNAUTHENTICATED"};
-  return code >= 0 && code <= 16 ? kNames[code] : "UNKNOWN";
+// google.rpc.Code's name ("UNKNOWN" for a number that is not a code).
+std::string CodeName(int code) {
+  return code >= 0 && code <= 16 ? StatusCodeName(static_cast<absl::StatusCode>(code)) : "UNKNOWN";
 }
 
 // A google.rpc.Status as the reply.

@@ -159,6 +159,8 @@ TEST(StatusConversionTest, DetailsTravelAsGoogleRpcStatus) {
   EXPECT_TRUE(FindDetail<google::rpc::BadRequest>(*parsed).has_value());
   EXPECT_TRUE(ToGrpcStatus(absl::OkStatus()).ok());
   EXPECT_EQ(StatusCodeName(absl::StatusCode::kFailedPrecondition), "FAILED_PRECONDITION");
+  EXPECT_EQ(StatusCodeName(absl::StatusCode::kUnauthenticated), "UNAUTHENTICATED");
+  EXPECT_EQ(StatusCodeName(absl::StatusCode::kOk), "OK");
 }
 
 TEST(JsonEscapeTest, EscapesAndAlwaysYieldsValidJson) {
