@@ -1,8 +1,8 @@
 relayplan_cc_library(NAME testing
-  HDRS testing/status_matchers.h testing/paths.h testing/random_maps.h
+  HDRS testing/status_matchers.h testing/paths.h testing/random_maps.h testing/wire_fixtures.h
   DEPS relayplan::common GTest::gmock)
 if(RELAYPLAN_BUILD_TESTS)
-  foreach(module common grid fmm comm relay order allocate mission team planner api vda5050)
+  foreach(module common grid fmm comm relay order allocate travel mission team planner api vda5050)
     add_subdirectory(unit/${module})
   endforeach()
   add_subdirectory(integration)

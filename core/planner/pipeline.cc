@@ -75,10 +75,12 @@ ClusterOrder EmptyOrder(const OccupancyGrid& grid, Strategy strategy) {
 
 Pipeline::Pipeline(PipelineOptions options)
     : options_(options),
+      pool_(std::make_unique<ThreadPool>(std::max(0, options.threads - 1))),
       own_cache_(std::make_unique<FieldCache>(FieldCacheOptions{options.field_cache_bytes})),
       cache_(own_cache_.get()) {}
 
-Pipeline::Pipeline(FieldCache& cache, PipelineOptions options) : options_(options), cache_(&cache) {}
+Pipeline::Pipeline(FieldCache& cache, PipelineOptions options)
+    : options_(options), pool_(std::make_unique<ThreadPool>(std::max(0, options.threads - 1))), cache_(&cache) {}
 
 Pipeline::~Pipeline() = default;
 
@@ -107,8 +109,9 @@ absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitAndCost(const OccupancyGrid& g
   admitted.admission = AdmitTeam(grid, tree, robots);
   admitted.placed = PlacedRobots(robots, admitted.admission);
   admitted.team.usable_robots = admitted.admission.usable;
-  admitted.team.removed_clusters = ClustersTooBigForTeam(tree, admitted.team.usable_robots);
-  admitted.team.tree = PruneClustersForTeam(tree, admitted.team.usable_robots);
+  PrunedTree pruned = PruneClustersForTeam(tree, admitted.team.usable_robots);
+  admitted.team.tree = std::move(pruned.tree);
+  admitted.team.removed_clusters = std::move(pruned.removed_clusters);
   if (admitted.team.tree.clusters.empty()) return admitted;
   StageTimer timer(kStageClusterCosts, [this] { return Counts(); }, &timings);
   RELAYPLAN_ASSIGN_OR_RETURN(admitted.table,
@@ -272,7 +275,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   std::vector<StrategyRun> runs(strategies.size());
   {
     StageTimer timer(kStageAuto, [this] { return Counts(); }, &result.timings);
-    (void)ParallelFor(static_cast<int>(strategies.size()), options_.threads, [&](int i) -> absl::Status {
+    (void)ParallelFor(pool_.get(), static_cast<int>(strategies.size()), options_.threads,
+                      [&](int i) -> absl::Status {
       runs[i] = run_strategy(strategies[i], nullptr, both_modes);
       return absl::OkStatus();
     });
@@ -351,33 +355,6 @@ absl::StatusOr<PlanResult> Pipeline::PlanDeployment(const OccupancyGrid& grid, c
   timings.insert(timings.end(), result.timings.begin(), result.timings.end());
   result.timings = std::move(timings);
   return result;
-}
-
-absl::StatusOr<ClusterCosts> ClusterCostsFromTravelTable(const RelayTree& tree, const TravelTable& table) {
-  if (!table.Fits(tree)) return absl::InvalidArgumentError("travel table: it was made for another tree");
-  const int k = static_cast<int>(tree.clusters.size());
-  std::vector<CellIndex> vertices{tree.base_station_cell.index};
-  for (const Cluster& cluster : tree.clusters) vertices.push_back(cluster.x_mc.index);
-  Eigen::MatrixXd distance = Eigen::MatrixXd::Zero(k + 1, k + 1);
-  for (int v = 0; v <= k; ++v) {
-    for (int w = v + 1; w <= k; ++w) {
-      distance(v, w) = table.Distance(vertices[v], vertices[w]);
-      distance(w, v) = distance(v, w);
-    }
-  }
-  std::vector<std::vector<double>> goal_distances(k);
-  for (int c = 0; c < k; ++c) {
-    for (const int g : tree.clusters[c].goals) {
-      goal_distances[c].push_back(table.Distance(vertices[c + 1], tree.goal_cells[g]));
-    }
-  }
-  return MakeClusterCosts(std::move(distance), goal_distances);
-}
-
-absl::StatusOr<ClusterCosts> ComputeClusterCosts(const OccupancyGrid& grid, const RelayTree& tree,
-                                                 FieldCache& cache, int threads, const StopCondition& stop) {
-  RELAYPLAN_ASSIGN_OR_RETURN(const TravelTable table, ComputeTravelTable(grid, tree, cache, threads, stop));
-  return ClusterCostsFromTravelTable(tree, table);
 }
 
 }  // namespace relayplan
