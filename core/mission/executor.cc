@@ -7,9 +7,12 @@
 #include <optional>
 #include <queue>
 #include <string>
+#include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 #include <utility>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "core/allocate/linear_assignment.h"
 #include "core/allocate/reassign.h"
@@ -88,6 +91,17 @@ class Travel {
   // Anchors' fields are descended through the table's descent maps (the same
   // paths), so no anchor field is marched again.
   absl::StatusOr<GridPath> Path(CellIndex from, const Target& to, bool nearby) {
+    const PathKey key{from, to.cell, nearby};
+    if (const auto it = paths_.find(key); it != paths_.end()) return it->second;
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, ComputePath(from, to, nearby));
+    paths_.emplace(key, path);
+    return path;
+  }
+
+ private:
+  using PathKey = std::tuple<CellIndex, CellIndex, bool>;
+
+  absl::StatusOr<GridPath> ComputePath(CellIndex from, const Target& to, bool nearby) {
     const auto reversed = [](GridPath path) {
       std::reverse(path.cells.begin(), path.cells.end());
       std::reverse(path.points.begin(), path.points.end());
@@ -123,7 +137,6 @@ class Travel {
     return approach;
   }
 
- private:
   // The cost of a trip from a tree point by the table rules above.
   absl::StatusOr<double> TableCost(CellIndex from, const Target& to) {
     if (!table_.IsPoint(to.cell)) return absl::InternalError("a trip's target is not a point of the tree");
@@ -163,6 +176,8 @@ class Travel {
   const StopCondition& stop_;
   const TravelTable& table_;
   std::unordered_map<CellIndex, CellIndex> hub_of_;
+  // Paths computed so far (the simulations of one order share most trips).
+  absl::flat_hash_map<PathKey, GridPath> paths_;
 };
 
 enum class RobotState : uint8_t { kStranded, kFree, kToRelay, kAtRelay, kToGoal, kWaiting, kServing };
@@ -188,6 +203,17 @@ struct RobotRuntime {
   int hold_arrival = -1;
   int hold_barrier = -1;
   int relay_for = 0;
+  // The clusters whose posts it goes to or holds (one entry per post), and
+  // the (cluster, slot) posts shared while it was on its way, registered
+  // when it arrives.
+  std::vector<int> holding_for;
+  std::vector<std::pair<int, int>> pending_posts;
+  // Look-ahead dispatch: the posts it goes to once its present work ends
+  // (the first is its trip; the others share that cell), the trip's path
+  // (none when it is already there) and its arrival there.
+  std::vector<std::pair<int, int>> reserved_posts;
+  std::optional<GridPath> reserved_path;
+  double reserved_arrival = 0.0;
 };
 
 struct ClusterRuntime {
@@ -218,20 +244,34 @@ struct Event {
   }
 };
 
+// How a simulation opens clusters and fills their posts.
+enum class Dispatching : uint8_t {
+  // The rules of executor.h: clusters open when robots are freed, posts go
+  // to the robots free at that moment (PAPER's simulation).
+  kAtFreeing,
+  // A cluster counts as finished for opening the next once all its goals are
+  // given out; the posts of an opening cluster go to whoever reaches them
+  // first: a robot whose remaining work is all decided counts from the time
+  // it becomes free (the end of its last service, or of the last service its
+  // posts are held for) and leaves for the post then; a robot standing on,
+  // on its way to or due at a post's cell holds it for the new cluster too.
+  kLookahead,
+};
+
 class Mission {
  public:
   Mission(const OccupancyGrid& grid, const RelayTree& tree, absl::Span<const Robot> robots,
           const ClusterOrder& order, const Eigen::MatrixXd& cluster_distance, const MissionOptions& options,
-          FieldCache& cache, const StopCondition& stop, const TravelTable& table, bool overlap)
+          const StopCondition& stop, Travel& travel, Dispatching dispatching)
       : grid_(grid),
         tree_(tree),
         robots_(robots),
         order_(order),
         options_(options),
         stop_(stop),
-        travel_(grid, cache, stop, table),
+        travel_(travel),
         policy_(order, cluster_distance),
-        overlap_(overlap) {}
+        lookahead_(dispatching == Dispatching::kLookahead) {}
 
   absl::StatusOr<MissionPlans> Run(bool paper, bool pipelined) {
     Initialise();
@@ -261,11 +301,16 @@ class Mission {
     const std::vector<bool> reaching = RobotsReachingBaseStation(grid_, tree_, robots_);
     runtime_.resize(robots_.size());
     plan_.robots.resize(robots_.size());
+    int taking_part = 0;
     for (size_t r = 0; r < robots_.size(); ++r) {
       RobotRuntime& robot = runtime_[r];
       robot.position = robots_[r].start;
       robot.cell = grid_.Index(*grid_.WorldToCell(robots_[r].start));
-      robot.state = reaching[r] ? RobotState::kFree : RobotState::kStranded;
+      // A robot beyond options.robots_used stays at its start (no task).
+      const bool takes_part =
+          reaching[r] && (options_.robots_used <= 0 || taking_part < options_.robots_used);
+      if (takes_part) ++taking_part;
+      robot.state = takes_part ? RobotState::kFree : RobotState::kStranded;
       plan_.robots[r].id = robots_[r].id;
       plan_.robots[r].start = robots_[r].start;
       plan_.robots[r].reaches_base_station = reaching[r];
@@ -291,12 +336,12 @@ class Mission {
 
   int Relays(int c) const { return static_cast<int>(clusters_[c].slots.size()); }
 
-  // With `for_opening` in overlapping dispatch, a cluster whose goals are
+  // With `for_opening` in look-ahead dispatch, a cluster whose goals are
   // all given to visitors counts as done: the next one may open.
   std::vector<ClusterStatus> Statuses(bool for_opening = false) const {
     std::vector<ClusterStatus> statuses(clusters_.size());
     for (size_t c = 0; c < clusters_.size(); ++c) {
-      const bool done = clusters_[c].done || (for_opening && overlap_ && clusters_[c].open &&
+      const bool done = clusters_[c].done || (for_opening && lookahead_ && clusters_[c].open &&
                                               clusters_[c].unassigned.empty());
       statuses[c] = ClusterStatus{clusters_[c].open, done, Relays(static_cast<int>(c)), clusters_[c].remaining};
     }
@@ -304,24 +349,42 @@ class Mission {
   }
 
   // Overlapping dispatch: a robot holding a post of an unfinished cluster
-  // that is also a post of cluster c (opening) stays there for c too.
+  // that is also a post of cluster c (opening) stays there for c too. With
+  // look-ahead, so does a robot on its way to that cell for another cluster,
+  // or due to go there once it is free (it registers on arrival).
   int ShareStandingRelays(int c) {
     ClusterRuntime& cluster = clusters_[c];
     int shared = 0;
     for (size_t s = 0; s < cluster.slots.size(); ++s) {
       for (size_t r = 0; r < runtime_.size(); ++r) {
-        const RobotRuntime& robot = runtime_[r];
-        if (robot.state != RobotState::kAtRelay || robot.cell != cluster.slots[s] || robot.hold < 0) continue;
+        RobotRuntime& robot = runtime_[r];
+        const bool standing = robot.state == RobotState::kAtRelay && robot.cell == cluster.slots[s] &&
+                              robot.hold >= 0 && robot.reserved_posts.empty();
+        const bool on_its_way = lookahead_ && robot.state == RobotState::kToRelay &&
+                                robot.cell == cluster.slots[s] && robot.reserved_posts.empty();
+        const bool due = lookahead_ && !robot.reserved_posts.empty() &&
+                         clusters_[robot.reserved_posts.front().first].slots[robot.reserved_posts.front().second] ==
+                             cluster.slots[s];
+        if (!standing && !on_its_way && !due) continue;
         if (std::find(cluster.slot_robot.begin(), cluster.slot_robot.end(), static_cast<int>(r)) !=
             cluster.slot_robot.end()) {
           continue;
         }
         cluster.slot_robot[s] = static_cast<int>(r);
-        cluster.slot_hold[s] = robot.hold;
-        cluster.slot_arrival[s] = robot.hold_arrival;
-        cluster.slot_barrier[s] = robot.hold_barrier;
-        ++runtime_[r].relay_for;
-        ++cluster.in_place;
+        if (due) {
+          robot.reserved_posts.push_back({c, static_cast<int>(s)});
+        } else if (on_its_way) {
+          robot.pending_posts.push_back({c, static_cast<int>(s)});
+          robot.holding_for.push_back(c);
+          ++robot.relay_for;
+        } else {
+          cluster.slot_hold[s] = robot.hold;
+          cluster.slot_arrival[s] = robot.hold_arrival;
+          cluster.slot_barrier[s] = robot.hold_barrier;
+          robot.holding_for.push_back(c);
+          ++robot.relay_for;
+          ++cluster.in_place;
+        }
         ++shared;
         break;
       }
@@ -344,6 +407,7 @@ class Mission {
   }
 
   absl::Status DispatchFree(double now) {
+    if (lookahead_) return DispatchLookahead(now);
     std::vector<int> free = FreeRobots();
     if (free.empty()) return absl::OkStatus();
     const std::vector<int> opening = policy_.ClustersToOpen(Statuses(/*for_opening=*/true), static_cast<int>(free.size()));
@@ -353,7 +417,7 @@ class Mission {
     std::vector<std::pair<int, int>> slot_refs;  // (cluster, slot)
     std::vector<Travel::Target> slot_cells;
     for (int c : opening) {
-      const int shared = overlap_ ? ShareStandingRelays(c) : 0;
+      const int shared = lookahead_ ? ShareStandingRelays(c) : 0;
       plan_.relays_used += Relays(c) - shared;
       for (int s = 0; s < Relays(c); ++s) {
         if (clusters_[c].slot_robot[s] >= 0) continue;
@@ -372,6 +436,205 @@ class Mission {
       free.swap(still_free);
     }
     return ShareVisitors(free, now);
+  }
+
+  // A robot that can take a post, and from when (seconds).
+  struct AvailableRobot {
+    int robot;
+    double free_at;
+  };
+
+  // Look-ahead dispatch (Dispatching::kLookahead): clusters open for the
+  // robots free now and those whose remaining work is all decided, posts go
+  // by arrival time (PostByArrival), the robots free now and left over
+  // visit. Repeats while clusters open, since goals given out in one round
+  // may let the next cluster open.
+  absl::Status DispatchLookahead(double now) {
+    for (size_t round = 0; round <= clusters_.size(); ++round) {
+      const std::vector<AvailableRobot> available = AvailableRobots(now);
+      if (available.empty()) return absl::OkStatus();
+      const std::vector<int> opening =
+          policy_.ClustersToOpen(Statuses(/*for_opening=*/true), static_cast<int>(available.size()));
+      std::vector<std::pair<int, int>> slot_refs;  // (cluster, slot)
+      std::vector<Travel::Target> slot_cells;
+      for (int c : opening) {
+        clusters_[c].open = true;
+        plan_.relays_used += Relays(c) - ShareStandingRelays(c);
+        for (int s = 0; s < Relays(c); ++s) {
+          if (clusters_[c].slot_robot[s] >= 0) continue;
+          slot_refs.push_back({c, s});
+          slot_cells.push_back({clusters_[c].slots[s], tree_.clusters[c].x_mc.index});
+        }
+        if (clusters_[c].in_place == Relays(c)) clusters_[c].ready = true;
+      }
+      // Robots that now hold a post of an opening cluster for it too are no
+      // longer free when they were.
+      if (!slot_cells.empty()) RELAYPLAN_RETURN_IF_ERROR(PostByArrival(AvailableRobots(now), slot_cells, slot_refs, now));
+      RELAYPLAN_RETURN_IF_ERROR(ShareVisitors(FreeRobots(), now));
+      if (opening.empty()) break;
+    }
+    return absl::OkStatus();
+  }
+
+  // The robots free now (from now), and those neither free nor due at a post
+  // whose remaining work is all decided: a visitor on the last goal of a
+  // cluster with none left to give out (from the end of that service), a
+  // relay whose clusters have none left to give out (from the last end of
+  // their services). Times follow the executor's rules: a service starts at
+  // max(visitor's arrival, chain ready), a cluster's chain is ready when its
+  // last post is reached.
+  std::vector<AvailableRobot> AvailableRobots(double now) const {
+    const size_t k = clusters_.size();
+    std::vector<double> ready(k, -kInfinity);
+    for (size_t c = 0; c < k; ++c) {
+      const ClusterRuntime& cluster = clusters_[c];
+      if (!cluster.open || cluster.done || cluster.ready) continue;
+      for (size_t s = 0; s < cluster.slots.size(); ++s) {
+        const int r = cluster.slot_robot[s];
+        if (r < 0) {
+          ready[c] = kInfinity;
+          break;
+        }
+        const RobotRuntime& robot = runtime_[r];
+        const std::pair<int, int> post(static_cast<int>(c), static_cast<int>(s));
+        if (std::find(robot.reserved_posts.begin(), robot.reserved_posts.end(), post) != robot.reserved_posts.end()) {
+          ready[c] = std::max(ready[c], robot.reserved_arrival);
+        } else if (robot.state == RobotState::kToRelay) {
+          ready[c] = std::max(ready[c], robot.busy_until);
+        }
+      }
+    }
+    const auto visiting = [](RobotState state) {
+      return state == RobotState::kToGoal || state == RobotState::kWaiting || state == RobotState::kServing;
+    };
+    const auto service_end = [&](const RobotRuntime& robot) {
+      if (robot.state == RobotState::kServing) return robot.service_start + options_.service_time_s;
+      const double arrival = robot.state == RobotState::kToGoal ? robot.busy_until : now;
+      return std::max(arrival, ready[robot.cluster]) + options_.service_time_s;
+    };
+    std::vector<double> finish(k, now);
+    for (const RobotRuntime& robot : runtime_) {
+      if (visiting(robot.state)) finish[robot.cluster] = std::max(finish[robot.cluster], service_end(robot));
+    }
+    std::vector<AvailableRobot> available;
+    for (size_t r = 0; r < runtime_.size(); ++r) {
+      const RobotRuntime& robot = runtime_[r];
+      const int id = static_cast<int>(r);
+      if (robot.state == RobotState::kFree) {
+        available.push_back({id, now});
+        continue;
+      }
+      if (!robot.reserved_posts.empty()) continue;
+      if (visiting(robot.state)) {
+        if (clusters_[robot.cluster].unassigned.empty()) available.push_back({id, service_end(robot)});
+        continue;
+      }
+      if ((robot.state != RobotState::kToRelay && robot.state != RobotState::kAtRelay) || robot.holding_for.empty()) {
+        continue;
+      }
+      double free_at = robot.busy_until;
+      bool decided = true;
+      for (int c : robot.holding_for) {
+        decided = decided && clusters_[c].unassigned.empty();
+        free_at = std::max(free_at, finish[c]);
+      }
+      if (decided && std::isfinite(free_at)) available.push_back({id, free_at});
+    }
+    return available;
+  }
+
+  // Fills the posts `cells` ((cluster, slot) in `slot_refs`) from
+  // `available`: first the smallest latest arrival any complete assignment
+  // allows (arrival: free time + travel), then the least total arrival among
+  // the assignments within it. A robot free now leaves at once; one free
+  // later is due there (reserved_posts) and leaves when it is freed.
+  absl::Status PostByArrival(absl::Span<const AvailableRobot> available, absl::Span<const Travel::Target> cells,
+                             const std::vector<std::pair<int, int>>& slot_refs, double now) {
+    std::vector<CellIndex> robot_cells;
+    for (const AvailableRobot& a : available) robot_cells.push_back(runtime_[a.robot].cell);
+    RELAYPLAN_ASSIGN_OR_RETURN(Eigen::MatrixXd costs, travel_.Costs(robot_cells, cells, /*nearby=*/false));
+    for (size_t i = 0; i < available.size(); ++i) {
+      costs.row(static_cast<Eigen::Index>(i)).array() += (available[i].free_at - now) * options_.speed_mps;
+    }
+    std::vector<double> levels;
+    for (Eigen::Index i = 0; i < costs.size(); ++i)
+      if (std::isfinite(costs.data()[i])) levels.push_back(costs.data()[i]);
+    std::sort(levels.begin(), levels.end());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+    const auto capped = [&](double level) {
+      Eigen::MatrixXd within = costs;
+      for (Eigen::Index i = 0; i < within.size(); ++i)
+        if (within.data()[i] > level) within.data()[i] = kInfinity;
+      return within;
+    };
+    // The smallest level with a complete assignment (the largest always has one).
+    size_t low = 0;
+    size_t high = levels.empty() ? 0 : levels.size() - 1;
+    while (low < high) {
+      const size_t middle = (low + high) / 2;
+      RELAYPLAN_ASSIGN_OR_RETURN(const Assignment trial, SolveLinearAssignment(capped(levels[middle]), stop_));
+      if (trial.pair_count == static_cast<int>(cells.size())) {
+        high = middle;
+      } else {
+        low = middle + 1;
+      }
+    }
+    RELAYPLAN_ASSIGN_OR_RETURN(const Assignment assignment,
+                               SolveLinearAssignment(levels.empty() ? costs : capped(levels[low]), stop_));
+    for (size_t j = 0; j < cells.size(); ++j) {
+      const int row = assignment.col_to_row[j];
+      if (row == kUnassigned) return absl::InternalError("a relay position was left without a robot");
+      const int r = available[row].robot;
+      const auto [c, s] = slot_refs[j];
+      clusters_[c].slot_robot[s] = r;
+      RobotRuntime& robot = runtime_[r];
+      if (robot.state == RobotState::kFree) {
+        RELAYPLAN_RETURN_IF_ERROR(SendToPost(r, c, s, cells[j], now));
+        continue;
+      }
+      robot.reserved_posts.assign(1, {c, s});
+      robot.reserved_path.reset();
+      robot.reserved_arrival = available[row].free_at;
+      if (cells[j].cell != robot.cell) {
+        RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, travel_.Path(robot.cell, cells[j], /*nearby=*/false));
+        if (!(path.points.front() == robot.position)) path.points.insert(path.points.begin(), robot.position);
+        robot.reserved_arrival += PathLength(path.points) / options_.speed_mps;
+        robot.reserved_path = std::move(path);
+      }
+    }
+    return absl::OkStatus();
+  }
+
+  // Sends robot r to post s of cluster c (at `cell`) now, for c alone.
+  absl::Status SendToPost(int r, int c, int s, const Travel::Target& cell, double now) {
+    RobotRuntime& robot = runtime_[r];
+    robot.relay_for = 1;
+    robot.holding_for.assign(1, c);
+    robot.pending_posts.clear();
+    robot.state = RobotState::kToRelay;
+    robot.cluster = c;
+    robot.slot = s;
+    return Depart(r, cell, now, RobotRole::kRelay, c, /*nearby=*/false, EventKind::kArriveRelay);
+  }
+
+  // A robot due at posts (reserved_posts) leaves for them when it is freed.
+  absl::Status Launch(int r, double now) {
+    RobotRuntime& robot = runtime_[r];
+    std::vector<std::pair<int, int>> posts;
+    posts.swap(robot.reserved_posts);
+    const auto [c, s] = posts.front();
+    robot.state = RobotState::kToRelay;
+    robot.cluster = c;
+    robot.slot = s;
+    robot.goal = -1;
+    robot.relay_for = static_cast<int>(posts.size());
+    robot.holding_for.clear();
+    for (const auto& post : posts) robot.holding_for.push_back(post.first);
+    robot.pending_posts.assign(posts.begin() + 1, posts.end());
+    std::optional<GridPath> path = std::move(robot.reserved_path);
+    robot.reserved_path.reset();
+    return Depart(r, {clusters_[c].slots[s], tree_.clusters[c].x_mc.index}, now, RobotRole::kRelay, c,
+                  /*nearby=*/false, EventKind::kArriveRelay, std::move(path));
   }
 
   // Assigns robots to target cells by Hungarian on travel distance and sends
@@ -395,13 +658,7 @@ class Mission {
       if (role == RobotRole::kRelay) {
         const auto [c, s] = (*slot_refs)[j];
         clusters_[c].slot_robot[s] = robots[row];
-        RobotRuntime& robot = runtime_[robots[row]];
-        robot.relay_for = 1;
-        robot.state = RobotState::kToRelay;
-        robot.cluster = c;
-        robot.slot = s;
-        RELAYPLAN_RETURN_IF_ERROR(
-            Depart(robots[row], cells[j], now, RobotRole::kRelay, c, /*nearby=*/false, EventKind::kArriveRelay));
+        RELAYPLAN_RETURN_IF_ERROR(SendToPost(robots[row], c, s, cells[j], now));
       }
     }
     return robot_of_cell;
@@ -479,8 +736,9 @@ class Mission {
     return tasks_.back().id;
   }
 
+  // `given`: the path already computed for this trip (look-ahead posts).
   absl::Status Depart(int r, Travel::Target to, double now, RobotRole role, int cluster, bool nearby,
-                      EventKind arrival) {
+                      EventKind arrival, std::optional<GridPath> given = std::nullopt) {
     const CellIndex target = to.cell;
     RobotRuntime& robot = runtime_[r];
     // A trip decided by a dispatch after the robot's own work ended waits for
@@ -488,7 +746,12 @@ class Mission {
     const int barrier = dispatching_ && trigger_ >= 0 && robot.busy_until < now ? trigger_ : -1;
     double arrival_time = now;
     if (target != robot.cell || !(robot.position == grid_.CellCentre(target))) {
-      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, travel_.Path(robot.cell, to, nearby));
+      GridPath path;
+      if (given) {
+        path = *std::move(given);
+      } else {
+        RELAYPLAN_ASSIGN_OR_RETURN(path, travel_.Path(robot.cell, to, nearby));
+      }
       if (!(path.points.front() == robot.position)) path.points.insert(path.points.begin(), robot.position);
       const double length = PathLength(path.points);
       arrival_time = now + length / options_.speed_mps;
@@ -529,14 +792,16 @@ class Mission {
     events_.push(Event{now + options_.service_time_s, next_event_++, r, EventKind::kServiceEnd});
   }
 
-  void Free(int r, double now) {
+  absl::Status Free(int r, double now) {
     RobotRuntime& robot = runtime_[r];
     robot.busy_until = now;
+    if (!robot.reserved_posts.empty()) return Launch(r, now);
     robot.state = RobotState::kFree;
     robot.cluster = -1;
     robot.goal = -1;
     robot.slot = -1;
     freed_ = true;
+    return absl::OkStatus();
   }
 
   absl::Status Handle(const Event& event, double now) {
@@ -550,13 +815,19 @@ class Mission {
         robot.hold = hold;
         robot.hold_arrival = robot.arrival_task;
         robot.hold_barrier = robot.arrival_barrier;
-        cluster.slot_hold[robot.slot] = hold;
-        cluster.slot_arrival[robot.slot] = robot.arrival_task;
-        cluster.slot_barrier[robot.slot] = robot.arrival_barrier;
-        if (++cluster.in_place == static_cast<int>(cluster.slots.size())) {
-          cluster.ready = true;
-          for (int w : cluster.waiting) StartService(w, now);
-          cluster.waiting.clear();
+        std::vector<std::pair<int, int>> posts = {{robot.cluster, robot.slot}};
+        posts.insert(posts.end(), robot.pending_posts.begin(), robot.pending_posts.end());
+        robot.pending_posts.clear();
+        for (const auto& [c, s] : posts) {
+          ClusterRuntime& held = clusters_[c];
+          held.slot_hold[s] = hold;
+          held.slot_arrival[s] = robot.arrival_task;
+          held.slot_barrier[s] = robot.arrival_barrier;
+          if (++held.in_place == static_cast<int>(held.slots.size())) {
+            held.ready = true;
+            for (int w : held.waiting) StartService(w, now);
+            held.waiting.clear();
+          }
         }
         return absl::OkStatus();
       }
@@ -604,18 +875,26 @@ class Mission {
       RELAYPLAN_ASSIGN_OR_RETURN(const int pick, CheapestRemainingTask(costs.row(0), all));
       const int goal = cluster.unassigned[pick];
       cluster.unassigned.erase(cluster.unassigned.begin() + pick);
+      if (lookahead_ && cluster.unassigned.empty()) {
+        // Its robots' remaining work is now decided: they may take posts.
+        trigger_ = service.task;
+        freed_ = true;
+      }
       return SendToGoal(r, c, goal, now, /*nearby=*/true);
     }
     trigger_ = service.task;
-    Free(r, now);
+    RELAYPLAN_RETURN_IF_ERROR(Free(r, now));
     if (cluster.remaining == 0) {
       cluster.done = true;
       for (size_t s = 0; s < cluster.slots.size(); ++s) {
         const int relay = cluster.slot_robot[s];
-        if (--runtime_[relay].relay_for > 0) continue;  // it stays for another cluster
+        RobotRuntime& holder = runtime_[relay];
+        const auto held = std::find(holder.holding_for.begin(), holder.holding_for.end(), c);
+        if (held != holder.holding_for.end()) holder.holding_for.erase(held);
+        if (--holder.relay_for > 0) continue;  // it stays for another cluster
         tasks_[cluster.slot_hold[s]].end_s = now;
-        runtime_[relay].hold = -1;
-        Free(relay, now);
+        holder.hold = -1;
+        RELAYPLAN_RETURN_IF_ERROR(Free(relay, now));
       }
     }
     return absl::OkStatus();
@@ -734,7 +1013,7 @@ class Mission {
   const ClusterOrder& order_;
   const MissionOptions& options_;
   const StopCondition& stop_;
-  Travel travel_;
+  Travel& travel_;
   DispatchPolicy policy_;
   std::vector<RobotRuntime> runtime_;
   std::vector<ClusterRuntime> clusters_;
@@ -742,7 +1021,7 @@ class Mission {
   int64_t next_event_ = 0;
   bool freed_ = false;
   bool dispatching_ = false;
-  bool overlap_ = false;  // overlapping dispatch (PIPELINED's second candidate)
+  bool lookahead_ = false;  // Dispatching::kLookahead
   int trigger_ = -1;  // the SERVE whose end freed robots for the next dispatch
   std::vector<Task> tasks_;
   std::vector<std::vector<int>> barriers_;  // PAPER-only dependencies per task
@@ -901,7 +1180,12 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
   if (tree.map_digest != grid.digest()) return absl::InvalidArgumentError("tree: it was made for another map");
   RELAYPLAN_RETURN_IF_ERROR(ValidateOrderForTree(tree, order, cluster_distance));
   const std::vector<bool> reaching = RobotsReachingBaseStation(grid, tree, robots);
-  const int usable = static_cast<int>(std::count(reaching.begin(), reaching.end(), true));
+  int usable = static_cast<int>(std::count(reaching.begin(), reaching.end(), true));
+  if (options.robots_used < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("robots_used: must be 0 (all robots) or a number of robots, got ", options.robots_used));
+  }
+  if (options.robots_used > 0) usable = std::min(usable, options.robots_used);
   for (size_t c = 0; c < tree.clusters.size(); ++c) {
     if (tree.clusters[c].relays_required() + 1 > usable) {
       return absl::InvalidArgumentError(absl::StrCat("tree.clusters[", c, "]: needs ",
@@ -916,15 +1200,19 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
   } else if (!table->Fits(tree)) {
     return absl::InvalidArgumentError("travel table: it was made for another tree");
   }
-  Mission mission(grid, tree, robots, order, cluster_distance, options, cache, stop, *table, /*overlap=*/false);
+  // One Travel for every simulation of this order: they share paths.
+  Travel travel(grid, cache, stop, *table);
+  Mission mission(grid, tree, robots, order, cluster_distance, options, stop, travel, Dispatching::kAtFreeing);
   RELAYPLAN_ASSIGN_OR_RETURN(MissionPlans plans, mission.Run(paper, pipelined));
   if (pipelined) {
-    // PIPELINED's second candidate: the overlapping dispatch (a cluster may
-    // open once the previous one's goals are all given out; standing relays
-    // stay for the next chain), without barriers too. The shorter wins
-    // (ties: the overlapping one); either is never longer than PAPER.
-    Mission overlapping(grid, tree, robots, order, cluster_distance, options, cache, stop, *table, /*overlap=*/true);
-    RELAYPLAN_ASSIGN_OR_RETURN(MissionPlans other, overlapping.Run(false, true));
+    // PIPELINED's second candidate: the look-ahead dispatch (a cluster may
+    // open once the previous one's goals are all given out; its posts go to
+    // whoever reaches them first, counted from when each robot is free;
+    // standing relays stay for the next chain), without barriers too. The
+    // shorter wins (ties: the look-ahead one); either is never longer than
+    // PAPER.
+    Mission lookahead(grid, tree, robots, order, cluster_distance, options, stop, travel, Dispatching::kLookahead);
+    RELAYPLAN_ASSIGN_OR_RETURN(MissionPlans other, lookahead.Run(false, true));
     if (other.pipelined->mission_time_s <= plans.pipelined->mission_time_s) {
       plans.pipelined = std::move(other.pipelined);
     }

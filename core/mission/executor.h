@@ -36,9 +36,15 @@
 //   that freed the robots: PAPER's barrier). PIPELINED returns the shorter
 //   of two barrier-free graphs: PAPER's assignments re-timed (a robot leaves
 //   as soon as its own tasks allow; consecutive HOLDs on one post merge), and
-//   an overlapping dispatch (a cluster counts as finished for opening the
-//   next once all its goals are given out; a robot standing on a post of an
-//   opening cluster holds it for both). Never longer than PAPER.
+//   a look-ahead dispatch: a cluster counts as finished for opening the next
+//   once all its goals are given out; the posts of an opening cluster go to
+//   whoever reaches them first (bottleneck, then total, assignment on
+//   arrival time), counting each robot whose remaining work is all decided
+//   from the time it becomes free (it leaves for the post then); a robot
+//   standing on, on its way to or due at a post's cell holds it for the new
+//   cluster too (a relay on a shared trunk stays). Never longer than PAPER.
+//   options.robots_used limits the robots taking part (the others idle at
+//   their start).
 // Costs are FMM distances (first-order, 4-neighbour, metres) from the travel
 // table and the uniform-speed fields of the cache; paths are descents of the
 // same fields; a leg lasts its polyline length / speed (the rules: the Travel

@@ -148,6 +148,10 @@ struct MissionOptions {
   double speed_mps = 0.2;       // > 0
   double service_time_s = 0.0;  // >= 0, how long a visitor stands on a goal
   ExecutionMode execution = ExecutionMode::kPipelined;
+  // > 0: only the first `robots_used` robots (in request order) that reach
+  // the BS take part; the others stay at their start, idle (AUTO's smaller
+  // teams, pipeline.h). 0: all of them.
+  int robots_used = 0;
 };
 
 }  // namespace relayplan
