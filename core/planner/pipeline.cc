@@ -63,6 +63,22 @@ Plan EmptyPlan(const OccupancyGrid& grid, const RelayTree& tree, const std::vect
   return PlanForWholeTeam(std::move(plan), robots, admission);
 }
 
+// AUTO's smaller teams: the sizes 1, 2, 5, 10, 20, 50, … below `usable`
+// that still fit every cluster of `tree` (so they serve the same goals).
+std::vector<int> SmallerTeams(int usable, const RelayTree& tree) {
+  int needed = 1;
+  for (const Cluster& cluster : tree.clusters) needed = std::max(needed, cluster.relays_required() + 1);
+  std::vector<int> sizes;
+  for (int64_t decade = 1; decade < usable; decade *= 10) {
+    for (const int64_t step : {1, 2, 5}) {
+      const int64_t size = step * decade;
+      if (size >= needed && size < usable) sizes.push_back(static_cast<int>(size));
+    }
+  }
+  std::reverse(sizes.begin(), sizes.end());
+  return sizes;
+}
+
 ClusterOrder EmptyOrder(const OccupancyGrid& grid, Strategy strategy) {
   ClusterOrder order;
   order.map_digest = grid.digest();
@@ -202,13 +218,17 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   }
   // One strategy on the admitted team: order, execute, restate for the whole
   // team, validate. `timings` null inside AUTO (its stage is timed whole).
-  auto run_strategy = [&](Strategy strategy, std::vector<StageTiming>* timings, bool both_modes) {
+  // `team` > 0: only the first `team` usable robots take part (AUTO's
+  // smaller teams).
+  auto run_strategy = [&](Strategy strategy, std::vector<StageTiming>* timings, bool both_modes, int team = 0) {
     StrategyRun run;
     std::vector<StageTiming> ignored;
     std::vector<StageTiming>* into = timings != nullptr ? timings : &ignored;
+    MissionOptions mission = request.mission;
+    if (team > 0) mission.robots_used = team;
     OrderOptions options;
     options.strategy = strategy;
-    options.robots = admission.usable;
+    options.robots = team > 0 ? team : admission.usable;
     options.expected_map_digest = grid.digest();
     options.tour.stop = &stop;
     options.tour.time_budget = options_.tour_budget;
@@ -229,8 +249,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
                        into);
       if (both_modes) {
         absl::StatusOr<MissionPlans> plans =
-            ExecuteMissionBothModes(grid, result.tree, placed, run.order, result.costs.distance, request.mission,
-                                    *cache_, stop, table);
+            ExecuteMissionBothModes(grid, result.tree, placed, run.order, result.costs.distance, mission, *cache_,
+                                    stop, table);
         if (!plans.ok()) {
           run.status = plans.status();
           return run;
@@ -239,7 +259,7 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
         run.paper_plan = PlanForWholeTeam(*std::move(plans->paper), request.robots, admission);
       } else {
         absl::StatusOr<Plan> plan = ExecuteMission(grid, result.tree, placed, run.order, result.costs.distance,
-                                                   request.mission, *cache_, stop, table);
+                                                   mission, *cache_, stop, table);
         if (!plan.ok()) {
           run.status = plan.status();
           return run;
@@ -268,18 +288,26 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   }
 
   const std::vector<Strategy>& strategies = AllStrategies();
+  const int strategy_count = static_cast<int>(strategies.size());
   const bool both_modes = request.mission.execution == ExecutionMode::kPipelined;
-  std::vector<StrategyRun> runs(strategies.size());
+  // The whole team first, then the smaller teams (SmallerTeams), each with
+  // every strategy: runs[t * strategy_count + i].
+  std::vector<int> teams = {0};
+  for (const int size : SmallerTeams(admission.usable, result.tree)) teams.push_back(size);
+  std::vector<StrategyRun> runs(teams.size() * strategies.size());
   {
     StageTimer timer(kStageAuto, [this] { return Counts(); }, &result.timings);
-    (void)ParallelFor(static_cast<int>(strategies.size()), options_.threads, [&](int i) -> absl::Status {
-      runs[i] = run_strategy(strategies[i], nullptr, both_modes);
+    (void)ParallelFor(static_cast<int>(runs.size()), options_.threads, [&](int k) -> absl::Status {
+      runs[k] = run_strategy(strategies[k % strategy_count], nullptr, both_modes, teams[k / strategy_count]);
       return absl::OkStatus();
     });
   }
   // Candidates: each strategy's plan in the requested mode and, in PIPELINED
-  // mode, its PAPER plan too; the shortest mission wins (ties: the earlier
-  // strategy, then PIPELINED).
+  // mode, its PAPER plan too, for the whole team and then each smaller team;
+  // the shortest mission wins (ties: the whole team, the earlier strategy,
+  // then PIPELINED). A smaller team's plan is a plan of the whole team whose
+  // other robots stay at their start, so AUTO is never worse than AUTO with
+  // any of those smaller teams (whose own AUTO tries the same smaller sizes).
   struct Candidate {
     int run;
     Plan* plan;
@@ -302,18 +330,24 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
     return runs.front().status;
   }
   const int best_run = candidates[best].run;
-  result.strategy = strategies[best_run];
+  result.strategy = strategies[best_run % strategy_count];
   result.execution = candidates[best].plan->execution;
+  result.robots_used = teams[best_run / strategy_count];
+  // Runners-up: the whole team's other (strategy, mode) pairs.
   for (size_t k = 0; k < candidates.size(); ++k) {
-    if (static_cast<int>(k) == best) continue;
+    const int run = candidates[k].run;
+    if (run >= strategy_count) break;
+    if (run % strategy_count == best_run % strategy_count && candidates[k].plan->execution == result.execution) {
+      continue;
+    }
     StrategyOutcome outcome;
-    outcome.strategy = strategies[candidates[k].run];
+    outcome.strategy = strategies[run];
     outcome.execution = candidates[k].plan->execution;
     outcome.ok = true;
     outcome.mission_time_s = candidates[k].plan->mission_time_s;
     result.runners_up.push_back(std::move(outcome));
   }
-  for (size_t i = 0; i < runs.size(); ++i) {
+  for (int i = 0; i < strategy_count; ++i) {
     if (runs[i].status.ok()) continue;
     StrategyOutcome outcome;
     outcome.strategy = strategies[i];

@@ -19,6 +19,12 @@
 //                     budget, the shortest valid mission kept (ties: the
 //                     earlier strategy in S1…C9 order), the others listed as
 //                     runners-up; never worse than any strategy it completed.
+//                     AUTO also plans with the first M usable robots for each
+//                     M of 1, 2, 5, 10, 20, 50, … below the team that still
+//                     fits every cluster (the others stay at their start), so
+//                     a team is never worse than any such smaller team under
+//                     AUTO (for other M it is not checked: that would take a
+//                     run per size).
 //
 // Outcomes, not errors: robots outside the map, on a blocked cell or not
 // connected to the BS are excluded with their reason and the rest planned
@@ -153,6 +159,10 @@ struct PlanResult {
   Strategy strategy = Strategy::kS1ClusterDistance;  // chosen (AUTO) or requested
   ExecutionMode execution = ExecutionMode::kPipelined;  // the plan's mode (AUTO: chosen)
   bool automatic = false;
+  // AUTO: 0 when the whole team's plan won; otherwise the smaller team
+  // (1, 2, 5, 10, 20, 50, … robots, the first usable ones) whose plan won,
+  // the other robots staying at their start.
+  int robots_used = 0;
   // AUTO: the other (strategy, mode) pairs, best first (failed ones last).
   // With mission.execution PIPELINED, AUTO tries every strategy in both modes
   // (ties: the earlier strategy, then PIPELINED); with PAPER only in PAPER.

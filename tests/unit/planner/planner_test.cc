@@ -1,3 +1,5 @@
+#include <cstdio>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -130,6 +132,88 @@ TEST(PlannerTest, ExpiredDeadlineIsReported) {
   bool cancel = true;
   const StopCondition cancelled(StopCondition::Clock::time_point::max(), [&] { return cancel; });
   EXPECT_THAT(PlanDeployment(grid, request, cache, cancelled), StatusIs(absl::StatusCode::kCancelled, ::testing::_));
+}
+
+// options.robots_used = M with N robots at the BS: the first M take part and
+// the plan is the one of a team of M (the others stay at their start, idle).
+TEST(PlannerTest, RobotsUsedPlansTheFirstRobotsOnly) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  PipelineOptions options;
+  options.tour_budget = std::chrono::seconds(30);
+  const Point2 bs = DefaultBaseStation("centre").value();
+  PlanRequest small;
+  small.base_station = bs;
+  small.goals = MakeGoals(RandomReachableGoals(grid, bs, 60, 2));
+  small.robots = TeamAt(10, bs);
+  small.strategy = Strategy::kS1ClusterDistance;
+  PlanRequest limited = small;
+  limited.robots = TeamAt(20, bs);
+  limited.mission.robots_used = 10;
+  for (const ExecutionMode mode : {ExecutionMode::kPaper, ExecutionMode::kPipelined}) {
+    SCOPED_TRACE(ExecutionModeName(mode));
+    small.mission.execution = mode;
+    limited.mission.execution = mode;
+    ASSERT_OK_AND_ASSIGN(const PlanResult a, PlanDeployment(grid, small, cache, StopCondition(), options));
+    ASSERT_OK_AND_ASSIGN(const PlanResult b, PlanDeployment(grid, limited, cache, StopCondition(), options));
+    EXPECT_EQ(b.plan.mission_time_s, a.plan.mission_time_s);
+    ASSERT_EQ(b.plan.services.size(), a.plan.services.size());
+    for (size_t i = 0; i < a.plan.services.size(); ++i) {
+      EXPECT_EQ(b.plan.services[i].goal, a.plan.services[i].goal);
+      EXPECT_EQ(b.plan.services[i].robot, a.plan.services[i].robot);
+      EXPECT_EQ(b.plan.services[i].end_s, a.plan.services[i].end_s);
+    }
+    for (const Task& task : b.plan.tasks) EXPECT_LT(task.robot, 10);
+    const LineOfSightModel model = LineOfSightModel::Create(limited.range_m).value();
+    EXPECT_OK(ValidatePlan(grid, model, b.tree, limited.robots, limited.mission, b.plan));
+  }
+}
+
+// A larger team is never worse under AUTO (pipeline.h): with N robots AUTO
+// also plans the first M for M = 1, 2, 5, 10, 20, … below N, so with the
+// same goals served AUTO(N) <= AUTO(M); when a smaller team's plan wins it is
+// exactly AUTO(M)'s, the other robots idle at their start.
+TEST(PlannerTest, LargerTeamIsNeverWorseUnderAuto) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  PipelineOptions options;
+  options.tour_budget = std::chrono::seconds(30);
+  const LineOfSightModel model = LineOfSightModel::Create(10.0).value();
+  int smaller_team_won = 0;
+  for (const char* bs_name : {"centre", "extreme"}) {
+    const Point2 bs = DefaultBaseStation(bs_name).value();
+    std::map<int, PlanResult> autos;
+    for (const int robots : {5, 10, 20}) {
+      SCOPED_TRACE(absl::StrCat(bs_name, " robots=", robots));
+      PlanRequest request;
+      request.base_station = bs;
+      request.goals = MakeGoals(RandomReachableGoals(grid, bs, 60, 2));
+      request.robots = TeamAt(robots, bs);
+      ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache, StopCondition(), options));
+      ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
+      EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size() - 1);
+      if (result.robots_used > 0) {
+        ++smaller_team_won;
+        ASSERT_TRUE(autos.contains(result.robots_used));
+        EXPECT_EQ(result.plan.mission_time_s, autos[result.robots_used].plan.mission_time_s);
+        for (const Task& task : result.plan.tasks) EXPECT_LT(task.robot, result.robots_used);
+      }
+      autos[robots] = std::move(result);
+    }
+    for (const auto& [small, small_plan] : autos) {
+      for (const auto& [large, large_plan] : autos) {
+        if (large <= small) continue;
+        SCOPED_TRACE(absl::StrCat(bs_name, " ", small, " vs ", large, " robots"));
+        const size_t served_small = small_plan.plan.services.size();
+        const size_t served_large = large_plan.plan.services.size();
+        EXPECT_GE(served_large, served_small);
+        if (served_large == served_small) {
+          EXPECT_LE(large_plan.plan.mission_time_s, small_plan.plan.mission_time_s);
+        }
+      }
+    }
+  }
+  std::printf("AUTO chose a smaller team in %d of 6 requests\n", smaller_team_won);
 }
 
 }  // namespace
