@@ -124,6 +124,10 @@ std::string SummarisePlan(const v1::Plan& plan, int goals) {
   std::string text = absl::StrFormat(
       "plan: strategy %s, mission time %.1f s (lower bound %.1f s, ratio %.2f)\n", StrategyText(plan.strategy()),
       plan.mission_time_s(), plan.lower_bound_s(), ratio);
+  text +=
+      "  bound: no valid plan is shorter; it counts the straight-line trip to the farthest served goal and the "
+      "straight-line tree joining the starts and every served goal, split among the robots, with service times "
+      "(not relays, not walls)\n";
   absl::StrAppendFormat(&text, "  goals: %d served of %d, %s\n", plan.services_size(), goals,
                         UnservedText(plan.unserved()));
   absl::StrAppendFormat(&text, "  robots: %d (%d excluded, %d idle), relays used %d, distance %.1f m\n",

@@ -241,6 +241,7 @@ TEST_F(RelayctlTest, LocalPlanWithPictures) {
                                  kScenario));
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
   EXPECT_THAT(plan.out, HasSubstr("plan: strategy C1, mission time"));
+  EXPECT_THAT(plan.out, HasSubstr("\n  bound: no valid plan is shorter; it counts the straight-line trip"));
   EXPECT_THAT(plan.out, HasSubstr("timings:"));
   const std::string svg_text = ReadAll(svg);
   EXPECT_THAT(svg_text, ::testing::StartsWith("<svg"));
