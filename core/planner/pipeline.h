@@ -19,6 +19,12 @@
 //                     budget, the shortest valid mission kept (ties: the
 //                     earlier strategy in S1…C9 order), the others listed as
 //                     runners-up; never worse than any strategy it completed.
+//                     AUTO also plans with the first M usable robots for each
+//                     M of 1, 2, 5, 10, 20, 50, … below the team that still
+//                     fits every cluster (the others stay at their start), so
+//                     a team is never worse than any such smaller team under
+//                     AUTO (for other M it is not checked: that would take a
+//                     run per size).
 //
 // Outcomes, not errors: robots outside the map, on a blocked cell or not
 // connected to the BS are excluded with their reason and the rest planned

@@ -93,6 +93,10 @@ struct PlanResult {
   Strategy strategy = Strategy::kS1ClusterDistance;  // chosen (AUTO) or requested
   ExecutionMode execution = ExecutionMode::kPipelined;  // the plan's mode (AUTO: chosen)
   bool automatic = false;
+  // AUTO: 0 when the whole team's plan won; otherwise the smaller team
+  // (1, 2, 5, 10, 20, 50, … robots, the first usable ones) whose plan won,
+  // the other robots staying at their start.
+  int robots_used = 0;
   // AUTO: the other (strategy, mode) pairs, best first (failed ones last).
   // With mission.execution PIPELINED, AUTO tries every strategy in both modes
   // (ties: the earlier strategy, then PIPELINED); with PAPER only in PAPER.
