@@ -40,7 +40,10 @@ sanitized_suite() {
   ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --label-exclude benchmark
 }
 if [ "$tsan" -eq 1 ]; then
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$top/tests/tsan.supp"
+  # ignore_noninstrumented_modules: memcpy, memmove and the like called from
+  # inside a Debian library (built without TSan) are ordered by that
+  # library's own locks, which TSan cannot see; tests/tsan.supp has the rest.
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$top/tests/tsan.supp"
   sanitized_suite build-tsan RELAYPLAN_TSAN
 elif [ "$sanitize" -eq 1 ]; then
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
