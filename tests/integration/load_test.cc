@@ -261,9 +261,10 @@ TEST(LoadTest, MixedRequestsFromConcurrentClientsAreAllAnswered) {
   EXPECT_TRUE(tally.lost.empty()) << tally.lost.size() << " lost, first: " << tally.lost.front();
   EXPECT_EQ(tally.latencies_ms.size(), static_cast<size_t>(clients) * requests);
   ASSERT_GT(peak_rss, 0);
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   // ASan's shadow memory and quarantine keep freed blocks resident (676 MiB at
-  // 8 x 10 where the release build peaks near 320 MiB): the bound is the
+  // 8 x 10 where the release build peaks near 320 MiB), TSan's shadow and
+  // history cost several times the program's own memory: the bound is the
   // release build's, the sanitized run only reports the peak.
   constexpr bool kCheckPeakRss = false;
 #else

@@ -19,6 +19,15 @@ constexpr bool kSanitizerAllocator = true;  // its mallopt refuses every setting
 #else
 constexpr bool kSanitizerAllocator = false;
 #endif
+// ThreadSanitizer's allocator replaces glibc's malloc, but mallopt, mallinfo2
+// and malloc_trim still reach glibc: the settings are accepted and govern a
+// heap nothing allocates from (a freed 1 MiB block goes straight back to the
+// kernel, and glibc's heap has no free bytes to trim).
+#if defined(__SANITIZE_THREAD__)
+constexpr bool kGlibcHeapUnused = true;
+#else
+constexpr bool kGlibcHeapUnused = kSanitizerAllocator;
+#endif
 
 void ClearAllocatorEnvironment() {
   for (const char* name : kAllocatorEnvironmentVariables) unsetenv(name);
@@ -50,7 +59,7 @@ int64_t ResidentBytes() {
 }
 
 TEST(AllocatorTuningTest, ReturnsFreedMemoryAboveTheThresholdOnly) {
-  if (kSanitizerAllocator) GTEST_SKIP() << "the sanitizer's allocator keeps its own books";
+  if (kGlibcHeapUnused) GTEST_SKIP() << "the sanitizer's allocator keeps its own books";
   ClearAllocatorEnvironment();
   ASSERT_TRUE(KeepFreedMemoryForReuse());  // 1 MiB blocks stay on the heap when freed
   EXPECT_FALSE(ReturnFreedMemoryAbove(int64_t{1} << 40));
