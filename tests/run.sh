@@ -31,20 +31,30 @@ export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
 
 jobs="$(nproc)"
 # A sanitizer build of the tests (benchmarks left out) in $1 with CMake
-# option $2, run with the environment the caller exported.
+# option $2, run with the environment the caller exported; further arguments
+# go to ctest.
 sanitized_suite() {
   local build_dir="${RELAYPLAN_BUILD_DIR:-$1}"
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -D"$2"=ON -DRELAYPLAN_BUILD_BENCHMARKS=OFF >/dev/null
   ninja -C "$build_dir" -j "$jobs"
-  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --label-exclude benchmark
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --label-exclude benchmark "${@:3}"
 }
 if [ "$tsan" -eq 1 ]; then
   # ignore_noninstrumented_modules: memcpy, memmove and the like called from
   # inside a Debian library (built without TSan) are ordered by that
   # library's own locks, which TSan cannot see; tests/tsan.supp has the rest.
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$top/tests/tsan.supp"
-  sanitized_suite build-tsan RELAYPLAN_TSAN
+  # Left out: suites that plan whole missions or many executions and outrun their
+  # ctest timeouts under TSan's 5-15x slowdown on 2 cores (each timed out at
+  # 300 s; the release and ASan legs run them). Override with
+  # RELAYPLAN_TSAN_EXCLUDE="" to run everything.
+  tsan_exclude="${RELAYPLAN_TSAN_EXCLUDE-^(relayctl_test|eval_runner_test|lower_bound_test|task_graph_test)$}"
+  if [ -n "$tsan_exclude" ]; then
+    sanitized_suite build-tsan RELAYPLAN_TSAN -E "$tsan_exclude"
+  else
+    sanitized_suite build-tsan RELAYPLAN_TSAN
+  fi
 elif [ "$sanitize" -eq 1 ]; then
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
