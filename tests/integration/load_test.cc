@@ -98,14 +98,16 @@ class LoadClient {
 
  private:
   // Calls `call(context)` until it is not RESOURCE_EXHAUSTED, sleeping what
-  // the server's RetryInfo says between attempts (at most 200 attempts).
+  // the server's RetryInfo says between attempts (at most 200 attempts, 2000
+  // in a sanitized build: under TSan 200 x 20 ms is shorter than one solve).
   template <typename Call>
   grpc::Status WithRetries(Call call) {
+    constexpr int kMaxAttempts = relayplan::testing::kSanitized ? 2000 : 200;
     for (int attempt = 0;; ++attempt) {
       auto context = ContextWithDeadline(std::chrono::seconds(120));
       ++tally_.calls;
       const grpc::Status status = call(*context);
-      if (status.error_code() != grpc::StatusCode::RESOURCE_EXHAUSTED || attempt >= 200) return status;
+      if (status.error_code() != grpc::StatusCode::RESOURCE_EXHAUSTED || attempt >= kMaxAttempts) return status;
       ++tally_.retries;
       std::chrono::milliseconds delay(50);
       if (const auto wire = ParseRpcStatus(status.error_details())) {
