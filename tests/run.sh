@@ -45,14 +45,15 @@ if [ "$tsan" -eq 1 ]; then
   # inside a Debian library (built without TSan) are ordered by that
   # library's own locks, which TSan cannot see; tests/tsan.supp has the rest.
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$top/tests/tsan.supp"
-  # Left out: suites that plan whole missions or many executions and outrun their
+  # Left out: suites that plan whole missions (planner, examples, viewer in
+  # chromium, relayctl, eval, lower bound, task graphs) and outrun their
   # ctest timeouts under TSan's 5-15x slowdown on 2 cores (each timed out at
   # 300 s; the release and ASan legs run them), and the two Python suites
   # (python3-grpcio against a TSan server: AUTO picked another strategy by
   # digest than by path, not yet explained; the gateway suite timed
   # out). Override with
   # RELAYPLAN_TSAN_EXCLUDE="" to run everything.
-  tsan_exclude="${RELAYPLAN_TSAN_EXCLUDE-^(relayctl_test|eval_runner_test|lower_bound_test|task_graph_test|python_client_pytest|http_gateway_pytest)$}"
+  tsan_exclude="${RELAYPLAN_TSAN_EXCLUDE-^(relayctl_test|eval_runner_test|lower_bound_test|task_graph_test|planner_test|examples_test|plan_viewer_chromium_test|python_client_pytest|http_gateway_pytest)$}"
   if [ -n "$tsan_exclude" ]; then
     sanitized_suite build-tsan RELAYPLAN_TSAN -E "$tsan_exclude"
   else
