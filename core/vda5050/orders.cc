@@ -126,7 +126,10 @@ absl::StatusOr<std::vector<Order>> BuildOrders(const Plan& plan, const OrderOpti
             const bool last = c + 1 == corners.size();
             node.node_id = last ? TaskNodeId(task.id) : absl::StrCat(TaskNodeId(task.id), ".", c);
             node.position = corners[c];
-            node.theta = Heading(corners[c - 1], corners[c]);
+            // A GO that goes nowhere keeps the heading the vehicle has (atan2(0, 0)
+            // would turn it to 0 on the spot).
+            node.theta = Distance(corners[c - 1], corners[c]) > kSamePointM ? Heading(corners[c - 1], corners[c])
+                                                                            : order.nodes.back().theta;
             node.map_id = options.map_id;
             node.task = task.id;
             node.ends_task = last;

@@ -14,8 +14,9 @@
 // Node ids: "<robot id>.start", "t<task>" for the node a task ends on,
 // "t<task>.<k>" for the k-th corner of a GO (k from 1); edge ids
 // "t<task>.e<k>". theta is the heading (radians, map frame) of the edge that
-// arrives at the node, and for the start node of the first edge that leaves
-// it (0 when the robot never moves).
+// arrives at the node (a GO that goes nowhere keeps the previous node's), and
+// for the start node of the first edge that leaves it (0 when the robot never
+// moves).
 //
 // Release (what is base and what is horizon): a robot's tasks are released
 // in its order, each only when every dependency on another robot's task has

@@ -144,6 +144,28 @@ TEST(BuildOrders, NodesEdgesAndActionsOfEachRobot) {
   EXPECT_EQ(serve.parameters[1].text, "g7");
 }
 
+// A GO whose path stays on one point (the robot already stands where it
+// must go) ends on a node of its own with the heading it arrived with, not
+// atan2(0, 0) = 0.
+TEST(BuildOrders, GoThatStaysKeepsTheHeading) {
+  Plan plan;
+  plan.robots.resize(1);
+  plan.robots[0].id = "r";
+  plan.robots[0].start = {0.5, 0.5};
+  plan.tasks = {Go(0, 0, {{0.5, 0.5}, {0.5, 1.5}}, {}, 0.0, 1.0), Go(1, 0, {{0.5, 1.5}, {0.5, 1.5}}, {}, 1.0, 1.0)};
+  auto orders = BuildOrders(plan, Options());
+  ASSERT_THAT(orders.status(), IsOk());
+  ASSERT_EQ(orders->size(), 1u);
+  const Order& order = (*orders)[0];
+  ASSERT_EQ(order.nodes.size(), 3u);
+  EXPECT_EQ(order.nodes[1].node_id, "t0");
+  EXPECT_EQ(order.nodes[2].node_id, "t1");
+  EXPECT_EQ(order.nodes[2].position, (Point2{0.5, 1.5}));
+  EXPECT_DOUBLE_EQ(order.nodes[0].theta, kPi / 2);
+  EXPECT_DOUBLE_EQ(order.nodes[1].theta, kPi / 2);
+  EXPECT_DOUBLE_EQ(order.nodes[2].theta, kPi / 2);
+}
+
 TEST(BuildOrders, FirstOrderJsonIsExact) {
   auto release = FleetRelease::Create(TwoRobotPlan(), Options());
   ASSERT_THAT(release.status(), IsOk());
