@@ -192,8 +192,13 @@ class Dispatcher {
       bool known = false;
       for (const vda5050::Order& order : release_.orders()) known = known || order.robot_id == robot;
       if (!known) return absl::InvalidArgumentError(absl::StrCat("--serial: ", robot, " is no robot with tasks"));
-      if (serial.find_first_of("/+#") != std::string::npos) {
-        return absl::InvalidArgumentError(absl::StrCat("--serial: ", serial, " must not hold '/', '+' or '#'"));
+    }
+    // Every serial is a topic level, also a robot id used as its serial.
+    for (const std::string& serial : serials_) {
+      if (serial.empty() || serial.find_first_of("/+#") != std::string::npos) {
+        return absl::InvalidArgumentError(absl::StrCat("--serial: the serial \"", serial,
+                                                       "\" must be non-empty, without '/', '+' or '#' "
+                                                       "(name one with --serial ROBOT=SERIAL)"));
       }
     }
     if (order_of_serial_.size() != serials_.size()) return absl::InvalidArgumentError("--serial: serials repeat");

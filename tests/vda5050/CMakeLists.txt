@@ -19,6 +19,15 @@ if(TARGET relayplan-dispatch)
   relayplan_warnings(vda5050_check_realised)
 endif()
 
+# relayplan-dispatch refuses serial numbers that are no MQTT topic level
+# (a few seconds; no broker).
+if(TARGET relayplan-dispatch)
+  add_test(NAME vda5050_dispatch_bad_input
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dispatch_bad_input.sh
+            --relayctl $<TARGET_FILE:relayctl> --dispatch $<TARGET_FILE:relayplan-dispatch>)
+  set_tests_properties(vda5050_dispatch_bad_input PROPERTIES LABELS integration TIMEOUT 60)
+endif()
+
 # The end-to-end run on virtual VDA 5050 vehicles (label "e2e"; about a
 # minute): mosquitto, relayplan-dispatch, vda-5050-lib's virtual AGVs (npm ci
 # into this test's build folder). Exit 77 (mosquitto/node/npm missing) is a
