@@ -557,8 +557,8 @@ int LegendRowTopPx(const Scene& scene, int entry) {
 
 std::string RenderSvg(const Scene& scene) {
   const int w = ImageWidth(scene);
-  const int h = ImageHeight(scene);
   const int ppc = scene.pixels_per_cell;
+  const int h = scene.height * ppc;  // the map's part (ImageHeight adds the header and the legend)
   const int legend_h = LegendHeightPx(scene);
   const int total_h = kHeaderPx + h + legend_h;
   const Projection project(scene);

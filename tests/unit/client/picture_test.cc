@@ -194,6 +194,22 @@ TEST(PictureTest, PlanSvgHasTitleAndLegendText) {
   EXPECT_THAT(svg, HasSubstr("<g id=\"legend\""));
 }
 
+// The SVG has the PNG's layout: header, map, legend; nothing else.
+TEST(PictureTest, PlanSvgHasThePngsSize) {
+  auto scene = SmallPlanScene();
+  ASSERT_TRUE(scene.ok());
+  const std::string svg = RenderSvg(*scene);
+  const int w = ImageWidth(*scene);
+  const int h = ImageHeight(*scene);
+  const int map_h = scene->height * scene->pixels_per_cell;
+  EXPECT_THAT(svg, HasSubstr(absl::StrFormat("width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\"", w, h, w, h)));
+  EXPECT_THAT(svg, HasSubstr(absl::StrFormat("<g id=\"map\" transform=\"translate(0,26)\">\n"
+                                             "<rect x=\"0\" y=\"0\" width=\"%d\" height=\"%d\"",
+                                             w, map_h)));
+  EXPECT_THAT(svg, HasSubstr(absl::StrFormat("<g id=\"legend\" transform=\"translate(0,%d)\">",
+                                             LegendRowTopPx(*scene, 0))));
+}
+
 TEST(PictureTest, PlanPngHasTitleTextAndLegendSwatches) {
   auto scene = SmallPlanScene();
   ASSERT_TRUE(scene.ok());
