@@ -18,6 +18,9 @@ namespace {
 namespace v1 = relayplan::v1;
 
 absl::Status RunPlan(const CliFlags& flags) {
+  if (flags.Has("vda5050-map-id") && !flags.Has("vda5050-out")) {
+    return absl::InvalidArgumentError("--vda5050-map-id: only with --vda5050-out");
+  }
   RELAYPLAN_ASSIGN_OR_RETURN(const LoadedMap map, LoadMapFromFlags(flags));
   RELAYPLAN_ASSIGN_OR_RETURN(v1::Point2 bs, BaseStationFromFlags(flags, map));
   RELAYPLAN_ASSIGN_OR_RETURN(std::vector<v1::Goal> goals, GoalsFromFlags(flags, map, bs));

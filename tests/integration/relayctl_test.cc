@@ -167,6 +167,9 @@ TEST_F(RelayctlTest, CommandWordsHelpAndExactErrors) {
       {{"field", "--default-map", "--from", "5,5", "--repeat", "3"},
        "relayctl field: INVALID_ARGUMENT: relayctl field: unknown flag --repeat (relayctl field --help lists the "
        "flags)\n"},
+      // A map id for orders that are not asked for would be ignored.
+      {{"plan", "--default-map", "--vda5050-map-id", "floor2"},
+       "relayctl plan: INVALID_ARGUMENT: --vda5050-map-id: only with --vda5050-out\n"},
       {{"health", "--local"},
        "relayctl health: INVALID_ARGUMENT: relayctl health: unknown flag --local (relayctl health --help lists the "
        "flags)\n"},
