@@ -80,22 +80,28 @@ std::vector<FleetRelease::Update> FleetRelease::Advance(double t) {
   if (!changed_) return {};
   changed_ = false;
   // HOLDs end when their robot is on the post and their services are done.
-  for (const Task& task : plan_.tasks) {
-    if (task.kind != TaskKind::kHold || ended_[task.id]) continue;
-    const int before = previous_task_[task.id];
-    if (before >= 0 && !ended_[before]) continue;
-    double end = before >= 0 ? end_s_[before] : 0.0;
-    bool ready = true;
-    for (int dep : task.depends_on) {
-      if (!ended_[dep]) {
-        ready = false;
-        break;
+  // Until nothing more ends: a HOLD may wait for a HOLD with a higher id (at
+  // most one pass per HOLD).
+  for (bool hold_ended = true; hold_ended;) {
+    hold_ended = false;
+    for (const Task& task : plan_.tasks) {
+      if (task.kind != TaskKind::kHold || ended_[task.id]) continue;
+      const int before = previous_task_[task.id];
+      if (before >= 0 && !ended_[before]) continue;
+      double end = before >= 0 ? end_s_[before] : 0.0;
+      bool ready = true;
+      for (int dep : task.depends_on) {
+        if (!ended_[dep]) {
+          ready = false;
+          break;
+        }
+        end = std::max(end, end_s_[dep]);
       }
-      end = std::max(end, end_s_[dep]);
+      if (!ready) continue;
+      ended_[task.id] = true;
+      end_s_[task.id] = end;
+      hold_ended = true;
     }
-    if (!ready) continue;
-    ended_[task.id] = true;
-    end_s_[task.id] = end;
   }
   const std::vector<bool> releasable = ReleasableTasks(plan_, ended_);
   for (size_t i = 0; i < releasable.size(); ++i) {

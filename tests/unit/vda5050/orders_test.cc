@@ -250,6 +250,35 @@ TEST(FleetRelease, ReleasesByEventsAndRecordsTheRealisedTimeline) {
   EXPECT_DOUBLE_EQ(realised->mission_time_s, 9.0);
 }
 
+// A HOLD that waits for another robot's HOLD with a higher id ends in the
+// same Advance (one pass in id order used to leave it for a later task end,
+// which never came: Done() stayed false).
+TEST(FleetRelease, HoldWaitingForALaterHoldEndsInTheSameAdvance) {
+  Plan plan;
+  plan.robots.resize(2);
+  plan.robots[0].id = "a";
+  plan.robots[0].start = {0.5, 0.5};
+  plan.robots[1].id = "b";
+  plan.robots[1].start = {0.5, 1.5};
+  plan.tasks = {
+      Go(0, 0, {{0.5, 0.5}, {1.5, 0.5}}, {}, 0.0, 1.0),
+      Stand(1, 0, TaskKind::kHold, {1.5, 0.5}, {3}, 1.0, 2.0),
+      Go(2, 1, {{0.5, 1.5}, {1.5, 1.5}}, {}, 0.0, 2.0),
+      Stand(3, 1, TaskKind::kHold, {1.5, 1.5}, {}, 2.0, 2.0),
+  };
+  auto release = FleetRelease::Create(plan, Options());
+  ASSERT_THAT(release.status(), IsOk());
+  ASSERT_THAT(release->NodeReached(0, "t0", 2, 1.0), IsOk());
+  ASSERT_THAT(release->NodeReached(1, "t2", 2, 2.5), IsOk());
+  EXPECT_TRUE(release->Advance(2.5).empty());
+  EXPECT_EQ(release->ended_tasks(), 4);
+  EXPECT_TRUE(release->Done());
+  auto realised = release->Realised();
+  ASSERT_THAT(realised.status(), IsOk());
+  EXPECT_DOUBLE_EQ(realised->tasks[1].end_s, 2.5);
+  EXPECT_DOUBLE_EQ(realised->tasks[3].end_s, 2.5);
+}
+
 TEST(FleetRelease, RefusesNodesAndActionsItDidNotRelease) {
   auto release = FleetRelease::Create(TwoRobotPlan(), Options());
   ASSERT_THAT(release.status(), IsOk());
