@@ -15,6 +15,7 @@
 #include "proto/api/plan_conversion.h"
 #include "proto/api/relay_tree_conversion.h"
 #include "proto/api/strategy.h"
+#include "proto/api/vda5050_orders.h"
 #include "proto/grid_digest.h"
 #include "proto/status_details.h"
 
@@ -346,6 +347,7 @@ absl::StatusOr<PlanDeploymentCall> FromProto(const relayplan::v1::PlanDeployment
       NonNegativeOrDefault(request.comm_range_m(), kDefaultCommRangeM, "comm_range_m", "metres", violations);
   call.request.mission = MissionOptionsFromProto(request, violations);
   ReadBudget(request, call, violations);
+  CheckVda5050Options(request.vda5050(), violations);
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());
 
   RELAYPLAN_ASSIGN_OR_RETURN(call.map, FinishMap(pending, request.map()));

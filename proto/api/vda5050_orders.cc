@@ -1,6 +1,7 @@
 #include "proto/api/vda5050_orders.h"
 
 #include <string_view>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -13,30 +14,33 @@ namespace {
 
 constexpr size_t kMaxFieldBytes = 256;
 
-absl::Status CheckText(std::string_view field, const std::string& value) {
-  if (value.size() > kMaxFieldBytes) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("vda5050.", std::string(field), ": at most ", kMaxFieldBytes, " bytes, got ", value.size()));
-  }
+// The problem with a text option, or "" when it has none.
+std::string TextProblem(const std::string& value) {
+  if (value.size() > kMaxFieldBytes) return absl::StrCat("at most ", kMaxFieldBytes, " bytes, got ", value.size());
   for (const char c : value) {
-    if (static_cast<unsigned char>(c) < 0x20) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("vda5050.", std::string(field), ": must not contain control characters"));
-    }
+    if (static_cast<unsigned char>(c) < 0x20) return "must not contain control characters";
   }
-  return absl::OkStatus();
+  return "";
 }
 
 }  // namespace
 
-absl::StatusOr<vda5050::OrderOptions> OrderOptionsFromProto(const relayplan::v1::Vda5050Options& options,
-                                                            const std::string& map_digest,
-                                                            const relayplan::v1::RelayTree& tree) {
+void CheckVda5050Options(const relayplan::v1::Vda5050Options& options, ViolationCollector& violations) {
   for (const auto& [field, value] : {std::pair<std::string_view, const std::string*>{"map_id", &options.map_id()},
                                      {"manufacturer", &options.manufacturer()},
                                      {"service_action_type", &options.service_action_type()}}) {
-    if (absl::Status status = CheckText(field, *value); !status.ok()) return status;
+    if (std::string problem = TextProblem(*value); !problem.empty()) {
+      violations.Add(absl::StrCat("vda5050.", std::string(field)), std::move(problem));
+    }
   }
+}
+
+absl::StatusOr<vda5050::OrderOptions> OrderOptionsFromProto(const relayplan::v1::Vda5050Options& options,
+                                                            const std::string& map_digest,
+                                                            const relayplan::v1::RelayTree& tree) {
+  ViolationCollector violations;
+  CheckVda5050Options(options, violations);
+  if (!violations.empty()) return violations.ToStatus();
   vda5050::OrderOptions result;
   result.map_id = options.map_id().empty() ? map_digest : options.map_id();
   if (!options.service_action_type().empty()) result.service_action_type = options.service_action_type();

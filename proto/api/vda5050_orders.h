@@ -12,9 +12,15 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "core/vda5050/orders.h"
+#include "proto/api/field_violations.h"
 #include "relayplan/v1/planner_service.pb.h"
 
 namespace relayplan::api {
+
+// Adds a violation ("vda5050.map_id", ...) for each text option over 256
+// bytes or with a control character. FromProto(PlanDeploymentRequest) runs it
+// before planning, so validate_only checks the options too.
+void CheckVda5050Options(const relayplan::v1::Vda5050Options& options, ViolationCollector& violations);
 
 // The order options of `options` for a plan made on a map with `map_digest`
 // (empty fields take the defaults the proto states; goal ids from `tree`).

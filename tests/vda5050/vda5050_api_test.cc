@@ -9,6 +9,8 @@
 #include "gmock/gmock.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
+#include "google/rpc/error_details.pb.h"
+#include "proto/status_details.h"
 #include "relayplan/v1/planner_service.grpc.pb.h"
 #include "tests/integration/server_process.h"
 
@@ -169,6 +171,26 @@ TEST_F(Vda5050ApiTest, BadOptionsAreInvalidArgumentNamingTheField) {
   status = Plan(request, response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("vda5050.service_action_type: must not contain control characters"));
+}
+
+TEST_F(Vda5050ApiTest, ValidateOnlyChecksTheOptionsBeforeAnyPlanning) {
+  pb::PlanDeploymentRequest request = CorridorRequest();
+  request.set_validate_only(true);
+  request.mutable_vda5050()->set_include_orders(true);
+  request.mutable_vda5050()->set_manufacturer(std::string(257, 'x'));
+  pb::PlanDeploymentResponse response;
+  grpc::Status status = Plan(request, response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("vda5050.manufacturer: at most 256 bytes, got 257"));
+  const auto bad_request = ParseRpcStatus(status.error_details());
+  ASSERT_TRUE(bad_request.has_value());
+  const auto violations = FindDetail<google::rpc::BadRequest>(*bad_request);
+  ASSERT_TRUE(violations.has_value());
+  ASSERT_EQ(violations->field_violations_size(), 1);
+  EXPECT_EQ(violations->field_violations(0).field(), "vda5050.manufacturer");
+  request.mutable_vda5050()->set_manufacturer("acme");
+  EXPECT_TRUE(Plan(request, response).ok());
+  EXPECT_EQ(response.vda5050_orders_size(), 0);  // validate_only plans nothing
 }
 
 }  // namespace
