@@ -10,11 +10,13 @@ if(NOT MOSQUITTO_FOUND)
   return()
 endif()
 
+find_package(nlohmann_json 3.11 REQUIRED)  # Debian nlohmann-json3-dev
+
 relayplan_cc_library(NAME vehicle_state
   HDRS vehicle_state.h
   SRCS vehicle_state.cc
   DEPS absl::status absl::statusor
-  PRIVATE_DEPS relayplan::common protobuf::libprotobuf absl::strings)
+  PRIVATE_DEPS relayplan::common nlohmann_json::nlohmann_json absl::strings)
 
 add_executable(relayplan-dispatch main.cc)
 target_link_libraries(relayplan-dispatch PRIVATE relayplan::vehicle_state relayplan::vda5050 relayplan::api

@@ -1,5 +1,5 @@
 // The parts of a VDA 5050 2.0 `state` message the dispatcher acts on, parsed
-// from its JSON text (protobuf's JSON parser into google.protobuf.Struct).
+// from its JSON text (nlohmann::json, Debian nlohmann-json3-dev).
 //
 // Status codes: InvalidArgument naming the field for text that is not a JSON
 // object, or a present field of the wrong type (a missing optional field

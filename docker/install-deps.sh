@@ -24,6 +24,7 @@ build_packages=(
   golang-github-gogo-googleapis-dev
   libcli11-dev
   libmosquitto-dev
+  nlohmann-json3-dev
 )
 test_packages=(
   python3 python3-grpcio python3-grpc-tools python3-protobuf openssl procps

@@ -98,16 +98,20 @@ class LoadClient {
 
  private:
   // Calls `call(context)` until it is not RESOURCE_EXHAUSTED, sleeping what
-  // the server's RetryInfo says between attempts (at most 200 attempts, 2000
-  // in a sanitized build: under TSan 200 x 20 ms is shorter than one solve).
+  // the server's RetryInfo says between attempts, as long as the request's
+  // whole budget (kRequestBudget from its first attempt, as a caller's
+  // deadline would be) allows: a count of attempts lost requests whenever
+  // the machine was slow enough that one solve outlasted them.
   template <typename Call>
   grpc::Status WithRetries(Call call) {
-    constexpr int kMaxAttempts = relayplan::testing::kSanitized ? 2000 : 200;
-    for (int attempt = 0;; ++attempt) {
-      auto context = ContextWithDeadline(std::chrono::seconds(120));
+    constexpr std::chrono::seconds kRequestBudget(120);
+    const auto first_attempt = std::chrono::steady_clock::now();
+    for (;;) {
+      const auto left = kRequestBudget - (std::chrono::steady_clock::now() - first_attempt);
+      auto context = ContextWithDeadline(std::chrono::duration_cast<std::chrono::milliseconds>(left));
       ++tally_.calls;
       const grpc::Status status = call(*context);
-      if (status.error_code() != grpc::StatusCode::RESOURCE_EXHAUSTED || attempt >= kMaxAttempts) return status;
+      if (status.error_code() != grpc::StatusCode::RESOURCE_EXHAUSTED) return status;
       ++tally_.retries;
       std::chrono::milliseconds delay(50);
       if (const auto wire = ParseRpcStatus(status.error_details())) {
@@ -116,6 +120,7 @@ class LoadClient {
                                             retry->retry_delay().nanos() / 1000000);
         }
       }
+      if (std::chrono::steady_clock::now() - first_attempt + delay >= kRequestBudget) return status;
       std::this_thread::sleep_for(delay);
     }
   }
