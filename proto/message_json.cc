@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/json_util.h"
+#include "relayplan/v1/grid.pb.h"
 
 namespace relayplan {
 namespace {
@@ -77,6 +78,16 @@ void AppendDuration(const Message& message, std::string& out) {
 }
 
 void AppendMessage(const Message& message, std::string& out) {
+  // Path points are most of a plan's bytes: printed without reflection (the
+  // same text the walk below writes for them).
+  if (const auto* point = dynamic_cast<const relayplan::v1::Point2*>(&message); point != nullptr) {
+    out += "{\"x\":";
+    AppendFloat(point->x(), out);
+    out += ",\"y\":";
+    AppendFloat(point->y(), out);
+    out.push_back('}');
+    return;
+  }
   const google::protobuf::Descriptor& descriptor = *message.GetDescriptor();
   if (descriptor.file()->name().rfind("google/protobuf/", 0) == 0) {
     if (descriptor.full_name() == "google.protobuf.Duration") {

@@ -14,6 +14,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "google/protobuf/arena.h"
 #include "google/protobuf/duration.pb.h"
 #include "google/protobuf/util/json_util.h"
 #include "google/rpc/error_details.pb.h"
@@ -124,7 +125,10 @@ Forward MakeForward(v1::DeploymentPlanner::Stub* stub,
                                       error_reason::kLimitExceeded),
                         413);
     }
-    Response response;
+    // On an arena: a plan's response holds ~10^5 path-point messages, which
+    // the heap would allocate and free one by one.
+    google::protobuf::Arena arena;
+    Response& response = *google::protobuf::Arena::CreateMessage<Response>(&arena);
     const double parse_ms = MillisecondsSince(parse_start);
     const Clock::time_point call_start = Clock::now();
     const grpc::Status status = (stub->*rpc)(&context, request, &response);

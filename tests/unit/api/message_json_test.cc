@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
+#include "google/protobuf/dynamic_message.h"
 #include "google/protobuf/util/json_util.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "google/rpc/error_details.pb.h"
@@ -39,6 +41,19 @@ TEST(MessageJsonTest, ScalarsDefaultsEnumsAndNames) {
   EXPECT_EQ(MessageToJsonFast(outcome),
             R"({"strategy":"STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS","ok":false,"mission_time_s":1.5,)"
             R"("error":"a \"quoted\"\nline \u003cb\u003e","execution":"EXECUTION_MODE_UNSPECIFIED"})");
+}
+
+TEST(MessageJsonTest, PointsPrintAlikeThroughTheFastPathAndReflection) {
+  v1::Point2 point;
+  point.set_x(1e-300);
+  point.set_y(-0.0);
+  google::protobuf::DynamicMessageFactory factory;
+  std::unique_ptr<google::protobuf::Message> dynamic(factory.GetPrototype(v1::Point2::descriptor())->New());
+  const google::protobuf::Reflection& reflection = *dynamic->GetReflection();
+  reflection.SetDouble(dynamic.get(), v1::Point2::descriptor()->FindFieldByName("x"), 1e-300);
+  reflection.SetDouble(dynamic.get(), v1::Point2::descriptor()->FindFieldByName("y"), -0.0);
+  EXPECT_EQ(MessageToJsonFast(point), R"({"x":1e-300,"y":-0})");
+  EXPECT_EQ(MessageToJsonFast(*dynamic), MessageToJsonFast(point));  // not a v1::Point2: the reflection walk
 }
 
 TEST(MessageJsonTest, UnsetMessagesAndOneofsAreLeftOutRepeatedArePrinted) {
