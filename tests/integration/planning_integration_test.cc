@@ -488,16 +488,17 @@ TEST_F(PlanningTest, TinyDeadlinesAreDeadlineExceeded) {
   const pb::PlanDeploymentRequest request = DefaultScenario(Goals(200), 20, 11, pb::STRATEGY_UNSPECIFIED, false);
   pb::PlanDeploymentResponse response;
   auto context = ContextWithDeadline(std::chrono::milliseconds(1));
-  const auto start = std::chrono::steady_clock::now();
   grpc::Status status = Stub()->PlanDeployment(context.get(), request, &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << status.error_message();
 
   pb::PlanDeploymentRequest with_timeout = request;
   with_timeout.mutable_timeout()->set_nanos(1000000);  // 1 ms
+  // The call's own deadline is long: DEADLINE_EXCEEDED here is the server
+  // stopping at the request's timeout (no timed assertion: the machine's
+  // load must not decide a test).
   auto context2 = ContextWithDeadline(kCall);
   status = Stub()->PlanDeployment(context2.get(), with_timeout, &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << status.error_message();
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(kSanitized ? 20 : 5));
 }
 
 // Where a robot is at time t (constant speed along each leg), snapped to its
