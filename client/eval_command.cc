@@ -79,7 +79,7 @@ const std::set<std::string>& EvalCommandFlags() {
   static const std::set<std::string>* const flags = new std::set<std::string>{
       "help",  "json",       "quiet",       "config",         "out",     "maps",           "bs",
       "robots", "goals",     "seeds",       "strategies",     "executions", "threads",     "tour-budget-ms",
-      "range-m", "speed-mps", "service-time-s", "cache-mib"};
+      "range-m", "speed-mps", "service-time-s", "cache-mib", "paper-tree", "no-auto-ls"};
   return *flags;
 }
 
@@ -88,10 +88,12 @@ const char* EvalCommandHelp() {
          "  [--bs extreme,centre] [--robots 5,10,20,50] [--goals 100,200,500] [--seeds 1-10]\n"
          "  [--strategies all,auto|S1,C1,...] [--executions paper,pipelined] [--threads N]\n"
          "  [--tour-budget-ms MS] [--range-m R] [--speed-mps V] [--service-time-s T] [--cache-mib MIB]\n"
-         "  [--quiet] [--json]\n"
+         "  [--paper-tree] [--no-auto-ls] [--quiet] [--json]\n"
          "  runs a grid of instances in-process (default: the paper's Sect. 6 grid on the embedded map)\n"
          "  and appends one CSV row per (map, BS, robots, goals, seed, strategy, execution); rows\n"
-         "  already in FILE.csv are skipped, so an interrupted run resumes (columns: client/eval_runner.h)\n";
+         "  already in FILE.csv are skipped, so an interrupted run resumes (columns: client/eval_runner.h)\n"
+         "  --paper-tree: goals of clusters too big for the team stay unserved (no fewest-hop clusters)\n"
+         "  --no-auto-ls: the AUTO rows do not run LS (the local search strategy)\n";
 }
 
 absl::StatusOr<eval::EvalConfig> EvalConfigFromFlags(const CliFlags& flags) {
@@ -153,6 +155,8 @@ absl::StatusOr<eval::EvalConfig> EvalConfigFromFlags(const CliFlags& flags) {
     RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<int> mib, Ints(flags, "cache-mib"));
     config.cache_mib = mib.front();
   }
+  if (flags.Bool("paper-tree")) config.fewest_hop_clusters = false;
+  if (flags.Bool("no-auto-ls")) config.auto_local_search = false;
   RELAYPLAN_ASSIGN_OR_RETURN(config.range_m, Number(flags, "range-m", config.range_m));
   RELAYPLAN_ASSIGN_OR_RETURN(config.speed_mps, Number(flags, "speed-mps", config.speed_mps));
   RELAYPLAN_ASSIGN_OR_RETURN(config.service_time_s, Number(flags, "service-time-s", config.service_time_s));

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -27,6 +28,7 @@
 #include "core/grid/scenarios.h"
 #include "core/mission/plan_validator.h"
 #include "core/planner/planner.h"
+#include "core/relay/fewest_hop_clusters.h"
 #include "yaml-cpp/yaml.h"
 
 namespace relayplan::eval {
@@ -304,6 +306,8 @@ std::vector<std::string> RunOne(const Instance& instance, PlanRequest request, c
   PipelineOptions options;
   options.tour_budget = config.tour_budget;
   options.threads = 1;
+  options.fewest_hop_clusters = config.fewest_hop_clusters;
+  options.auto_local_search = config.auto_local_search;
   absl::StatusOr<PlanResult> result = PlanDeployment(grid, request, cache, run_stop, options);
   const double total_ms = Milliseconds(Clock::now() - start);
   if (!result.ok()) return fail(result.status(), total_ms);
@@ -402,32 +406,14 @@ std::vector<int32_t> LineOfSightHops(const OccupancyGrid& grid, const Communicat
                                      const Point2& base_station) {
   const std::vector<CellIndex> reachable_cells = ReachableFreeCells(grid, base_station);
   if (reachable_cells.empty()) return {};
-  std::vector<uint8_t> reachable(static_cast<size_t>(grid.cell_count()), 0);
-  for (const CellIndex c : reachable_cells) reachable[static_cast<size_t>(c)] = 1;
-  std::vector<int32_t> hops(static_cast<size_t>(grid.cell_count()), -1);
+  // Reachability as a distance field (0 reachable, +infinity not): the
+  // search's order does not change the hops.
+  std::vector<float> reachable(static_cast<size_t>(grid.cell_count()), std::numeric_limits<float>::infinity());
+  for (const CellIndex c : reachable_cells) reachable[static_cast<size_t>(c)] = 0.0f;
   const CellIndex bs = grid.Index(*grid.WorldToCell(base_station));
-  hops[static_cast<size_t>(bs)] = 0;
-  std::vector<CellIndex> layer{bs};
-  std::vector<CellIndex> next;
-  std::vector<CellRun> runs;
-  for (int32_t hop = 1; !layer.empty(); ++hop) {
-    next.clear();
-    for (const CellIndex from : layer) {
-      model.LinkedRuns(grid, from, &runs);
-      for (const CellRun& run : runs) {
-        const CellIndex step = RunStep(grid, run);
-        for (int32_t k = 0; k < run.length; ++k) {
-          const size_t cell = static_cast<size_t>(run.first + k * step);
-          if (reachable[cell] != 0 && hops[cell] < 0) {
-            hops[cell] = hop;
-            next.push_back(static_cast<CellIndex>(cell));
-          }
-        }
-      }
-    }
-    layer.swap(next);
-  }
-  return hops;
+  absl::StatusOr<HopTree> tree = ComputeHopTree(grid, model, bs, reachable, std::numeric_limits<int>::max(),
+                                                StopCondition(), std::numeric_limits<int64_t>::max());
+  return tree.ok() ? std::move(tree->hops) : std::vector<int32_t>{};
 }
 
 std::string_view ExecutionModeName(ExecutionMode mode) {
@@ -490,7 +476,7 @@ absl::StatusOr<EvalConfig> ParseConfigYaml(std::string_view text) {
   if (!root.IsMap()) return absl::InvalidArgumentError("config: expected a mapping of keys");
   RELAYPLAN_RETURN_IF_ERROR(CheckKeys(root,
                                       {"maps", "robots", "goals", "seeds", "strategies", "executions", "speed_mps",
-                                       "range_m", "service_time_s", "tour_budget_ms", "run_timeout_s", "hop_bound", "threads",
+                                       "range_m", "service_time_s", "tour_budget_ms", "run_timeout_s", "hop_bound", "fewest_hop_clusters", "auto_local_search", "threads",
                                        "cache_mib"},
                                       ""));
   EvalConfig config;
@@ -558,6 +544,13 @@ absl::StatusOr<EvalConfig> ParseConfigYaml(std::string_view text) {
   }
   if (root["threads"]) {
     RELAYPLAN_ASSIGN_OR_RETURN(config.threads, Scalar<int>(root["threads"], "threads"));
+  }
+  if (root["fewest_hop_clusters"]) {
+    RELAYPLAN_ASSIGN_OR_RETURN(config.fewest_hop_clusters,
+                               Scalar<bool>(root["fewest_hop_clusters"], "fewest_hop_clusters"));
+  }
+  if (root["auto_local_search"]) {
+    RELAYPLAN_ASSIGN_OR_RETURN(config.auto_local_search, Scalar<bool>(root["auto_local_search"], "auto_local_search"));
   }
   if (root["cache_mib"]) {
     RELAYPLAN_ASSIGN_OR_RETURN(config.cache_mib, Scalar<int64_t>(root["cache_mib"], "cache_mib"));

@@ -127,6 +127,13 @@ struct EvalConfig {
   // per BS: O(reachable cells x coverage area), ~1 s on the embedded map but
   // minutes on 0.05 m maps, where these columns stay empty when false).
   bool hop_bound = true;
+  // PipelineOptions::fewest_hop_clusters (YAML fewest_hop_clusters, CLI
+  // --paper-tree for false): the goals of clusters too big for the team
+  // served by fewest-hop chains where the team can reach them.
+  bool fewest_hop_clusters = true;
+  // PipelineOptions::auto_local_search (YAML auto_local_search, CLI
+  // --no-auto-ls for false): whether the AUTO rows also run LS.
+  bool auto_local_search = true;
   int threads = 2;          // workers, one instance each at a time
   int64_t cache_mib = 512;  // the shared FieldCache's byte bound
 };
@@ -156,7 +163,8 @@ struct EvalConfig {
 // cell to it under `model`, every hop between free cells 4-connected to the
 // BS (0 the BS's cell, 1 linked to it, ...; -1 for cells not reached). A
 // goal g needs at least hops(g) robots: hops(g) - 1 standing relays and its
-// visitor. Breadth-first over LinkedCells: O(reachable cells x coverage
+// visitor. ComputeHopTree (core/relay/fewest_hop_clusters.h) without a limit,
+// breadth-first over LinkedRuns: O(reachable cells x coverage
 // area). Empty when the BS is outside the map or blocked.
 [[nodiscard]] std::vector<int32_t> LineOfSightHops(const OccupancyGrid& grid, const CommunicationModel& model,
                                                    const Point2& base_station);

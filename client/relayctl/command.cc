@@ -10,7 +10,8 @@ const FlagSet kRemoteFlags = {"server", "local", "timeout-s", "tls", "tls-ca", "
                               "tls-server-name"};
 const FlagSet kGoalFlags = {"goals", "random-goals", "seed"};
 const FlagSet kRobotFlags = {"robots", "robots-at"};
-const FlagSet kBooleanFlags = {"default-map", "unknown-is-free", "local", "json", "clearance", "help", "quiet", "tls"};
+const FlagSet kBooleanFlags = {"default-map", "unknown-is-free", "local", "json", "clearance", "help", "quiet", "tls",
+                                "paper-tree", "no-auto-ls"};
 
 std::string Command::name() const { return absl::StrJoin(words, " "); }
 

@@ -2,9 +2,11 @@
 // pipeline stage, as every response's Metrics reports them.
 //
 // Stage names (the wire's Metrics.stages[].stage), in pipeline order:
-// "relay_tree", "cluster_costs" (the travel table: the cluster costs and every
+// "relay_tree", "fewest_hop_clusters" (only when clusters too big for the
+// team were removed: core/relay/fewest_hop_clusters.h), "cluster_costs" (the travel table: the cluster costs and every
 // trip's cost), "order", "execute", "validate_plan", and "auto" (AUTO's 17
-// strategies, each ordered, executed and validated). The server adds
+// strategies, each ordered, executed and validated; with LS too), and
+// "local_search" (LS: S1…S8 and the search). The server adds
 // "validate" (the request) in front.
 //
 // Thread safety: a StageTimer is used by one thread; the counters it reads
@@ -23,11 +25,13 @@
 namespace relayplan {
 
 inline constexpr char kStageRelayTree[] = "relay_tree";
+inline constexpr char kStageFewestHopClusters[] = "fewest_hop_clusters";
 inline constexpr char kStageClusterCosts[] = "cluster_costs";
 inline constexpr char kStageOrder[] = "order";
 inline constexpr char kStageExecute[] = "execute";
 inline constexpr char kStageValidatePlan[] = "validate_plan";
 inline constexpr char kStageAuto[] = "auto";
+inline constexpr char kStageLocalSearch[] = "local_search";
 
 struct StageTiming {
   std::string stage;          // one of the names above

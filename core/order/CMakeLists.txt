@@ -9,6 +9,7 @@ relayplan_cc_library(NAME order
     strategy.h
     cluster_costs.h
     cluster_order.h
+    sequence_search.h
   SRCS
     tour_solver.cc
     held_karp_tour_solver.cc
@@ -18,6 +19,7 @@ relayplan_cc_library(NAME order
     strategy.cc
     cluster_costs.cc
     cluster_order.cc
+    sequence_search.cc
   # core/relay/relay_tree.h holds plain value types only (no definitions are
   # needed), so the order library links the grid library it includes.
   DEPS relayplan::common relayplan::grid Eigen3::Eigen absl::status absl::statusor absl::strings absl::span)

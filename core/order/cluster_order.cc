@@ -114,6 +114,10 @@ absl::Status ValidateOrderInput(const RelayTree& tree, const ClusterCosts& costs
     return absl::InvalidArgumentError(
         absl::StrCat("strategy: unknown value ", static_cast<int>(options.strategy)));
   }
+  if (NeedsExecutor(options.strategy)) {
+    return absl::InvalidArgumentError(
+        "strategy: LS (local search) simulates the mission with the executor; use PlanDeployment for it");
+  }
   if (options.robots <= 0) {
     return absl::InvalidArgumentError(absl::StrCat("robots must be > 0, got ", options.robots));
   }

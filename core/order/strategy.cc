@@ -15,7 +15,7 @@ struct Entry {
   std::string_view name;
 };
 
-constexpr std::array<Entry, 17> kEntries = {{
+constexpr std::array<Entry, 18> kEntries = {{
     {Strategy::kS1ClusterDistance, "S1", "S1_CLUSTER_DISTANCE"},
     {Strategy::kS2RequiredRelays, "S2", "S2_REQUIRED_RELAYS"},
     {Strategy::kS3DistanceXRelays, "S3", "S3_DISTANCE_X_RELAYS"},
@@ -33,6 +33,7 @@ constexpr std::array<Entry, 17> kEntries = {{
     {Strategy::kC7RelayDistanceLevelLowestChains, "C7", "C7_RELAY_DISTANCE_LEVEL_LOWEST_CHAINS"},
     {Strategy::kC8RelayDistanceLevelMostChains, "C8", "C8_RELAY_DISTANCE_LEVEL_MOST_CHAINS"},
     {Strategy::kC9RelayDistanceLevelMostPrimaries, "C9", "C9_RELAY_DISTANCE_LEVEL_MOST_PRIMARIES"},
+    {Strategy::kLSLocalSearch, "LS", "LS_LOCAL_SEARCH"},
 }};
 
 const Entry* Find(Strategy strategy) {
@@ -52,7 +53,9 @@ std::string Upper(std::string_view text) {
 const std::vector<Strategy>& AllStrategies() {
   static const std::vector<Strategy> all = [] {
     std::vector<Strategy> v;
-    for (const Entry& entry : kEntries) v.push_back(entry.strategy);
+    for (const Entry& entry : kEntries) {
+      if (!NeedsExecutor(entry.strategy)) v.push_back(entry.strategy);
+    }
     return v;
   }();
   return all;
@@ -103,13 +106,15 @@ absl::StatusOr<Strategy> ParseStrategy(std::string_view text) {
     if (upper == entry.short_name || upper == entry.name) return entry.strategy;
   }
   return absl::InvalidArgumentError(
-      absl::StrCat("strategy: unknown strategy '", std::string(text), "'; expected S1..S8, C1..C9 or a long name "
+      absl::StrCat("strategy: unknown strategy '", std::string(text), "'; expected S1..S8, C1..C9, LS or a long name "
                    "such as S1_CLUSTER_DISTANCE"));
 }
 
 bool IsSequential(Strategy strategy) {
-  return static_cast<int>(strategy) >= 1 && static_cast<int>(strategy) <= 8;
+  return (static_cast<int>(strategy) >= 1 && static_cast<int>(strategy) <= 8) || strategy == Strategy::kLSLocalSearch;
 }
+
+bool NeedsExecutor(Strategy strategy) { return strategy == Strategy::kLSLocalSearch; }
 
 ClusterGraphKind GraphKindOf(Strategy strategy) {
   const int c = static_cast<int>(strategy) - static_cast<int>(Strategy::kC1RelayLevelLowestChains);

@@ -8,6 +8,12 @@
 //   S3 CD̄×RA̅       S7 CD̄×PA̅×CMD̄       C3 RL-MP  C6 DL-MP  C9 RDL-MP
 //   S4 CD̄×PA̅       S8 CD̄×PA̅×CWD̄
 //
+// LS (local search, not in the paper) is a sequential order found by
+// simulating: the best executed of S1-S8 improved by relocate / swap moves
+// with the executor's mission time as the cost (core/order/sequence_search.h,
+// core/planner/pipeline.h). It needs the executor, so only PlanDeployment
+// runs it; OrderClusters refuses it. AllStrategies() is the paper's 17.
+//
 // AUTO (pick the best by simulating) is not an ordering: it needs the
 // executor, so ParseStrategy refuses it with InvalidArgument.
 //
@@ -41,6 +47,7 @@ enum class Strategy : uint8_t {
   kC7RelayDistanceLevelLowestChains = 15,
   kC8RelayDistanceLevelMostChains = 16,
   kC9RelayDistanceLevelMostPrimaries = 17,
+  kLSLocalSearch = 18,
 };
 
 // How the concurrent cluster graph is built (DESIGN.md "Concurrent strategies").
@@ -57,12 +64,12 @@ enum class ChainPolicy : uint8_t {
   kMostPrimaries = 2,      // MP: one open cluster, the one with most unserved goals
 };
 
-// Every strategy, S1…S8 then C1…C9.
+// The paper's strategies, S1…S8 then C1…C9 (not LS).
 [[nodiscard]] const std::vector<Strategy>& AllStrategies();
 
-// "S1" … "C9".
+// "S1" … "C9", "LS".
 [[nodiscard]] std::string_view StrategyShortName(Strategy strategy);
-// "S1_CLUSTER_DISTANCE" … "C9_RELAY_DISTANCE_LEVEL_MOST_PRIMARIES".
+// "S1_CLUSTER_DISTANCE" … "C9_RELAY_DISTANCE_LEVEL_MOST_PRIMARIES", "LS_LOCAL_SEARCH".
 [[nodiscard]] std::string_view StrategyName(Strategy strategy);
 [[nodiscard]] std::string_view ClusterGraphKindName(ClusterGraphKind kind);  // "RL", "DL", "RDL"
 [[nodiscard]] std::string_view ChainPolicyName(ChainPolicy policy);          // "LC", "MC", "MP"
@@ -72,7 +79,10 @@ enum class ChainPolicy : uint8_t {
 // InvalidArgument naming "strategy" for anything else, including AUTO.
 [[nodiscard]] absl::StatusOr<Strategy> ParseStrategy(std::string_view text);
 
+// S1…S8 and LS.
 [[nodiscard]] bool IsSequential(Strategy strategy);
+// LS: the order needs the executor (PlanDeployment only).
+[[nodiscard]] bool NeedsExecutor(Strategy strategy);
 [[nodiscard]] bool IsValidStrategy(Strategy strategy);
 // For concurrent strategies (C1…C9); unspecified for sequential ones.
 [[nodiscard]] ClusterGraphKind GraphKindOf(Strategy strategy);

@@ -10,6 +10,8 @@
 #include "core/common/status_macros.h"
 #include "core/mission/executor.h"
 #include "core/mission/plan_validator.h"
+#include "core/order/sequence_search.h"
+#include "core/relay/fewest_hop_clusters.h"
 #include "core/relay/relay_tree_builder.h"
 #include "core/relay/relay_tree_validator.h"
 #include "core/team/team_admission.h"
@@ -128,6 +130,18 @@ absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitAndCost(const OccupancyGrid& g
   PrunedTree pruned = PruneClustersForTeam(tree, admitted.team.usable_robots);
   admitted.team.tree = std::move(pruned.tree);
   admitted.team.removed_clusters = std::move(pruned.removed_clusters);
+  if (options_.fewest_hop_clusters && !admitted.team.removed_clusters.empty()) {
+    // Goals of the removed clusters that the team can still reach get
+    // fewest-hop clusters of their own (core/relay/fewest_hop_clusters.h).
+    StageTimer timer(kStageFewestHopClusters, [this] { return Counts(); }, &timings);
+    RELAYPLAN_ASSIGN_OR_RETURN(const LineOfSightModel model, LineOfSightModel::Create(tree.range_m));
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> bs_field,
+                               cache_->GetCompleteField(grid, tree.base_station_cell.index, SpeedKind::kUniform, stop));
+    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<float> bs_distance, bs_field->Values(stop));
+    RELAYPLAN_ASSIGN_OR_RETURN(admitted.team.fewest_hop_clusters,
+                               AddFewestHopClusters(grid, model, bs_distance, admitted.team.usable_robots,
+                                                    admitted.team.tree, stop));
+  }
   if (admitted.team.tree.clusters.empty()) return admitted;
   StageTimer timer(kStageClusterCosts, [this] { return Counts(); }, &timings);
   RELAYPLAN_ASSIGN_OR_RETURN(admitted.table,
@@ -196,6 +210,9 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   RELAYPLAN_RETURN_IF_ERROR(ValidateTeamInput(request.robots, request.mission));
   if (options_.tour_budget <= std::chrono::nanoseconds::zero()) {
     return BadInput({"", -1, "timeout"}, "the tour budget must be positive");
+  }
+  if (options_.local_search_evaluations < 1) {
+    return absl::InvalidArgumentError("local_search_evaluations: must be >= 1");
   }
   const TeamAdmission admission = AdmitTeam(grid, tree, request.robots);
   const std::vector<Robot> placed = PlacedRobots(request.robots, admission);
@@ -281,6 +298,86 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
     return run;
   };
 
+  // LS for `team` (0: the whole team) in the request's mode: S1..S8 executed,
+  // the shortest mission's order (ties: the earlier strategy) improved by
+  // ImproveSequence with the executed mission time as the cost, then
+  // executed and validated once more. Deterministic: the effort limit
+  // (options_.local_search_evaluations) stops it, `stop` only as a cap.
+  auto local_search = [&](int team) {
+    const std::vector<Strategy> starts = {Strategy::kS1ClusterDistance,    Strategy::kS2RequiredRelays,
+                                          Strategy::kS3DistanceXRelays,    Strategy::kS4DistanceXPrimaries,
+                                          Strategy::kS5DistanceXMeanCost,  Strategy::kS6DistanceXWorstCost,
+                                          Strategy::kS7DistanceXPrimariesXMeanCost,
+                                          Strategy::kS8DistanceXPrimariesXWorstCost};
+    std::vector<StrategyRun> start_runs(starts.size());
+    (void)ParallelFor(pool_.get(), static_cast<int>(starts.size()), options_.threads, [&](int k) -> absl::Status {
+      start_runs[k] = run_strategy(starts[k], nullptr, /*both_modes=*/false, team);
+      return absl::OkStatus();
+    });
+    int best = -1;
+    for (size_t k = 0; k < start_runs.size(); ++k) {
+      if (start_runs[k].status.code() == absl::StatusCode::kInternal) return std::move(start_runs[k]);
+      if (!start_runs[k].status.ok()) continue;
+      if (best < 0 || start_runs[k].plan.mission_time_s < start_runs[best].plan.mission_time_s) {
+        best = static_cast<int>(k);
+      }
+    }
+    if (best < 0) return std::move(start_runs.front());
+    MissionOptions mission = request.mission;
+    if (team > 0) mission.robots_used = team;
+    ClusterOrder order = start_runs[best].order;
+    order.strategy = Strategy::kLSLocalSearch;
+    order.proven_optimal = false;
+    order.tour_cost = 0.0;
+    auto execute = [&](const std::vector<int>& sequence) -> absl::StatusOr<Plan> {
+      ClusterOrder candidate = order;
+      candidate.sequence = sequence;
+      return ExecuteMission(grid, result.tree, placed, candidate, result.costs.distance, mission, *cache_, stop, table);
+    };
+    SequenceSearchOptions search;
+    search.max_evaluations = options_.local_search_evaluations;
+    search.stop = &stop;
+    StrategyRun run;
+    absl::StatusOr<SequenceSearchResult> found = ImproveSequence(
+        order.sequence,
+        [&](const std::vector<int>& sequence) -> absl::StatusOr<double> {
+          RELAYPLAN_ASSIGN_OR_RETURN(const Plan plan, execute(sequence));
+          return plan.mission_time_s;
+        },
+        search);
+    if (!found.ok()) {
+      run.status = found.status();
+      return run;
+    }
+    order.sequence = found->sequence;
+    order.tour_solver = absl::StrCat("local search from ", std::string(StrategyShortName(starts[best])), ": ", found->evaluations,
+                                     " executions, ", found->improvements, " moves taken",
+                                     found->local_optimum ? ", a local optimum" : "");
+    absl::StatusOr<Plan> plan = execute(order.sequence);
+    if (!plan.ok()) {
+      run.status = plan.status();
+      return run;
+    }
+    run.order = std::move(order);
+    run.plan = PlanForWholeTeam(*std::move(plan), request.robots, admission);
+    run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, run.plan,
+                                       absl::StrCat("LS (", ExecutionModeName(run.plan.execution), ")"));
+    return run;
+  };
+
+  if (request.strategy && NeedsExecutor(*request.strategy)) {
+    StrategyRun run;
+    {
+      StageTimer timer(kStageLocalSearch, [this] { return Counts(); }, &result.timings);
+      run = local_search(/*team=*/0);
+    }
+    RELAYPLAN_RETURN_IF_ERROR(run.status);
+    result.order = std::move(run.order);
+    result.plan = std::move(run.plan);
+    result.execution = result.plan.execution;
+    return result;
+  }
+
   if (request.strategy) {
     StrategyRun run = run_strategy(*request.strategy, &result.timings, /*both_modes=*/false);
     RELAYPLAN_RETURN_IF_ERROR(run.status);
@@ -298,12 +395,16 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   std::vector<int> teams = {0};
   for (const int size : SmallerTeams(admission.usable, result.tree)) teams.push_back(size);
   std::vector<StrategyRun> runs(teams.size() * strategies.size());
+  // With options_.auto_local_search, LS per team (in the request's mode, as
+  // a request for LS would run it): ls_runs[t].
+  std::vector<StrategyRun> ls_runs(options_.auto_local_search ? teams.size() : 0);
   {
     StageTimer timer(kStageAuto, [this] { return Counts(); }, &result.timings);
     (void)ParallelFor(pool_.get(), static_cast<int>(runs.size()), options_.threads, [&](int k) -> absl::Status {
       runs[k] = run_strategy(strategies[k % strategy_count], nullptr, both_modes, teams[k / strategy_count]);
       return absl::OkStatus();
     });
+    for (size_t t = 0; t < ls_runs.size(); ++t) ls_runs[t] = local_search(teams[t]);
   }
   // Candidates: each strategy's plan in the requested mode and, in PIPELINED
   // mode, its PAPER plan too, for the whole team and then each smaller team;
@@ -311,16 +412,27 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   // then PIPELINED). A smaller team's plan is a plan of the whole team whose
   // other robots stay at their start, so AUTO is never worse than AUTO with
   // any of those smaller teams (whose own AUTO tries the same smaller sizes).
+  // LS's plans come last, so they win only when strictly shorter.
   struct Candidate {
-    int run;
+    StrategyRun* run;
+    Strategy strategy;
+    int team;  // index into teams
     Plan* plan;
   };
   std::vector<Candidate> candidates;
   for (size_t i = 0; i < runs.size(); ++i) {
     if (runs[i].status.code() == absl::StatusCode::kInternal) return runs[i].status;
     if (!runs[i].status.ok()) continue;
-    candidates.push_back({static_cast<int>(i), &runs[i].plan});
-    if (runs[i].paper_plan) candidates.push_back({static_cast<int>(i), &*runs[i].paper_plan});
+    const Strategy strategy = strategies[i % strategy_count];
+    const int team = static_cast<int>(i) / strategy_count;
+    candidates.push_back({&runs[i], strategy, team, &runs[i].plan});
+    if (runs[i].paper_plan) candidates.push_back({&runs[i], strategy, team, &*runs[i].paper_plan});
+  }
+  for (size_t t = 0; t < ls_runs.size(); ++t) {
+    if (ls_runs[t].status.code() == absl::StatusCode::kInternal) return ls_runs[t].status;
+    if (ls_runs[t].status.ok()) {
+      candidates.push_back({&ls_runs[t], Strategy::kLSLocalSearch, static_cast<int>(t), &ls_runs[t].plan});
+    }
   }
   int best = -1;
   for (size_t k = 0; k < candidates.size(); ++k) {
@@ -332,19 +444,16 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
     if (stop.ShouldStop()) return stop.Status();
     return runs.front().status;
   }
-  const int best_run = candidates[best].run;
-  result.strategy = strategies[best_run % strategy_count];
-  result.execution = candidates[best].plan->execution;
-  result.robots_used = teams[best_run / strategy_count];
+  const Candidate& chosen = candidates[best];
+  result.strategy = chosen.strategy;
+  result.execution = chosen.plan->execution;
+  result.robots_used = teams[chosen.team];
   // Runners-up: the whole team's other (strategy, mode) pairs.
   for (size_t k = 0; k < candidates.size(); ++k) {
-    const int run = candidates[k].run;
-    if (run >= strategy_count) break;
-    if (run % strategy_count == best_run % strategy_count && candidates[k].plan->execution == result.execution) {
-      continue;
-    }
+    if (candidates[k].team != 0) continue;
+    if (candidates[k].strategy == chosen.strategy && candidates[k].plan->execution == result.execution) continue;
     StrategyOutcome outcome;
-    outcome.strategy = strategies[run];
+    outcome.strategy = candidates[k].strategy;
     outcome.execution = candidates[k].plan->execution;
     outcome.ok = true;
     outcome.mission_time_s = candidates[k].plan->mission_time_s;
@@ -358,13 +467,20 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
     outcome.error = std::string(runs[i].status.message());
     result.runners_up.push_back(std::move(outcome));
   }
+  if (!ls_runs.empty() && !ls_runs.front().status.ok()) {
+    StrategyOutcome outcome;
+    outcome.strategy = Strategy::kLSLocalSearch;
+    outcome.execution = request.mission.execution;
+    outcome.error = std::string(ls_runs.front().status.message());
+    result.runners_up.push_back(std::move(outcome));
+  }
   std::stable_sort(result.runners_up.begin(), result.runners_up.end(),
                    [](const StrategyOutcome& a, const StrategyOutcome& b) {
                      if (a.ok != b.ok) return a.ok;
                      return a.ok && a.mission_time_s < b.mission_time_s;
                    });
-  result.plan = std::move(*candidates[best].plan);
-  result.order = std::move(runs[best_run].order);
+  result.order = std::move(chosen.run->order);
+  result.plan = std::move(*chosen.plan);
   return result;
 }
 

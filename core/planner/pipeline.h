@@ -7,8 +7,10 @@
 //                     range_m.
 //   OrderClusters     the client's tree checked (ValidateRelayTree) -> team
 //                     admission (core/team) -> clusters too big for the team
-//                     removed -> travel table and cluster costs -> the
-//                     strategy's order (core/order).
+//                     removed, and fewest-hop clusters appended for their
+//                     goals the team can reach (core/relay/
+//                     fewest_hop_clusters.h) -> travel table and cluster
+//                     costs -> the strategy's order (core/order).
 //   Allocate          the same checks, admission, pruning and costs -> the
 //                     client's order checked against the pruned tree
 //                     (CheckOrderCoversTree) and executed (core/mission) ->
@@ -29,7 +31,9 @@
 // Outcomes, not errors: robots outside the map, on a blocked cell or not
 // connected to the BS are excluded with their reason and the rest planned
 // (DESIGN.md "Motion"); clusters the usable robots cannot serve are removed
-// (`removed_clusters`, their goals unserved "team too small"); with no usable
+// (`removed_clusters`); their goals with at most as many line-of-sight hops
+// from the BS as there are usable robots are served by fewest-hop clusters,
+// the others are unserved "team too small" (no plan could serve them); with no usable
 // robot, or nothing left to serve, the result is OK with every goal unserved
 // (an empty order, a plan without services).
 //
@@ -67,6 +71,7 @@
 #include "core/travel/travel_table.h"
 #include "core/order/cluster_costs.h"
 #include "core/order/cluster_order.h"
+#include "core/order/sequence_search.h"
 #include "core/order/strategy.h"
 #include "core/planner/requests.h"
 #include "core/relay/relay_tree.h"
@@ -93,6 +98,17 @@ struct PipelineOptions {
   // travel table, travel_table.h); 0: none. A call that cannot fit is
   // InvalidArgument "request_memory_bytes: …" (core/common/memory_budget.h).
   int64_t request_memory_bytes = 0;
+  // Serve the goals of clusters too big for the team that fewer hops can
+  // reach (core/relay/fewest_hop_clusters.h); false: the paper's tree alone,
+  // those goals unserved "team too small" (for reproduction and comparison).
+  bool fewest_hop_clusters = true;
+  // LS's effort: executions of the mission by its local search
+  // (core/order/sequence_search.h), the start's included; >= 1.
+  int local_search_evaluations = kDefaultSequenceSearchEvaluations;
+  // AUTO also runs LS (for the whole team and each smaller team, in the
+  // request's mode, with local_search_evaluations), so AUTO is never worse
+  // than LS. Costs 8 + local_search_evaluations executions per team size.
+  bool auto_local_search = true;
 };
 
 class Pipeline {

@@ -66,8 +66,12 @@ struct StrategyOutcome {
 
 // The tree a team can serve and its costs (the common part of the results).
 struct TeamTree {
-  RelayTree tree;                     // clusters too big for the team removed, renumbered
+  // Clusters too big for the team removed, the rest renumbered, then the
+  // fewest-hop clusters for the removed clusters' goals the team can reach
+  // (core/relay/fewest_hop_clusters.h) appended.
+  RelayTree tree;
   std::vector<int> removed_clusters;  // ids of the clusters removed, in the tree given
+  int fewest_hop_clusters = 0;        // clusters appended for their goals
   int usable_robots = 0;              // robots that reach the BS
   ClusterCosts costs;                 // of `tree`
 };
@@ -85,7 +89,9 @@ struct AllocateResult {
 };
 
 struct PlanResult {
-  RelayTree tree;                     // as planned: team-too-small clusters removed
+  // As planned: team-too-small clusters removed, fewest-hop clusters
+  // appended (TeamTree::tree).
+  RelayTree tree;
   std::vector<int> removed_clusters;  // ids in the tree as built
   ClusterCosts costs;                 // of `tree`
   ClusterOrder order;                 // the chosen strategy's

@@ -49,6 +49,11 @@ struct GridPosition {
   friend bool operator==(const GridPosition&, const GridPosition&) = default;
 };
 
+// The GridPosition of a cell of `grid`.
+inline GridPosition GridPositionOf(const OccupancyGrid& grid, CellIndex index) {
+  return GridPosition{index, grid.CellOf(index), grid.CellCentre(index)};
+}
+
 struct Cluster {
   int id = 0;
   bool at_base_station = false;   // cluster 0 when present

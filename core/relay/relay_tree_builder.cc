@@ -21,10 +21,6 @@ namespace {
 
 constexpr int kStopCheckInterval = 32;
 
-GridPosition PositionOf(const OccupancyGrid& grid, CellIndex index) {
-  return GridPosition{index, grid.CellOf(index), grid.CellCentre(index)};
-}
-
 // A cell holding goals that still need an x_mc.
 struct GoalCell {
   CellIndex cell = 0;
@@ -325,7 +321,7 @@ absl::StatusOr<std::vector<GridPosition>> BuildChain(const OccupancyGrid& grid, 
     }
     last = next;
     current = path[next];
-    chain.push_back(PositionOf(grid, current));
+    chain.push_back(GridPositionOf(grid, current));
   }
   return chain;
 }
@@ -396,7 +392,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
   tree.map_digest = grid.digest();
   tree.blocking_rule = grid.blocking_rule();
   tree.base_station = request.base_station;
-  tree.base_station_cell = PositionOf(grid, bs);
+  tree.base_station_cell = GridPositionOf(grid, bs);
   tree.range_m = model.range_m();
   tree.goals = request.goals;
   tree.goal_cells.assign(request.goals.size(), -1);
@@ -482,7 +478,7 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     // The goals x_mc covers are those linked to it (links are symmetric).
     Cluster cluster;
     cluster.id = static_cast<int>(tree.clusters.size());
-    cluster.x_mc = PositionOf(grid, pick);
+    cluster.x_mc = GridPositionOf(grid, pick);
     model.LinkedRuns(grid, pick, &linked);
     int32_t taken = 0;
     for (const CellRun& run : linked) {

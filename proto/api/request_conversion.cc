@@ -208,6 +208,12 @@ std::optional<Strategy> CheckStrategy(relayplan::v1::Strategy strategy, bool aut
     }
     return std::nullopt;
   }
+  if (strategy == relayplan::v1::STRATEGY_LS_LOCAL_SEARCH && !auto_allowed) {
+    violations.Add("strategy",
+                   "STRATEGY_LS_LOCAL_SEARCH simulates the mission with the executor, so only PlanDeployment takes "
+                   "it; choose S1..S8 or C1..C9");
+    return std::nullopt;
+  }
   return FromProto(strategy);
 }
 

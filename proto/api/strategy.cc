@@ -33,6 +33,7 @@ constexpr Entry kEntries[] = {
     {relayplan::v1::STRATEGY_C7_RELAY_DISTANCE_LEVEL_LOWEST_CHAINS, "C7"},
     {relayplan::v1::STRATEGY_C8_RELAY_DISTANCE_LEVEL_MOST_CHAINS, "C8"},
     {relayplan::v1::STRATEGY_C9_RELAY_DISTANCE_LEVEL_MOST_PRIMARIES, "C9"},
+    {relayplan::v1::STRATEGY_LS_LOCAL_SEARCH, "LS"},
 };
 
 }  // namespace
@@ -43,7 +44,7 @@ absl::StatusOr<relayplan::v1::Strategy> ParseStrategy(std::string_view text) {
   if (absl::StatusOr<Strategy> core = ::relayplan::ParseStrategy(text); core.ok()) return ToProto(*core);
   return absl::InvalidArgumentError(
       absl::StrCat("unknown strategy \"", absl::string_view(text.data(), text.size()),
-                   "\"; use S1..S8, C1..C9, auto, or an enum name such as STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS"));
+                   "\"; use S1..S8, C1..C9, LS, auto, or an enum name such as STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS"));
 }
 
 std::string_view StrategyShortName(relayplan::v1::Strategy strategy) {
@@ -54,8 +55,9 @@ std::string_view StrategyShortName(relayplan::v1::Strategy strategy) {
 }
 
 bool IsSequentialStrategy(relayplan::v1::Strategy strategy) {
-  return strategy >= relayplan::v1::STRATEGY_S1_CLUSTER_DISTANCE &&
-         strategy <= relayplan::v1::STRATEGY_S8_DISTANCE_X_PRIMARIES_X_WORST_COST;
+  return (strategy >= relayplan::v1::STRATEGY_S1_CLUSTER_DISTANCE &&
+          strategy <= relayplan::v1::STRATEGY_S8_DISTANCE_X_PRIMARIES_X_WORST_COST) ||
+         strategy == relayplan::v1::STRATEGY_LS_LOCAL_SEARCH;
 }
 
 bool IsConcurrentStrategy(relayplan::v1::Strategy strategy) {
@@ -69,6 +71,7 @@ static_assert(static_cast<int>(Strategy::kC1RelayLevelLowestChains) + 1 ==
               relayplan::v1::STRATEGY_C1_RELAY_LEVEL_LOWEST_CHAINS);
 static_assert(static_cast<int>(Strategy::kC9RelayDistanceLevelMostPrimaries) + 1 ==
               relayplan::v1::STRATEGY_C9_RELAY_DISTANCE_LEVEL_MOST_PRIMARIES);
+static_assert(static_cast<int>(Strategy::kLSLocalSearch) + 1 == relayplan::v1::STRATEGY_LS_LOCAL_SEARCH);
 
 relayplan::v1::Strategy ToProto(Strategy strategy) {
   if (!IsValidStrategy(strategy)) return relayplan::v1::STRATEGY_UNSPECIFIED;

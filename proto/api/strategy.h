@@ -25,10 +25,10 @@ namespace relayplan::api {
 // InvalidArgument naming the accepted forms otherwise (and for UNSPECIFIED).
 [[nodiscard]] absl::StatusOr<relayplan::v1::Strategy> ParseStrategy(std::string_view text);
 
-// "S1".."S8", "C1".."C9", "auto"; "" for UNSPECIFIED and unknown values.
+// "S1".."S8", "C1".."C9", "LS", "auto"; "" for UNSPECIFIED and unknown values.
 [[nodiscard]] std::string_view StrategyShortName(relayplan::v1::Strategy strategy);
 
-// S1..S8.
+// S1..S8 and LS (sequential orders).
 [[nodiscard]] bool IsSequentialStrategy(relayplan::v1::Strategy strategy);
 // C1..C9.
 [[nodiscard]] bool IsConcurrentStrategy(relayplan::v1::Strategy strategy);

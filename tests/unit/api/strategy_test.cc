@@ -26,7 +26,7 @@ TEST(StrategyTest, ShortNamesRoundTripForEveryValue) {
     EXPECT_EQ(by_enum_name, strategy);
     ++named;
   }
-  EXPECT_EQ(named, 18);  // AUTO + S1..S8 + C1..C9
+  EXPECT_EQ(named, 19);  // AUTO + S1..S8 + C1..C9 + LS
 }
 
 TEST(StrategyTest, ParsesCaseInsensitivelyAndWithoutPrefix) {

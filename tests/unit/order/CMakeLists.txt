@@ -4,3 +4,6 @@ relayplan_cc_test(NAME order_tour_solver_test
 relayplan_cc_test(NAME order_cluster_order_test
   SRCS cluster_order_test.cc
   DEPS relayplan::order)
+relayplan_cc_test(NAME order_sequence_search_test
+  SRCS sequence_search_test.cc
+  DEPS relayplan::order)

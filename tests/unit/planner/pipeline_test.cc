@@ -1,6 +1,7 @@
 #include "core/planner/pipeline.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -110,17 +111,105 @@ TEST(PipelineTest, ChainedOperationsAgreeWithPlanDeployment) {
     ASSERT_OK_AND_ASSIGN(const AllocateResult allocated,
                          pipeline.Allocate(grid, AllocateRequest{tree.tree, order.order, request.robots,
                                                                  request.mission}));
-    EXPECT_THAT(Stages(allocated.timings), ElementsAre("cluster_costs", "execute", "validate_plan"));
+    // With a cluster removed, the stage that looks for fewest-hop chains
+    // runs (the far goal needs 3 robots whatever the chain).
+    std::vector<std::string> allocate_stages = {"cluster_costs", "execute", "validate_plan"};
+    if (robots == 2) allocate_stages.insert(allocate_stages.begin(), "fewest_hop_clusters");
+    EXPECT_EQ(Stages(allocated.timings), allocate_stages);
     EXPECT_DOUBLE_EQ(allocated.plan.mission_time_s, planned.plan.mission_time_s);
     EXPECT_EQ(allocated.plan.services.size(), planned.plan.services.size());
     ExpectValid(grid, allocated.team.tree, request.robots, request.mission, allocated.plan);
-    EXPECT_THAT(Stages(planned.timings),
-                ElementsAre("relay_tree", "cluster_costs", "order", "execute", "validate_plan"));
+    allocate_stages.insert(allocate_stages.begin() + (robots == 2 ? 2 : 1), "order");
+    allocate_stages.insert(allocate_stages.begin(), "relay_tree");
+    EXPECT_EQ(Stages(planned.timings), allocate_stages);
   }
   // Two robots: only the BS cluster fits.
   ASSERT_OK_AND_ASSIGN(const PlanResult small, pipeline.PlanDeployment(grid, CorridorRequest(grid, 2)));
   EXPECT_EQ(small.removed_clusters.size(), 1u);
   EXPECT_EQ(small.plan.services.size(), 1u);
+}
+
+// 13 m corridor, range 3 m: a goal at 4 m (2 hops) and one at 10 m (4 hops)
+// form one cluster (x_mc 7 m, relays at 3 and 6 m: 4 robots). Three robots
+// cannot serve it, but a fewest-hop cluster (a relay at 1 m) serves the near
+// goal; the far one needs 4 robots whatever the chain.
+TEST(PipelineTest, GoalsOfAClusterTooBigForTheTeamAreServedByFewestHopChains) {
+  const OccupancyGrid grid = Corridor(13);
+  const Pipeline pipeline;
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  request.goals = {{"near", At(grid, 4, 1)}, {"far", At(grid, 10, 1)}};
+  request.range_m = 3.0;
+  request.strategy = Strategy::kS1ClusterDistance;
+  for (const int robots : {2, 3}) {
+    SCOPED_TRACE(robots);
+    request.robots = Team(robots, request.base_station);
+    ASSERT_OK_AND_ASSIGN(const PlanResult result, pipeline.PlanDeployment(grid, request));
+    ExpectValid(grid, result.tree, request.robots, request.mission, result.plan);
+    EXPECT_THAT(result.removed_clusters, ElementsAre(0));
+    ASSERT_EQ(result.tree.clusters.size(), 1u);
+    EXPECT_EQ(result.tree.clusters[0].x_mc.cell, (Cell{1, 1}));
+    EXPECT_TRUE(result.tree.clusters[0].chain.empty());
+    ASSERT_EQ(result.plan.services.size(), 1u);
+    EXPECT_EQ(result.plan.services[0].goal, 0);
+    // The visitor walks 4 m at 0.2 m/s; the relay is at its post after 5 s.
+    EXPECT_NEAR(result.plan.mission_time_s, 20.0, 1e-9);
+    ASSERT_EQ(result.plan.unserved.size(), 1u);
+    EXPECT_EQ(result.plan.unserved[0].goal, 1);
+    EXPECT_EQ(result.plan.unserved[0].reason, UnservedReason::kTeamTooSmall);
+  }
+  // Four robots: the paper's cluster serves both.
+  request.robots = Team(4, request.base_station);
+  ASSERT_OK_AND_ASSIGN(const PlanResult all, pipeline.PlanDeployment(grid, request));
+  EXPECT_TRUE(all.removed_clusters.empty());
+  EXPECT_EQ(all.plan.services.size(), 2u);
+}
+
+// LS starts from the shortest executed of S1..S8 and only takes strictly
+// shorter orders, so it is never worse than any of them; it is a function of
+// the request (effort-limited); AUTO runs it too, so AUTO is never worse.
+TEST(PipelineTest, LocalSearchIsNeverWorseThanItsStartAndAutoUsesIt) {
+  const OccupancyGrid& grid = DefaultMap();
+  PipelineOptions options;
+  options.tour_budget = std::chrono::seconds(30);
+  options.local_search_evaluations = 16;
+  const Pipeline pipeline(options);
+  PlanRequest request;
+  request.base_station = DefaultBaseStation("centre").value();
+  for (const Point2& p : RandomReachableGoals(grid, request.base_station, 40, 3)) {
+    request.goals.push_back({absl::StrCat("g", request.goals.size()), p});
+  }
+  request.robots = Team(10, request.base_station);
+  request.mission.execution = ExecutionMode::kPaper;
+  double best_sequential = std::numeric_limits<double>::infinity();
+  for (const Strategy strategy : AllStrategies()) {
+    if (!IsSequential(strategy)) continue;
+    request.strategy = strategy;
+    ASSERT_OK_AND_ASSIGN(const PlanResult result, pipeline.PlanDeployment(grid, request));
+    best_sequential = std::min(best_sequential, result.plan.mission_time_s);
+  }
+  request.strategy = Strategy::kLSLocalSearch;
+  ASSERT_OK_AND_ASSIGN(const PlanResult ls, pipeline.PlanDeployment(grid, request));
+  ExpectValid(grid, ls.tree, request.robots, request.mission, ls.plan);
+  EXPECT_EQ(ls.strategy, Strategy::kLSLocalSearch);
+  EXPECT_EQ(ls.order.strategy, Strategy::kLSLocalSearch);
+  EXPECT_FALSE(ls.order.graph.has_value());
+  EXPECT_THAT(ls.order.tour_solver, HasSubstr("local search from S"));
+  EXPECT_LE(ls.plan.mission_time_s, best_sequential + 1e-9);
+  EXPECT_THAT(Stages(ls.timings), ElementsAre("relay_tree", "cluster_costs", "local_search"));
+  ASSERT_OK_AND_ASSIGN(const PlanResult again, pipeline.PlanDeployment(grid, request));
+  EXPECT_EQ(again.order.sequence, ls.order.sequence);
+  EXPECT_EQ(again.plan.mission_time_s, ls.plan.mission_time_s);
+
+  request.strategy.reset();
+  ASSERT_OK_AND_ASSIGN(const PlanResult automatic, pipeline.PlanDeployment(grid, request));
+  EXPECT_LE(automatic.plan.mission_time_s, ls.plan.mission_time_s + 1e-9);
+
+  // The ordering RPC cannot run it.
+  ASSERT_OK_AND_ASSIGN(const TreeResult tree, pipeline.ComputeRelayTree(
+                                                  grid, TreeRequest{request.base_station, request.goals, 10.0}));
+  EXPECT_THAT(pipeline.OrderClusters(grid, OrderRequest{tree.tree, request.robots, Strategy::kLSLocalSearch}),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("PlanDeployment")));
 }
 
 TEST(PipelineTest, NoRobotReachingTheBaseStationIsAnOutcomeForEveryOperation) {
@@ -217,7 +306,7 @@ TEST(PipelineTest, AutoOnTheOwnCacheMatchesEveryStrategyAndReportsTimings) {
   request.strategy.reset();
   ASSERT_OK_AND_ASSIGN(const PlanResult automatic, pipeline.PlanDeployment(grid, request));
   EXPECT_TRUE(automatic.automatic);
-  EXPECT_EQ(automatic.runners_up.size(), 2 * AllStrategies().size() - 1);  // both modes
+  EXPECT_EQ(automatic.runners_up.size(), 2 * AllStrategies().size());  // both modes, + LS, - the chosen
   EXPECT_THAT(Stages(automatic.timings), ElementsAre("relay_tree", "cluster_costs", "auto"));
   for (const StrategyOutcome& outcome : automatic.runners_up) {
     EXPECT_TRUE(outcome.ok) << outcome.error;

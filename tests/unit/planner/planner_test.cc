@@ -67,7 +67,7 @@ void CheckAllStrategies(const OccupancyGrid& grid, const PlanRequest& given, Fie
   EXPECT_TRUE(result.automatic);
   EXPECT_LE(result.plan.mission_time_s, best + 1e-9);
   // PIPELINED AUTO tries every strategy in both modes.
-  EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size() - 1);
+  EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size());  // + LS, - the chosen
   ASSERT_OK(ValidatePlan(grid, model, result.tree, automatic.robots, automatic.mission, result.plan));
 }
 
@@ -213,7 +213,7 @@ TEST(PlannerTest, LargerTeamIsNeverWorseUnderAuto) {
       request.robots = TeamAt(robots, bs);
       ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache, StopCondition(), options));
       ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
-      EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size() - 1);
+      EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size());  // + LS, - the chosen
       if (result.robots_used > 0) {
         ++smaller_team_won;
         ASSERT_TRUE(autos.contains(result.robots_used));

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -13,6 +14,7 @@
 #include "core/grid/map_loader.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/grid/scenarios.h"
+#include "core/relay/fewest_hop_clusters.h"
 #include "core/relay/relay_tree_builder.h"
 #include "core/relay/relay_tree_validator.h"
 #include "gmock/gmock.h"
@@ -586,6 +588,118 @@ TEST(RelayTreePropertyTest, SharedMaps) {
     ASSERT_EQ(tree.unserved.size(), 1u);
     EXPECT_EQ(tree.unserved[0].reason, UnservedReason::kOutsideMap);
   }
+}
+
+// A 13 m corridor of 1 m cells, BS at x = 0, range 3 m: cell x is ceil(x / 3)
+// hops from the BS. Goals at x = 4 (2 hops) and x = 10 (4 hops) share one
+// cluster: x_mc 7, the only cell linked to both, chain [3, 6]: 4 robots.
+TEST(FewestHopClustersTest, AGoalOfAClusterTooBigForTheTeamGetsAFewestHopChain) {
+  const OccupancyGrid grid = Draw({"#############", ".............", "#############"});
+  const LineOfSightModel model = Model(3.0);
+  const Point2 bs = Centre(grid, 0, 1);
+  FieldCache cache;
+  ASSERT_OK_AND_ASSIGN(const RelayTree built,
+                       BuildRelayTree(grid, RelayTreeRequest{bs, Goals({Centre(grid, 4, 1), Centre(grid, 10, 1)})},
+                                      model, cache));
+  ASSERT_EQ(built.clusters.size(), 1u);
+  EXPECT_EQ(built.clusters[0].x_mc.cell, (Cell{7, 1}));
+  ASSERT_EQ(built.clusters[0].chain.size(), 2u);
+  EXPECT_EQ(built.clusters[0].relays_required(), 3);
+
+  std::vector<float> distance(grid.cell_count(), std::numeric_limits<float>::infinity());
+  for (int x = 0; x < 13; ++x) distance[grid.Index(x, 1)] = static_cast<float>(x);
+  ASSERT_OK_AND_ASSIGN(const HopTree hops, ComputeHopTree(grid, model, grid.Index(0, 1), distance, 10));
+  for (int x = 0; x < 13; ++x) EXPECT_EQ(hops.hops[grid.Index(x, 1)], (x + 2) / 3) << x;
+  EXPECT_EQ(hops.hops[grid.Index(0, 0)], -1);
+  // Parents are the linked cells of the previous layer nearest the BS.
+  EXPECT_THAT(FewestHopChain(hops, grid.Index(10, 1)), ElementsAre(grid.Index(1, 1), grid.Index(4, 1), grid.Index(7, 1)));
+  EXPECT_THAT(FewestHopChain(hops, grid.Index(2, 1)), ElementsAre());
+  ASSERT_OK_AND_ASSIGN(const HopTree two, ComputeHopTree(grid, model, grid.Index(0, 1), distance, 2));
+  EXPECT_EQ(two.hops[grid.Index(6, 1)], 2);
+  EXPECT_EQ(two.hops[grid.Index(7, 1)], -1);
+  EXPECT_THAT(ComputeHopTree(grid, model, grid.Index(0, 1), distance, 10, StopCondition(), /*effort=*/5),
+              StatusIs(absl::StatusCode::kResourceExhausted, _));
+
+  // The tree pruned for a team of `robots` < 4: the cluster removed.
+  const auto pruned = [&] {
+    RelayTree tree = built;
+    tree.clusters.clear();
+    tree.unserved = {{0, UnservedReason::kTeamTooSmall}, {1, UnservedReason::kTeamTooSmall}};
+    return tree;
+  };
+  for (const int robots : {2, 3}) {
+    SCOPED_TRACE(robots);
+    RelayTree tree = pruned();
+    ASSERT_OK_AND_ASSIGN(const int added, AddFewestHopClusters(grid, model, distance, robots, tree));
+    EXPECT_EQ(added, 1);
+    ASSERT_EQ(tree.clusters.size(), 1u);
+    // Goal 0 alone: x_mc at 1 hop, nearest the BS (cell 1), no chain.
+    EXPECT_EQ(tree.clusters[0].id, 0);
+    EXPECT_EQ(tree.clusters[0].x_mc.cell, (Cell{1, 1}));
+    EXPECT_TRUE(tree.clusters[0].chain.empty());
+    EXPECT_THAT(tree.clusters[0].goals, ElementsAre(0));
+    EXPECT_EQ(tree.clusters[0].relays_required() + 1, 2);
+    // Goal 1 needs 4 robots whatever the chain.
+    ASSERT_EQ(tree.unserved.size(), 1u);
+    EXPECT_EQ(tree.unserved[0].goal, 1);
+    EXPECT_OK(ValidateRelayTree(grid, tree, model));
+  }
+  RelayTree alone = pruned();
+  ASSERT_OK_AND_ASSIGN(const int none, AddFewestHopClusters(grid, model, distance, 1, alone));
+  EXPECT_EQ(none, 0);
+  EXPECT_EQ(alone.unserved.size(), 2u);
+  RelayTree limited = pruned();
+  ASSERT_OK_AND_ASSIGN(const int given_up, AddFewestHopClusters(grid, model, distance, 3, limited, StopCondition(), 5));
+  EXPECT_EQ(given_up, 0);
+  EXPECT_EQ(limited.unserved.size(), 2u);
+}
+
+// Goals a Voronoi chain cannot reach with the team but a fewest-hop chain
+// can: on random maps, every goal left "team too small" after
+// AddFewestHopClusters needs more robots than the team (hops > robots), every
+// other one is served, and the tree stays valid.
+TEST(FewestHopClustersTest, ServesExactlyTheGoalsWithinTheHopBoundOnRandomMaps) {
+  const LineOfSightModel model = Model(4.0);
+  int added = 0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE(seed);
+    std::mt19937 rng(static_cast<uint32_t>(seed));
+    ASSERT_OK_AND_ASSIGN(const OccupancyGrid grid, OccupancyGrid::Create(testing::RandomBlockMap(rng, 60)));
+    const Point2 bs = NearestFreeToCentre(grid);
+    FieldCache cache;
+    ASSERT_OK_AND_ASSIGN(const RelayTree built,
+                         BuildRelayTree(grid, RelayTreeRequest{bs, Goals(RandomReachableGoals(grid, bs, 60, seed))},
+                                        model, cache));
+    const CellIndex bs_cell = built.base_station_cell.index;
+    ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field, cache.GetCompleteField(grid, bs_cell, SpeedKind::kUniform));
+    ASSERT_OK_AND_ASSIGN(const std::vector<float> distance, field->Values());
+    ASSERT_OK_AND_ASSIGN(const HopTree all, ComputeHopTree(grid, model, bs_cell, distance, 1000));
+    for (const int robots : {2, 3, 4}) {
+      SCOPED_TRACE(robots);
+      RelayTree tree = built;
+      std::vector<Cluster> kept;
+      for (const Cluster& cluster : built.clusters) {
+        if (cluster.relays_required() + 1 <= robots) {
+          kept.push_back(cluster);
+          kept.back().id = static_cast<int>(kept.size()) - 1;
+        } else {
+          for (const int g : cluster.goals) tree.unserved.push_back({g, UnservedReason::kTeamTooSmall});
+        }
+      }
+      tree.clusters = kept;
+      std::sort(tree.unserved.begin(), tree.unserved.end(),
+                [](const UnservedGoal& a, const UnservedGoal& b) { return a.goal < b.goal; });
+      ASSERT_OK_AND_ASSIGN(const int clusters, AddFewestHopClusters(grid, model, distance, robots, tree));
+      added += clusters;
+      EXPECT_OK(ValidateRelayTree(grid, tree, model));
+      for (const Cluster& cluster : tree.clusters) EXPECT_LE(cluster.relays_required() + 1, robots);
+      for (const UnservedGoal& u : tree.unserved) EXPECT_GT(all.hops[tree.goal_cells[u.goal]], robots) << u.goal;
+      size_t within = 0;
+      for (const CellIndex c : tree.goal_cells) within += all.hops[c] >= 0 && all.hops[c] <= robots ? 1 : 0;
+      EXPECT_EQ(tree.unserved.size(), tree.goals.size() - within);
+    }
+  }
+  EXPECT_GT(added, 0);  // the case arises
 }
 
 }  // namespace
