@@ -130,9 +130,11 @@ std::string SummarisePlan(const v1::Plan& plan, int goals) {
       "(not relays, not walls)\n";
   absl::StrAppendFormat(&text, "  goals: %d served of %d, %s\n", plan.services_size(), goals,
                         UnservedText(plan.unserved()));
-  absl::StrAppendFormat(&text, "  robots: %d (%d excluded, %d idle), relays used %d, distance %.1f m\n",
+  absl::StrAppendFormat(&text,
+                        "  robots: %d (%d excluded, %d idle, %d stood as relays), relay posts filled %d, "
+                        "distance %.1f m\n",
                         plan.robots_size(), plan.excluded_robots_size(), plan.idle_robot_ids_size(),
-                        plan.relays_used(), plan.total_distance_m());
+                        plan.relays_used(), plan.relay_posts_filled(), plan.total_distance_m());
   absl::StrAppendFormat(&text, "  execution: %s, %d tasks\n", ExecutionText(plan.execution()), plan.tasks_size());
   return text;
 }

@@ -149,7 +149,7 @@ absl::StatusOr<std::set<std::string>> PrepareOutput(const std::string& path) {
   std::vector<std::string> lines = absl::StrSplit(text, '\n', absl::SkipEmpty());
   std::string_view header = lines.front();
   if (!header.empty() && header.back() == '\r') header.remove_suffix(1);
-  if (header != CsvHeader()) {
+  if (header != CsvHeader() && header != LegacyCsvHeader()) {
     return absl::FailedPreconditionError(
         absl::StrCat("out: '", path, "' has another header (an older runner's?); write to a new file"));
   }
@@ -376,7 +376,7 @@ std::vector<std::string> RunOne(const Instance& instance, PlanRequest request, c
   row.push_back(hops != nullptr ? absl::StrCat(hop_bound) : "");
   row.push_back(hops == nullptr ? "" : Number(served > 0 ? hops_sum / served : 0.0, 3));
   row.push_back(Number(served > 0 ? robots_sum / served : 0.0, 3));
-  row.push_back(absl::StrCat(plan.relays_used));
+  row.push_back(absl::StrCat(plan.relay_posts_filled));
   row.push_back(Number(plan.total_distance_m, 3));
   row.push_back(valid.ok() ? "yes" : "no");
   row.push_back(Number(relay_tree_ms, 2));
@@ -634,7 +634,7 @@ const std::vector<std::string>& CsvColumns() {
       // the instance and the outcome
       "bs_x", "bs_y", "chosen", "status", "mission_time_s", "lower_bound_s", "goals_served", "goals_served_pct",
       "unserved_team_too_small", "clusters", "tree_relays", "max_cluster_relays", "goals_at_bs",
-      "hop_bound_served", "served_goal_hops_mean", "served_goal_robots_mean", "relays_used",
+      "hop_bound_served", "served_goal_hops_mean", "served_goal_robots_mean", "relay_posts_filled",
       "total_distance_m", "valid",
       // wall times
       "relay_tree_ms", "cluster_costs_ms", "execute_ms", "validate_ms", "total_ms", "stages", "error"};
@@ -642,6 +642,12 @@ const std::vector<std::string>& CsvColumns() {
 }
 
 std::string CsvHeader() { return absl::StrJoin(CsvColumns(), ","); }
+
+std::string LegacyCsvHeader() {
+  std::vector<std::string> columns = CsvColumns();
+  columns[ColumnIndex("relay_posts_filled")] = "relays_used";
+  return absl::StrJoin(columns, ",");
+}
 
 absl::StatusOr<std::vector<std::string>> SplitCsvLine(std::string_view line) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);

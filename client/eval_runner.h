@@ -40,7 +40,9 @@
 //                        fewest robots each would need on its own)
 //   served_goal_robots_mean mean over the served goals of their cluster's
 //                        relays_required + 1 (what this plan's tree asks)
-//   relays_used          relay positions filled over the mission (Plan)
+//   relay_posts_filled   relay posts filled over the mission
+//                        (Plan::relay_posts_filled; named relays_used in
+//                        files written before 2026-12-22, same values)
 //   total_distance_m     metres driven by all robots
 //   valid                yes | no (ValidatePlan's verdict on the returned plan)
 //   relay_tree_ms, cluster_costs_ms, execute_ms (order + execution, or AUTO's
@@ -51,7 +53,9 @@
 //
 // Restart. Rows already in the output file (same key) are skipped; an
 // incomplete last line (a killed run) is cut off first. A file whose header
-// differs from kCsvHeader is refused (FailedPrecondition), never appended to.
+// differs from kCsvHeader is refused (FailedPrecondition), never appended to;
+// the one exception is LegacyCsvHeader (rows are appended under it as they
+// are: the column holds the same values under its old name).
 //
 // Status codes of RunEvaluation: InvalidArgument naming the config field
 // (empty lists, non-positive values, unknown strategy / execution / BS name, a
@@ -165,6 +169,9 @@ struct EvalConfig {
 inline constexpr int kKeyColumns = 7;
 [[nodiscard]] const std::vector<std::string>& CsvColumns();
 [[nodiscard]] std::string CsvHeader();
+// The header of files written before 2026-12-22: relay_posts_filled was
+// named relays_used (the wire's relays_used counts robots, not posts).
+[[nodiscard]] std::string LegacyCsvHeader();
 
 // One CSV line split into fields (RFC 4180 quoting); InvalidArgument for an
 // unterminated quote.

@@ -254,6 +254,7 @@ absl::StatusOr<std::string> RenderPlanViewer(const v1::OccupancyGrid& grid, cons
       {"clusters", absl::StrCat(clusters)},
       {"robots", absl::StrCat(robots)},
       {"robots used as relays", absl::StrCat(plan.relays_used())},
+      {"relay posts filled", absl::StrCat(plan.relay_posts_filled())},
       {"idle robots", absl::StrCat(plan.idle_robot_ids_size())},
       {"excluded robots", absl::StrCat(plan.excluded_robots_size())},
       {"distance travelled", absl::StrFormat("%.1f m", plan.total_distance_m())},

@@ -419,7 +419,7 @@ class Mission {
     std::vector<Travel::Target> slot_cells;
     for (int c : opening) {
       const int shared = lookahead_ ? ShareStandingRelays(c) : 0;
-      plan_.relays_used += Relays(c) - shared;
+      plan_.relay_posts_filled += Relays(c) - shared;
       for (int s = 0; s < Relays(c); ++s) {
         if (clusters_[c].slot_robot[s] >= 0) continue;
         slot_refs.push_back({c, s});
@@ -460,7 +460,7 @@ class Mission {
       std::vector<Travel::Target> slot_cells;
       for (int c : opening) {
         clusters_[c].open = true;
-        plan_.relays_used += Relays(c) - ShareStandingRelays(c);
+        plan_.relay_posts_filled += Relays(c) - ShareStandingRelays(c);
         for (int s = 0; s < Relays(c); ++s) {
           if (clusters_[c].slot_robot[s] >= 0) continue;
           slot_refs.push_back({c, s});

@@ -140,7 +140,13 @@ struct Plan {
   std::vector<UnservedGoal> unserved;
   double mission_time_s = 0.0;   // end of the last service (0 when none)
   double lower_bound_s = 0.0;    // see lower_bound.h
-  int relays_used = 0;           // relay positions filled over the mission
+  // Robots with at least one HOLD task: those that stood as relays (derived
+  // from `tasks`, DeriveScheduleFromTasks).
+  int relays_used = 0;
+  // Relay posts filled over the mission: for each cluster, when it opens,
+  // the posts of its chains not already held by a robot standing there (a
+  // robot taking posts for several clusters in turn counts once per post).
+  int relay_posts_filled = 0;
   double total_distance_m = 0.0;
 };
 

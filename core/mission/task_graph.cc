@@ -105,6 +105,12 @@ absl::Status DeriveScheduleFromTasks(Plan& plan) {
     }
     of_robot[task.robot].push_back(&task);
   }
+  plan.relays_used = 0;
+  for (const std::vector<const Task*>& tasks : of_robot) {
+    if (std::any_of(tasks.begin(), tasks.end(), [](const Task* task) { return task->kind == TaskKind::kHold; })) {
+      ++plan.relays_used;
+    }
+  }
   plan.total_distance_m = 0.0;
   for (int r = 0; r < robot_count; ++r) {
     RobotPlan& robot = plan.robots[r];

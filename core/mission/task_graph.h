@@ -46,8 +46,8 @@ struct TaskTimes {
 // same role and cluster merged; an idle stay to the mission end), its
 // distance_m and total_distance_m, each service's start and end (from its
 // SERVE task, Service::task), the services' order (start, then goal) and
-// mission_time_s (the last service end). Robots that do not reach the BS keep
-// no segments. FailedPrecondition when a service names no SERVE task.
+// mission_time_s (the last service end) and relays_used (robots with a HOLD
+// task). Robots that do not reach the BS keep no segments. FailedPrecondition when a service names no SERVE task.
 [[nodiscard]] absl::Status DeriveScheduleFromTasks(Plan& plan);
 
 }  // namespace relayplan

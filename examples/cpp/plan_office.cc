@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   }
   const relayplan::v1::Plan& plan = response->plan();
   std::cout << "mission " << plan.mission_time_s() << " s, " << plan.services_size() << " goals served, "
-            << plan.unserved_size() << " unserved, " << plan.relays_used() << " relay posts\n";
+            << plan.unserved_size() << " unserved, " << plan.relays_used() << " robots stood as relays on "
+            << plan.relay_posts_filled() << " relay posts\n";
   return 0;
 }

@@ -19,4 +19,5 @@ with relayplan.Client(target, deadline_s=60) as client:
         sys.exit(f"bad request: {error.fields}")
 plan = response.plan
 print(f"strategy {relayplan.strategy_short_name(response.chosen_strategy)}: mission {plan.mission_time_s:.1f} s, "
-      f"{len(plan.services)} goals served, {len(plan.unserved)} unserved, {plan.relays_used} relay posts")
+      f"{len(plan.services)} goals served, {len(plan.unserved)} unserved, "
+      f"{plan.relays_used} robots stood as relays on {plan.relay_posts_filled} relay posts")

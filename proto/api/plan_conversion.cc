@@ -184,6 +184,7 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
   out.set_mission_time_s(plan.mission_time_s);
   out.set_lower_bound_s(plan.lower_bound_s);
   out.set_relays_used(plan.relays_used);
+  out.set_relay_posts_filled(plan.relay_posts_filled);
   out.set_total_distance_m(plan.total_distance_m);
   return out;
 }
@@ -296,6 +297,7 @@ absl::StatusOr<Plan> FromProto(const relayplan::v1::Plan& plan) {
   out.mission_time_s = plan.mission_time_s();
   out.lower_bound_s = plan.lower_bound_s();
   out.relays_used = plan.relays_used();
+  out.relay_posts_filled = plan.relay_posts_filled();
   out.total_distance_m = plan.total_distance_m();
   if (!violations.empty()) return violations.ToStatus();
   return out;

@@ -47,7 +47,11 @@ def read_rows(paths):
                 if row["status"] != "OK" or row["valid"] != "yes":
                     bad += 1
                     continue
-                for key in ("robots", "goals", "seed", "goals_served", "clusters", "tree_relays", "relays_used"):
+                # relay_posts_filled was named relays_used in files written before 2026-12-22.
+                if "relay_posts_filled" not in row:
+                    row["relay_posts_filled"] = row.pop("relays_used")
+                for key in ("robots", "goals", "seed", "goals_served", "clusters", "tree_relays",
+                            "relay_posts_filled"):
                     row[key] = int(row[key])
                 for key in ("mission_time_s", "lower_bound_s", "goals_served_pct", "relay_tree_ms",
                             "cluster_costs_ms", "execute_ms", "total_ms"):

@@ -143,6 +143,7 @@ void ExpectSamePlan(const pb::Plan& a, const pb::Plan& b) {
   }
   EXPECT_EQ(a.unserved_size(), b.unserved_size());
   EXPECT_EQ(a.relays_used(), b.relays_used());
+  EXPECT_EQ(a.relay_posts_filled(), b.relay_posts_filled());
 }
 
 TEST_F(PlanningTest, ChainedPathEqualsOneShotPlan) {

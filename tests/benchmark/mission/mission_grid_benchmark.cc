@@ -12,7 +12,7 @@
 //   span_share         instances where the span term is the bound
 //   served_share       served goals / goals
 //   tree_relays_per_served_goal  relay robots the planned clusters need, per served goal
-//   relays_used_per_served_goal  relay positions filled over the mission, per served goal
+//   relay_posts_filled_per_served_goal  relay posts filled over the mission (Plan::relay_posts_filled), per served goal
 // The time is the planning time of all seeds (fields included, cold cache).
 // BM_LowerBoundTerms times the bound alone.
 #include <algorithm>
@@ -58,7 +58,7 @@ struct Means {
   double span_share = 0.0;
   double served_share = 0.0;
   double tree_relays_per_served_goal = 0.0;
-  double relays_used_per_served_goal = 0.0;
+  double relay_posts_filled_per_served_goal = 0.0;
 };
 
 void Add(const PlanResult& result, const PlanRequest& request, Means& sum) {
@@ -75,7 +75,7 @@ void Add(const PlanResult& result, const PlanRequest& request, Means& sum) {
   sum.mission_per_reach_bound += reach_bound > 0 ? plan.mission_time_s / reach_bound : 0.0;
   sum.span_share += terms.span_s > reach_bound ? 1.0 : 0.0;
   sum.tree_relays_per_served_goal += served > 0 ? tree_relays / served : 0.0;
-  sum.relays_used_per_served_goal += served > 0 ? plan.relays_used / served : 0.0;
+  sum.relay_posts_filled_per_served_goal += served > 0 ? plan.relay_posts_filled / served : 0.0;
 }
 
 void RunGrid(benchmark::State& state, std::optional<Strategy> strategy) {
@@ -107,7 +107,7 @@ void RunGrid(benchmark::State& state, std::optional<Strategy> strategy) {
   state.counters["span_share"] = sum.span_share / n;
   state.counters["served_share"] = sum.served_share / n;
   state.counters["tree_relays_per_served_goal"] = sum.tree_relays_per_served_goal / n;
-  state.counters["relays_used_per_served_goal"] = sum.relays_used_per_served_goal / n;
+  state.counters["relay_posts_filled_per_served_goal"] = sum.relay_posts_filled_per_served_goal / n;
 }
 
 void GridArgs(benchmark::internal::Benchmark* b) {

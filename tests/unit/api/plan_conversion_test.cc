@@ -40,6 +40,7 @@ Plan SamplePlan() {
   plan.mission_time_s = 12.0;
   plan.lower_bound_s = 10.0;
   plan.relays_used = 1;
+  plan.relay_posts_filled = 3;
   plan.total_distance_m = 2.0;
   return plan;
 }
@@ -126,10 +127,12 @@ TEST(PlanConversionTest, PlanRoundTripsWithIdsAndDerivedFields) {
   EXPECT_EQ(wire.excluded_robots(0).robot_id(), "r3");
   EXPECT_EQ(wire.excluded_robots(0).reason(), relayplan::v1::ROBOT_EXCLUSION_REASON_UNREACHABLE);
   EXPECT_EQ(wire.relays_used(), 1);
+  EXPECT_EQ(wire.relay_posts_filled(), 3);
 
   // Through JSON and back to core.
   ASSERT_OK_AND_ASSIGN(const std::string json, ToJson(wire, /*pretty=*/false));
   EXPECT_THAT(json, HasSubstr("\"relays_used\":1"));
+  EXPECT_THAT(json, HasSubstr("\"relay_posts_filled\":3"));
   relayplan::v1::Plan parsed;
   ASSERT_OK(FromJson(json, parsed));
   ASSERT_OK_AND_ASSIGN(const Plan back, FromProto(parsed));
@@ -165,6 +168,7 @@ TEST(PlanConversionTest, PlanRoundTripsWithIdsAndDerivedFields) {
   EXPECT_EQ(back.mission_time_s, 12.0);
   EXPECT_EQ(back.lower_bound_s, 10.0);
   EXPECT_EQ(back.relays_used, 1);
+  EXPECT_EQ(back.relay_posts_filled, 3);
   EXPECT_EQ(back.total_distance_m, 2.0);
 }
 

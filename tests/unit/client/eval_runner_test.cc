@@ -83,10 +83,16 @@ TEST(EvalCsvTest, HeaderNamesTheKeyFirstAndEveryColumnTheHeaderDocuments) {
   EXPECT_EQ(CsvHeader(),
             "map,bs,robots,goals,seed,strategy,execution,bs_x,bs_y,chosen,status,mission_time_s,lower_bound_s,"
             "goals_served,goals_served_pct,unserved_team_too_small,clusters,tree_relays,max_cluster_relays,"
-            "goals_at_bs,hop_bound_served,served_goal_hops_mean,served_goal_robots_mean,relays_used,total_distance_m,valid,relay_tree_ms,cluster_costs_ms,execute_ms,validate_ms,"
+            "goals_at_bs,hop_bound_served,served_goal_hops_mean,served_goal_robots_mean,relay_posts_filled,total_distance_m,valid,relay_tree_ms,cluster_costs_ms,execute_ms,validate_ms,"
             "total_ms,stages,error");
   EXPECT_EQ(kKeyColumns, 7);
   EXPECT_EQ(CsvColumns()[kKeyColumns - 1], "execution");
+  // Files written before the column was renamed (tests/eval/results/*.csv).
+  EXPECT_EQ(LegacyCsvHeader(),
+            "map,bs,robots,goals,seed,strategy,execution,bs_x,bs_y,chosen,status,mission_time_s,lower_bound_s,"
+            "goals_served,goals_served_pct,unserved_team_too_small,clusters,tree_relays,max_cluster_relays,"
+            "goals_at_bs,hop_bound_served,served_goal_hops_mean,served_goal_robots_mean,relays_used,total_distance_m,valid,relay_tree_ms,cluster_costs_ms,execute_ms,validate_ms,"
+            "total_ms,stages,error");
 }
 
 TEST(EvalCsvTest, SplitsQuotedFields) {
@@ -425,6 +431,32 @@ TEST(EvalRunnerTest, AStoppedRunKeepsItsRowsAndResumes) {
   ASSERT_OK_AND_ASSIGN(const EvalSummary resumed, RunEvaluation(config, out));
   EXPECT_EQ(resumed.progress.rows_skipped, 3);
   CheckGrid(ReadRows(out), 2u * 2u * 18u);
+}
+
+// A file from before relay_posts_filled was renamed (its header names the
+// column relays_used) is resumed under its own header.
+TEST(EvalRunnerTest, AppendsToAFileWithTheLegacyHeader) {
+  const std::string out = TempPath("legacy.csv");
+  {
+    std::ofstream file(out, std::ios::trunc);
+    file << LegacyCsvHeader() << "\n";
+  }
+  EvalConfig config = TinyGrid();
+  config.goals = {12};
+  config.seeds = {1};
+  config.threads = 1;
+  bool cancel = false;
+  const StopCondition stop(StopCondition::Clock::time_point::max(), [&] { return cancel; });
+  EXPECT_THAT(RunEvaluation(
+                  config, out, [&](const EvalProgress& p) { cancel = p.rows_done >= 1; }, stop),
+              StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled")));
+  std::ifstream in(out);
+  std::string header, row;
+  ASSERT_TRUE(std::getline(in, header));
+  EXPECT_EQ(header, LegacyCsvHeader());
+  ASSERT_TRUE(std::getline(in, row));
+  ASSERT_OK_AND_ASSIGN(const std::vector<std::string> fields, SplitCsvLine(row));
+  EXPECT_EQ(fields.size(), CsvColumns().size());
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -97,7 +98,8 @@ TEST(MissionTest, CorridorNeedingTwoRelaysAndThreeRobots) {
   ASSERT_EQ(service.chain.size(), 2u);
   EXPECT_EQ(service.chain[0].position, At(grid, 10, 1));
   EXPECT_EQ(service.chain[1].position, At(grid, 15, 1));
-  EXPECT_EQ(result.plan.relays_used, 2);
+  EXPECT_EQ(result.plan.relays_used, 2);  // robots that stood as relays
+  EXPECT_EQ(result.plan.relay_posts_filled, 2);
   EXPECT_DOUBLE_EQ(result.plan.total_distance_m, 10.0 + 15.0 + 25.0);
 }
 
@@ -159,6 +161,7 @@ TEST(MissionTest, MostChainsOpensTwoClustersAtOnce) {
   EXPECT_DOUBLE_EQ(result.plan.services[1].start_s, 125.0);
   EXPECT_DOUBLE_EQ(result.plan.mission_time_s, 125.0);
   EXPECT_EQ(result.plan.relays_used, 4);
+  EXPECT_EQ(result.plan.relay_posts_filled, 4);
 
   // Sequentially in PAPER mode the second cluster waits for the first: the
   // three robots left idle at the BS leave only when the first is done.
@@ -170,6 +173,24 @@ TEST(MissionTest, MostChainsOpensTwoClustersAtOnce) {
   request.mission.execution = ExecutionMode::kPipelined;
   ASSERT_OK_AND_ASSIGN(PlanResult pipelined, PlanAndValidate(grid, request, cache));
   EXPECT_DOUBLE_EQ(pipelined.plan.mission_time_s, 125.0);
+
+  // relays_used counts robots, relay_posts_filled posts: three robots serve
+  // the two clusters in turn (PAPER), each needing two relays. The two robots
+  // that stood for the first cluster stand for the second too; the third
+  // visits both goals: four posts filled by two robots.
+  request.robots = Team(3, request.base_station);
+  request.mission.execution = ExecutionMode::kPaper;
+  ASSERT_OK_AND_ASSIGN(PlanResult three, PlanAndValidate(grid, request, cache));
+  ASSERT_EQ(three.plan.services.size(), 2u);
+  EXPECT_EQ(three.plan.services[0].robot, three.plan.services[1].robot);
+  int holding = 0;
+  for (int r = 0; r < 3; ++r) {
+    holding += std::any_of(three.plan.tasks.begin(), three.plan.tasks.end(),
+                           [&](const Task& t) { return t.robot == r && t.kind == TaskKind::kHold; });
+  }
+  EXPECT_EQ(holding, 2);
+  EXPECT_EQ(three.plan.relays_used, 2);
+  EXPECT_EQ(three.plan.relay_posts_filled, 4);
 }
 
 TEST(MissionTest, RobotsThatCannotReachTheBaseStationStayIdle) {
