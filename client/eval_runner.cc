@@ -457,7 +457,7 @@ absl::StatusOr<std::vector<EvalStrategy>> ParseStrategyList(std::string_view tex
       auto parsed = ParseStrategy(name);
       if (!parsed.ok()) {
         return absl::InvalidArgumentError(
-            absl::StrCat(std::string(field), "[", index, "]: unknown strategy '", name, "' (S1…S8, C1…C9, AUTO or all)"));
+            absl::StrCat(std::string(field), "[", index, "]: unknown strategy '", name, "' (S1…S8, C1…C9, LS, AUTO or all)"));
       }
       strategies.emplace_back(*parsed);
     }

@@ -61,7 +61,7 @@ Command PlanCommand() {
           Union({kMapFlags, kRemoteFlags, kGoalFlags, kRobotFlags},
                 {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "svg", "png", "html",
                  "vda5050-out", "vda5050-map-id"}),
-          "relayctl plan (map flags) --bs ... (goals) (robots) [--strategy S1..S8|C1..C9|auto] [--range-m R]\n"
+          "relayctl plan (map flags) --bs ... (goals) (robots) [--strategy S1..S8|C1..C9|LS|auto] [--range-m R]\n"
           "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]\n"
           "  [--html FILE] [--vda5050-out DIR [--vda5050-map-id ID]] [--local | --server HOST:PORT]\n"
           "  the whole pipeline (Algorithm 1) in one call; the default strategy is auto, the default execution\n"

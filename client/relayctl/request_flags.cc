@@ -64,11 +64,15 @@ absl::StatusOr<v1::Strategy> StrategyFromFlags(const CliFlags& flags, bool allow
   auto strategy = api::ParseStrategy(*text);
   if (!strategy.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("--strategy: unknown strategy '", *text, "' (use S1..S8, C1..C9",
-                                                   allow_auto ? " or auto)" : ")"));
+                                                   allow_auto ? ", LS or auto)" : ")"));
   }
   if (*strategy == v1::STRATEGY_AUTO && !allow_auto) {
     return absl::InvalidArgumentError(
         "--strategy: auto needs the executor, so only `relayctl plan` takes it (use S1..S8 or C1..C9)");
+  }
+  if (*strategy == v1::STRATEGY_LS_LOCAL_SEARCH && !allow_auto) {
+    return absl::InvalidArgumentError(
+        "--strategy: LS needs the executor, so only `relayctl plan` takes it (use S1..S8 or C1..C9)");
   }
   return *strategy;
 }

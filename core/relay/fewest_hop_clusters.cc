@@ -99,12 +99,21 @@ absl::StatusOr<std::shared_ptr<const HopTree>> SharedHopTree(const OccupancyGrid
   absl::StatusOr<std::shared_ptr<const HopTree>> value =
       searched.ok() ? absl::StatusOr<std::shared_ptr<const HopTree>>(std::make_shared<const HopTree>(*std::move(searched)))
                     : absl::StatusOr<std::shared_ptr<const HopTree>>(searched.status());
-  const bool keep = value.ok() ? static_cast<int64_t>(grid.cell_count()) * 8 <= (int64_t{64} << 20)
-                               : absl::IsResourceExhausted(value.status());
-  if (keep) {
-    std::lock_guard<std::mutex> lock(mutex);
-    memo->emplace_front(key, value);
-    while (memo->size() > static_cast<size_t>(kHopTreeMemoEntries)) memo->pop_back();
+  // hops and parent: 8 bytes per cell.
+  const auto bytes = [](const Entry& e) -> int64_t {
+    return e.second.ok() ? static_cast<int64_t>((*e.second)->hops.size()) * 8 : 0;
+  };
+  constexpr int64_t kMaxBytes = int64_t{64} << 20;
+  Entry entry(key, value);
+  if (!value.ok() && !absl::IsResourceExhausted(value.status())) return value;
+  if (bytes(entry) > kMaxBytes) return value;
+  std::lock_guard<std::mutex> lock(mutex);
+  memo->push_front(std::move(entry));
+  int64_t total = 0;
+  for (const Entry& e : *memo) total += bytes(e);
+  while (memo->size() > static_cast<size_t>(kHopTreeMemoEntries) || total > kMaxBytes) {
+    total -= bytes(memo->back());
+    memo->pop_back();
   }
   return value;
 }

@@ -86,7 +86,8 @@ inline constexpr int64_t kDefaultHopSearchEffort = int64_t{400} << 20;
 
 // ComputeHopTree memoised for the process: the last kHopTreeMemoEntries
 // searches (key: map digest, blocking rule, BS cell, range, max_hops,
-// effort), least recently used evicted, entries over 64 MiB not kept. The
+// effort) holding at most 64 MiB together (8 bytes per cell), least recently
+// used evicted first. The
 // search is a function of that key (the BS field is too), so a hit is the
 // same tree; it saves the search for every strategy and request on one map,
 // BS and team size (the eval runner asks 18 times per instance). Errors from
