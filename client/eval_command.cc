@@ -79,7 +79,7 @@ const std::set<std::string>& EvalCommandFlags() {
   static const std::set<std::string>* const flags = new std::set<std::string>{
       "help",  "json",       "quiet",       "config",         "out",     "maps",           "bs",
       "robots", "goals",     "seeds",       "strategies",     "executions", "threads",     "tour-budget-ms",
-      "range-m", "speed-mps", "service-time-s", "cache-mib", "paper-tree", "no-auto-ls"};
+      "range-m", "speed-mps", "service-time-s", "cache-mib", "paper-tree", "no-auto-ls", "replan-auto"};
   return *flags;
 }
 
@@ -88,12 +88,14 @@ const char* EvalCommandHelp() {
          "  [--bs extreme,centre] [--robots 5,10,20,50] [--goals 100,200,500] [--seeds 1-10]\n"
          "  [--strategies all,auto|S1,C1,...] [--executions paper,pipelined] [--threads N]\n"
          "  [--tour-budget-ms MS] [--range-m R] [--speed-mps V] [--service-time-s T] [--cache-mib MIB]\n"
-         "  [--paper-tree] [--no-auto-ls] [--quiet] [--json]\n"
+         "  [--paper-tree] [--no-auto-ls] [--replan-auto] [--quiet] [--json]\n"
          "  runs a grid of instances in-process (default: the paper's Sect. 6 grid on the embedded map)\n"
          "  and appends one CSV row per (map, BS, robots, goals, seed, strategy, execution); rows\n"
          "  already in FILE.csv are skipped, so an interrupted run resumes (columns: client/eval_runner.h)\n"
          "  --paper-tree: goals of clusters too big for the team stay unserved (no fewest-hop clusters)\n"
-         "  --no-auto-ls: the AUTO rows do not run LS (the local search strategy)\n";
+         "  --no-auto-ls: the AUTO rows do not run LS (the local search strategy)\n"
+         "  --replan-auto: plan every AUTO row (default: derived from the instance's other rows when they hold\n"
+         "  every plan AUTO compares)\n";
 }
 
 absl::StatusOr<eval::EvalConfig> EvalConfigFromFlags(const CliFlags& flags) {
@@ -157,6 +159,7 @@ absl::StatusOr<eval::EvalConfig> EvalConfigFromFlags(const CliFlags& flags) {
   }
   if (flags.Bool("paper-tree")) config.fewest_hop_clusters = false;
   if (flags.Bool("no-auto-ls")) config.auto_local_search = false;
+  if (flags.Bool("replan-auto")) config.derive_auto = false;
   RELAYPLAN_ASSIGN_OR_RETURN(config.range_m, Number(flags, "range-m", config.range_m));
   RELAYPLAN_ASSIGN_OR_RETURN(config.speed_mps, Number(flags, "speed-mps", config.speed_mps));
   RELAYPLAN_ASSIGN_OR_RETURN(config.service_time_s, Number(flags, "service-time-s", config.service_time_s));

@@ -11,9 +11,11 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 #include <utility>
 
 #include "absl/strings/ascii.h"
@@ -476,7 +478,7 @@ absl::StatusOr<EvalConfig> ParseConfigYaml(std::string_view text) {
   if (!root.IsMap()) return absl::InvalidArgumentError("config: expected a mapping of keys");
   RELAYPLAN_RETURN_IF_ERROR(CheckKeys(root,
                                       {"maps", "robots", "goals", "seeds", "strategies", "executions", "speed_mps",
-                                       "range_m", "service_time_s", "tour_budget_ms", "run_timeout_s", "hop_bound", "fewest_hop_clusters", "auto_local_search", "threads",
+                                       "range_m", "service_time_s", "tour_budget_ms", "run_timeout_s", "hop_bound", "fewest_hop_clusters", "auto_local_search", "derive_auto", "threads",
                                        "cache_mib"},
                                       ""));
   EvalConfig config;
@@ -551,6 +553,9 @@ absl::StatusOr<EvalConfig> ParseConfigYaml(std::string_view text) {
   }
   if (root["auto_local_search"]) {
     RELAYPLAN_ASSIGN_OR_RETURN(config.auto_local_search, Scalar<bool>(root["auto_local_search"], "auto_local_search"));
+  }
+  if (root["derive_auto"]) {
+    RELAYPLAN_ASSIGN_OR_RETURN(config.derive_auto, Scalar<bool>(root["derive_auto"], "derive_auto"));
   }
   if (root["cache_mib"]) {
     RELAYPLAN_ASSIGN_OR_RETURN(config.cache_mib, Scalar<int64_t>(root["cache_mib"], "cache_mib"));
@@ -691,6 +696,93 @@ std::string ProgressText(const EvalProgress& progress) {
   return text;
 }
 
+// The rows of one (map, BS, goals, seed) group made so far by this run:
+// (robots, strategy, execution) -> row.
+using GroupRows = std::map<std::tuple<int, std::string, std::string>, std::vector<std::string>>;
+
+// AUTO's row from rows already made, when they hold every plan AUTO would
+// compare (core/planner/pipeline.h): the 17 strategies of this team in this
+// mode (and in PAPER mode when this is PIPELINED), LS when AUTO runs it, and
+// AUTO's row for each smaller team on the 1-2-5 ladder that fits every
+// cluster; the smaller teams' plans are AUTO's only when this team's tree is
+// the paper's tree (no cluster removed), which the rows tell (stage
+// fewest_hop_clusters absent, no goal too far). nullopt otherwise (then AUTO
+// is planned). The row is the shortest plan's (ties: the order AUTO uses),
+// with this team's key, tree and lower-bound columns; execute_ms and
+// total_ms are the sums over the rows it compares (the work it stands for),
+// stages "derived=<rows>".
+std::optional<std::vector<std::string>> DeriveAutoRow(const Instance& instance, ExecutionMode mode,
+                                                      const EvalConfig& config, const GroupRows& rows) {
+  const std::string mode_name(ExecutionModeName(mode));
+  const auto find = [&](int robots, const std::string& strategy,
+                        const std::string& execution) -> const std::vector<std::string>* {
+    const auto it = rows.find({robots, strategy, execution});
+    if (it == rows.end() || it->second[ColumnIndex("status")] != "OK" || it->second[ColumnIndex("valid")] != "yes") {
+      return nullptr;
+    }
+    return &it->second;
+  };
+  std::vector<const std::vector<std::string>*> compared;  // in AUTO's tie order
+  for (const Strategy s : AllStrategies()) {
+    const std::string name(StrategyShortName(s));
+    const std::vector<std::string>* row = find(instance.robots, name, mode_name);
+    if (row == nullptr) return std::nullopt;
+    compared.push_back(row);
+    if (mode == ExecutionMode::kPipelined) {
+      const std::vector<std::string>* paper = find(instance.robots, name, "paper");
+      if (paper == nullptr) return std::nullopt;
+      compared.push_back(paper);
+    }
+  }
+  const std::vector<std::string>& first = *compared.front();
+  const bool paper_tree = first[ColumnIndex("stages")].find("fewest_hop_clusters") == std::string::npos &&
+                          first[ColumnIndex("unserved_team_too_small")] == "0";
+  const int needed = std::stoi(first[ColumnIndex("max_cluster_relays")]) + 1;
+  std::vector<int> smaller;  // descending, as AUTO tries them
+  for (int64_t decade = 1; decade < instance.robots; decade *= 10) {
+    for (const int64_t step : {1, 2, 5}) {
+      const int64_t size = step * decade;
+      if (size >= needed && size < instance.robots) smaller.push_back(static_cast<int>(size));
+    }
+  }
+  std::reverse(smaller.begin(), smaller.end());
+  if (!smaller.empty() && !paper_tree) return std::nullopt;
+  for (const int size : smaller) {
+    const std::vector<std::string>* row = find(size, "AUTO", mode_name);
+    if (row == nullptr) return std::nullopt;
+    compared.push_back(row);
+  }
+  if (config.auto_local_search) {
+    const std::vector<std::string>* row = find(instance.robots, "LS", mode_name);
+    if (row == nullptr) return std::nullopt;
+    compared.push_back(row);
+  }
+  const std::vector<std::string>* best = nullptr;
+  double execute_ms = 0.0;
+  double total_ms = 0.0;
+  for (const std::vector<std::string>* row : compared) {
+    if (best == nullptr ||
+        std::stod((*row)[ColumnIndex("mission_time_s")]) < std::stod((*best)[ColumnIndex("mission_time_s")])) {
+      best = row;
+    }
+    execute_ms += std::stod((*row)[ColumnIndex("execute_ms")]);
+    total_ms += std::stod((*row)[ColumnIndex("total_ms")]);
+  }
+  std::vector<std::string> row = *best;
+  const std::vector<std::string> key = KeyFields(instance, std::nullopt, mode);
+  std::copy(key.begin(), key.end(), row.begin());
+  for (const char* column : {"lower_bound_s", "unserved_team_too_small", "clusters", "tree_relays",
+                             "max_cluster_relays", "goals_at_bs", "hop_bound_served", "relay_tree_ms",
+                             "cluster_costs_ms"}) {
+    row[ColumnIndex(column)] = first[ColumnIndex(column)];
+  }
+  row[ColumnIndex("execute_ms")] = Number(execute_ms, 2);
+  row[ColumnIndex("validate_ms")] = "0.00";
+  row[ColumnIndex("total_ms")] = Number(total_ms, 2);
+  row[ColumnIndex("stages")] = absl::StrCat("derived=", compared.size());
+  return row;
+}
+
 absl::StatusOr<EvalSummary> RunEvaluation(const EvalConfig& config, const std::string& out_path,
                                           const std::function<void(const EvalProgress&)>& on_progress,
                                           const StopCondition& stop) {
@@ -705,6 +797,7 @@ absl::StatusOr<EvalSummary> RunEvaluation(const EvalConfig& config, const std::s
   std::vector<EvalStrategy> strategies = config.strategies;
   if (strategies.empty()) {
     for (const Strategy s : AllStrategies()) strategies.emplace_back(s);
+    strategies.emplace_back(Strategy::kLSLocalSearch);
     strategies.emplace_back(std::nullopt);
   }
   RELAYPLAN_ASSIGN_OR_RETURN(const std::set<std::string> done, PrepareOutput(out_path));
@@ -757,15 +850,40 @@ absl::StatusOr<EvalSummary> RunEvaluation(const EvalConfig& config, const std::s
 
   const size_t status_column = ColumnIndex("status");
   const size_t valid_column = ColumnIndex("valid");
+  // Groups of instances that differ only in robots (consecutive), each taken
+  // by one worker, smaller teams first, so AUTO rows can be derived from the
+  // group's rows (DeriveAutoRow).
+  std::vector<std::vector<size_t>> groups;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const Instance& a = instances[i];
+    if (i == 0 || a.map != instances[i - 1].map || a.base_station != instances[i - 1].base_station ||
+        a.goals != instances[i - 1].goals || a.seed != instances[i - 1].seed) {
+      groups.emplace_back();
+    }
+    groups.back().push_back(i);
+  }
+  for (std::vector<size_t>& group : groups) {
+    std::stable_sort(group.begin(), group.end(),
+                     [&](size_t a, size_t b) { return instances[a].robots < instances[b].robots; });
+  }
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t i = next++; i < instances.size(); i = next++) {
+    for (size_t g = next++; g < groups.size(); g = next++) {
+     GroupRows group_rows;
+     for (const size_t i : groups[g]) {
       const Instance& instance = instances[i];
       if (stop.ShouldStop()) return;
       const PlanRequest request = InstanceRequest(instance, config);
-      for (const auto& [strategy, mode] : instance.runs) {
+      // AUTO after the single strategies.
+      std::vector<std::pair<EvalStrategy, ExecutionMode>> runs = instance.runs;
+      std::stable_partition(runs.begin(), runs.end(), [](const auto& run) { return run.first.has_value(); });
+      for (const auto& [strategy, mode] : runs) {
         if (stop.ShouldStop()) return;
-        const std::vector<std::string> row = RunOne(instance, request, strategy, mode, config, cache, stop);
+        std::optional<std::vector<std::string>> derived;
+        if (!strategy.has_value() && config.derive_auto) derived = DeriveAutoRow(instance, mode, config, group_rows);
+        const std::vector<std::string> row =
+            derived ? *std::move(derived) : RunOne(instance, request, strategy, mode, config, cache, stop);
+        group_rows[{instance.robots, EvalStrategyName(strategy), std::string(ExecutionModeName(mode))}] = row;
         // A row cut short by the caller's stop is not a result: leave it for the restart.
         if (stop.ShouldStop() && row[status_column] != "OK") return;
         std::string line;
@@ -784,10 +902,11 @@ absl::StatusOr<EvalSummary> RunEvaluation(const EvalConfig& config, const std::s
         progress.elapsed = Clock::now() - start;
         if (on_progress) on_progress(progress);
       }
+     }
     }
   };
   std::vector<std::thread> pool;
-  const int threads = std::min<int>(config.threads, std::max<int>(1, static_cast<int>(instances.size())));
+  const int threads = std::min<int>(config.threads, std::max<int>(1, static_cast<int>(groups.size())));
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& thread : pool) thread.join();

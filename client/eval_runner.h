@@ -3,10 +3,12 @@
 // per (map, BS, robots, goals, seed, strategy, execution mode).
 //
 // An instance is (map, BS, goals, seed, robots); for each one the runner
-// calls PlanDeployment once per strategy (S1…C9 and AUTO, as configured) and
-// execution mode, on one thread per call, with `threads` workers taking
-// instances in turn (robots innermost, so the workers share the goals' fields
-// in the one FieldCache). Each plan is checked again by ValidatePlan (the
+// calls PlanDeployment once per strategy (S1…C9, LS and AUTO, as configured)
+// and execution mode, on one thread per call, with `threads` workers taking
+// the instances of one (map, BS, goals, seed) in turn (smaller teams first;
+// the workers share the goals' fields in the one FieldCache). An AUTO row is
+// derived from the rows already made for it when they hold every plan AUTO
+// compares (EvalConfig::derive_auto), which saves most of the grid's time. Each plan is checked again by ValidatePlan (the
 // facade also does); the verdict is a column.
 //
 // Instances. Goals: RandomReachableGoals(grid, bs, goals, seed), ids "g0"….
@@ -18,7 +20,7 @@
 // The CSV (RFC 4180: a field with a comma, quote or newline is quoted). One
 // header line, then one row per run; rows are appended as runs finish, so
 // their order depends on the workers' timing (sort by the key). Columns:
-//   key (kKeyColumns): map, bs, robots, goals, seed, strategy (S1…C9, AUTO),
+//   key (kKeyColumns): map, bs, robots, goals, seed, strategy (S1…C9, LS, AUTO),
 //     execution (paper | pipelined)
 //   bs_x, bs_y           the BS, metres in the map frame
 //   chosen               the strategy that made the plan (AUTO's pick)
@@ -116,7 +118,7 @@ struct EvalConfig {
   std::vector<int> robots{5, 10, 20, 50};
   std::vector<int> goals{100, 200, 500};
   std::vector<uint64_t> seeds{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
-  std::vector<EvalStrategy> strategies;  // empty: S1…C9 then AUTO
+  std::vector<EvalStrategy> strategies;  // empty: S1…C9, LS, then AUTO
   std::vector<ExecutionMode> executions{ExecutionMode::kPaper};
   double speed_mps = 0.2;
   double range_m = 10.0;
@@ -138,6 +140,14 @@ struct EvalConfig {
   // PipelineOptions::auto_local_search (YAML auto_local_search, CLI
   // --no-auto-ls for false): whether the AUTO rows also run LS.
   bool auto_local_search = true;
+  // AUTO rows derived from the rows of the same (map, BS, goals, seed) made
+  // by this run when they hold every plan AUTO compares (the 17 strategies
+  // in the modes AUTO tries, LS when auto_local_search, AUTO of the smaller
+  // ladder teams; see RunEvaluation), instead of planning AUTO again: the
+  // same mission time and plan columns, execute_ms / total_ms the sums of
+  // the rows compared, stages "derived=<rows>". YAML derive_auto, CLI
+  // --replan-auto for false.
+  bool derive_auto = true;
   int threads = 2;          // workers, one instance each at a time
   int64_t cache_mib = 512;  // the shared FieldCache's byte bound
 };

@@ -11,7 +11,7 @@ const FlagSet kRemoteFlags = {"server", "local", "timeout-s", "tls", "tls-ca", "
 const FlagSet kGoalFlags = {"goals", "random-goals", "seed"};
 const FlagSet kRobotFlags = {"robots", "robots-at"};
 const FlagSet kBooleanFlags = {"default-map", "unknown-is-free", "local", "json", "clearance", "help", "quiet", "tls",
-                                "paper-tree", "no-auto-ls"};
+                                "paper-tree", "no-auto-ls", "replan-auto"};
 
 std::string Command::name() const { return absl::StrJoin(words, " "); }
 

@@ -8,7 +8,7 @@ maps:
 robots: [5, 10, 20, 50]
 goals: [100, 200, 500]          # uniform over the free cells reachable from the BS
 seeds: {first: 1, count: 10}
-strategies: [all, AUTO]         # S1…S8, C1…C9, then AUTO
+strategies: [all, LS, AUTO]     # S1…S8, C1…C9, LS, then AUTO (derived from the others: eval_runner.h)
 executions: [paper]
 speed_mps: 0.2
 range_m: 10

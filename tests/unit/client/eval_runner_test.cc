@@ -269,7 +269,7 @@ void CheckGrid(const std::vector<Row>& rows, size_t expected_rows) {
     by_instance[InstanceKey(row)].push_back(&row);
   }
   for (const auto& [instance, runs] : by_instance) {
-    ASSERT_EQ(runs.size(), 18u) << instance;
+    ASSERT_EQ(runs.size(), 19u) << instance;  // S1..C9, LS, AUTO
     const Row* automatic = nullptr;
     double best = 1e300;
     std::string best_strategy;
@@ -338,7 +338,7 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   std::vector<EvalProgress> reports;
   ASSERT_OK_AND_ASSIGN(const EvalSummary summary,
                        RunEvaluation(config, out, [&](const EvalProgress& p) { reports.push_back(p); }));
-  const size_t expected = 2 * 2 * 2 * 2 * 18;
+  const size_t expected = 2 * 2 * 2 * 2 * 19;
   EXPECT_EQ(summary.progress.rows_done, static_cast<int64_t>(expected));
   EXPECT_EQ(summary.progress.rows_total, static_cast<int64_t>(expected));
   EXPECT_EQ(summary.progress.rows_skipped, 0);
@@ -352,7 +352,13 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   for (const Row& row : rows) {
     EXPECT_EQ(row.at("map"), "office");
     EXPECT_EQ(row.at("execution"), "paper");
-    EXPECT_THAT(row.at("stages"), HasSubstr("relay_tree="));
+    // Planned rows name their stages; AUTO's are derived from the others
+    // unless a smaller team's plans are not among them (a pruned tree).
+    if (row.at("strategy") == "AUTO") {
+      EXPECT_THAT(row.at("stages"), ::testing::AnyOf(HasSubstr("derived="), HasSubstr("auto=")));
+    } else {
+      EXPECT_THAT(row.at("stages"), HasSubstr("relay_tree="));
+    }
   }
 
   EXPECT_THAT(LargerTeamFailures(rows), ::testing::IsEmpty());
@@ -391,10 +397,44 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   const std::string single_out = TempPath("tiny_single.csv");
   ASSERT_OK(RunEvaluation(single, single_out).status());
   const std::vector<Row> single_rows = ReadRows(single_out);
-  ASSERT_EQ(single_rows.size(), 2u * 2u * 18u);
+  ASSERT_EQ(single_rows.size(), 2u * 2u * 19u);
   for (const Row& row : single_rows) {
     EXPECT_EQ(row.at("mission_time_s"), times[InstanceKey(row) + "/" + row.at("strategy")]) << InstanceKey(row);
   }
+}
+
+// With LS among the strategies, AUTO's rows come from the instance's other
+// rows (DeriveAutoRow) and give the mission time a planned AUTO gives: 17
+// strategies and LS, and for 20 robots also AUTO of 10 (a ladder size that
+// fits every cluster of that tree; 5 does not).
+TEST(EvalRunnerTest, DerivedAutoRowsMatchPlannedOnes) {
+  EvalConfig config = TinyGrid();
+  config.maps.front().base_stations = {"centre"};
+  config.robots = {5, 10, 20};
+  config.goals = {12};
+  config.seeds = {1};
+  ASSERT_OK_AND_ASSIGN(config.strategies, ParseStrategyList("all,LS,AUTO", "strategies"));
+  const std::string derived_path = TempPath("derived.csv");
+  ASSERT_OK(RunEvaluation(config, derived_path).status());
+  config.derive_auto = false;
+  const std::string planned_path = TempPath("planned.csv");
+  ASSERT_OK(RunEvaluation(config, planned_path).status());
+  std::map<std::string, const Row*> planned;
+  const std::vector<Row> planned_rows = ReadRows(planned_path);
+  for (const Row& row : planned_rows) planned[InstanceKey(row) + "/" + row.at("strategy")] = &row;
+  int autos = 0;
+  for (const Row& row : ReadRows(derived_path)) {
+    const Row* other = planned[InstanceKey(row) + "/" + row.at("strategy")];
+    ASSERT_NE(other, nullptr);
+    EXPECT_EQ(row.at("mission_time_s"), other->at("mission_time_s")) << InstanceKey(row) << " " << row.at("strategy");
+    EXPECT_EQ(row.at("goals_served"), other->at("goals_served"));
+    EXPECT_EQ(row.at("lower_bound_s"), other->at("lower_bound_s"));
+    if (row.at("strategy") != "AUTO") continue;
+    ++autos;
+    EXPECT_EQ(row.at("stages"), row.at("robots") == "20" ? "derived=19" : "derived=18") << InstanceKey(row);
+    EXPECT_THAT(other->at("stages"), HasSubstr("auto="));
+  }
+  EXPECT_EQ(autos, 3);
 }
 
 TEST(EvalRunnerTest, ARealMapFileWithTheBsInItsLargestComponent) {
@@ -409,7 +449,7 @@ TEST(EvalRunnerTest, ARealMapFileWithTheBsInItsLargestComponent) {
   const std::string out = TempPath("room64.csv");
   ASSERT_OK(RunEvaluation(config, out).status());
   const std::vector<Row> rows = ReadRows(out);
-  CheckGrid(rows, 2u * 18u);
+  CheckGrid(rows, 2u * 19u);
   for (const Row& row : rows) {
     EXPECT_EQ(row.at("map"), "room64");
     EXPECT_EQ(row.at("bs"), "centre");
@@ -432,7 +472,7 @@ TEST(EvalRunnerTest, AStoppedRunKeepsItsRowsAndResumes) {
   EXPECT_EQ(ReadRows(out).size(), 3u);
   ASSERT_OK_AND_ASSIGN(const EvalSummary resumed, RunEvaluation(config, out));
   EXPECT_EQ(resumed.progress.rows_skipped, 3);
-  CheckGrid(ReadRows(out), 2u * 2u * 18u);
+  CheckGrid(ReadRows(out), 2u * 2u * 19u);
 }
 
 // A file from before relay_posts_filled was renamed (its header names the
