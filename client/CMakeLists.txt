@@ -53,7 +53,7 @@ relayplan_cc_library(NAME relayctl_lib
   SRCS cli_flags.cc cli_inputs.cc progress.cc cli_output.cc eval_command.cc
   DEPS relayplan::eval relayplan::api relayplan::proto relayplan::grid relayplan::common absl::status absl::statusor
        absl::strings
-  PRIVATE_DEPS CLI11::CLI11 absl::str_format Threads::Threads)
+  PRIVATE_DEPS relayplan::json_string CLI11::CLI11 absl::str_format Threads::Threads)
 
 # relayctl plan --vda5050-out (issue 14)
 relayplan_cc_library(NAME vda5050_out

@@ -12,6 +12,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "client/progress.h"
+#include "core/common/json_string.h"
 #include "core/common/status_macros.h"
 
 namespace relayplan::client {
@@ -57,15 +58,6 @@ absl::StatusOr<std::vector<uint64_t>> Seeds(const CliFlags& flags) {
     for (uint64_t s = first; s <= last; ++s) seeds.push_back(s);
   }
   return seeds;
-}
-
-std::string JsonEscaped(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out;
 }
 
 absl::StatusOr<double> Number(const CliFlags& flags, const std::string& name, double current) {
@@ -173,8 +165,8 @@ absl::Status RunEvalCommand(const CliFlags& flags) {
   const eval::EvalProgress& p = summary.progress;
   if (flags.Bool("json")) {
     std::cout << absl::StrFormat(
-        "{\"out\": \"%s\", \"rows_done\": %d, \"rows_skipped\": %d, \"rows_failed\": %d, \"seconds\": %.3f}\n",
-        JsonEscaped(summary.out_path), p.rows_done, p.rows_skipped, p.rows_failed,
+        "{\"out\": %s, \"rows_done\": %d, \"rows_skipped\": %d, \"rows_failed\": %d, \"seconds\": %.3f}\n",
+        JsonString(summary.out_path), p.rows_done, p.rows_skipped, p.rows_failed,
         std::chrono::duration<double>(p.elapsed).count());
   } else {
     std::cout << "eval: " << p.rows_done << " rows written to " << summary.out_path << " (" << p.rows_skipped

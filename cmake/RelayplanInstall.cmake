@@ -7,7 +7,12 @@
 #   component client  relayplan::client (the C++ client library: digest
 #                     handshake, deadlines, retries, status details) with
 #                     relayplan::proto and the generated relayplan.v1 messages;
-#                     needs protobuf, gRPC, abseil, OpenSSL; no core
+#                     needs protobuf, gRPC, abseil, OpenSSL; no core but
+#                     the `shared` set below
+# Both load the export set `shared` first: the libraries of core/ that
+# relayplan::proto links too (relayplan::grid_digest and
+# relayplan::json_string, the one digest and JSON string implementations;
+# OpenSSL and the standard library only), so neither component needs the other.
 # Without COMPONENTS both are loaded. Headers keep their repository paths
 # (include/core/grid/occupancy_grid.h, include/client/...,
 # include/relayplan/v1/grid.pb.h). Static libraries only.
@@ -78,7 +83,12 @@ function(relayplan_install_component component)
     DESTINATION ${RELAYPLAN_INSTALL_CMAKEDIR} COMPONENT ${component})
 endfunction()
 
+# Libraries of core/ that the client component links as well.
+set(RELAYPLAN_SHARED_TARGETS relayplan_grid_digest relayplan_json_string)
+relayplan_install_component(shared ${RELAYPLAN_SHARED_TARGETS})
+
 relayplan_library_targets(${PROJECT_SOURCE_DIR}/core RELAYPLAN_CORE_TARGETS)
+list(REMOVE_ITEM RELAYPLAN_CORE_TARGETS ${RELAYPLAN_SHARED_TARGETS})
 relayplan_install_component(core ${RELAYPLAN_CORE_TARGETS})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/core COMPONENT core
   FILES_MATCHING PATTERN "*.h")

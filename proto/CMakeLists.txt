@@ -1,8 +1,11 @@
 # The API (relayplan/v1/*.proto) and the libraries around it:
 #   relayplan::proto_generated  generated C++ and gRPC stubs of relayplan.v1 and
 #                               google.rpc (status, error_details); no warnings
-#   relayplan::proto            + the grid digest on the message and the
-#                               absl::Status payload helpers (no core)
+#   relayplan::proto            + the grid digest on the message, JSON printing
+#                               and the absl::Status payload helpers (no core
+#                               but relayplan::grid_digest and
+#                               relayplan::json_string, the one digest and
+#                               JSON string implementations: std/OpenSSL only)
 #   relayplan::api              FromProto/ToProto with core values, JSON
 #   relayplan::grpc_health_proto     client stubs of grpc.health.v1
 #   relayplan::grpc_reflection_proto client stubs of grpc.reflection.v1alpha
@@ -94,7 +97,7 @@ relayplan_cc_library(NAME proto
   HDRS grid_digest.h message_json.h status_details.h
   SRCS grid_digest.cc message_json.cc status_details.cc
   DEPS relayplan::proto_generated absl::status absl::strings absl::cord
-  PRIVATE_DEPS OpenSSL::Crypto)
+  PRIVATE_DEPS relayplan::grid_digest relayplan::json_string)
 
 # --- relayplan::api (messages <-> core values) ---------------------------------
 # The relay tree value types are used header-only; the order's strategy names

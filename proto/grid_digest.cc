@@ -1,50 +1,12 @@
 #include "proto/grid_digest.h"
 
-#include <openssl/evp.h>
-
-#include <bit>
-#include <cstdint>
+#include "core/grid/grid_digest.h"
 
 namespace relayplan {
-namespace {
-
-void AppendUint32(std::string& out, uint32_t value) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
-}
-
-void AppendFloat64(std::string& out, double value) {
-  const uint64_t bits = std::bit_cast<uint64_t>(value);
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((bits >> (8 * i)) & 0xff));
-}
-
-}  // namespace
 
 std::string ComputeGridDigest(const relayplan::v1::OccupancyGrid& grid) {
-  std::string header = "relayplan-grid-v1";
-  AppendUint32(header, grid.width());
-  AppendUint32(header, grid.height());
-  AppendFloat64(header, grid.resolution_m());
-  AppendFloat64(header, grid.origin().x());
-  AppendFloat64(header, grid.origin().y());
-  AppendFloat64(header, grid.origin().yaw());
-
-  unsigned char hash[EVP_MAX_MD_SIZE];
-  unsigned int hash_length = 0;
-  EVP_MD_CTX* context = EVP_MD_CTX_new();
-  EVP_DigestInit_ex(context, EVP_sha256(), nullptr);
-  EVP_DigestUpdate(context, header.data(), header.size());
-  EVP_DigestUpdate(context, grid.data().data(), grid.data().size());
-  EVP_DigestFinal_ex(context, hash, &hash_length);
-  EVP_MD_CTX_free(context);
-
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string hex;
-  hex.reserve(2 * hash_length);
-  for (unsigned int i = 0; i < hash_length; ++i) {
-    hex.push_back(kHex[hash[i] >> 4]);
-    hex.push_back(kHex[hash[i] & 0xf]);
-  }
-  return hex;
+  return GridDigestOf(GridDigestInput{grid.width(), grid.height(), grid.resolution_m(), grid.origin().x(),
+                                      grid.origin().y(), grid.origin().yaw(), grid.data()});
 }
 
 bool IsWellFormedDigest(std::string_view digest) {

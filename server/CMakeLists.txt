@@ -8,7 +8,8 @@ relayplan_cc_library(NAME server_components
        server_metrics.cc status_conversion.cc call_budget.cc
   DEPS relayplan::api relayplan::proto relayplan::planner relayplan::relay relayplan::comm relayplan::fmm relayplan::grid relayplan::common absl::flat_hash_map absl::flat_hash_set
        absl::str_format absl::strings absl::status absl::statusor gRPC::grpc++ prometheus-cpp::pull
-       prometheus-cpp::core spdlog::spdlog)
+       prometheus-cpp::core spdlog::spdlog
+  PRIVATE_DEPS relayplan::json_string)
 
 # The HTTP/JSON gateway (civetweb, Debian libcivetweb-dev; also what
 # prometheus-cpp's exposer runs on): forwards to the service in-process.

@@ -16,7 +16,8 @@ namespace relayplan::server {
 
 // `text` as a JSON string literal, quotes included: '"' and '\\' escaped,
 // control characters as \n, \t, … or \u00XX, bytes that are not valid UTF-8
-// replaced by \ufffd, so the line is always valid JSON.
+// replaced by \ufffd, so the line is always valid JSON (core/common/
+// json_string.h with sanitise_utf8).
 [[nodiscard]] std::string JsonEscape(std::string_view text);
 
 // Sets spdlog's default logger pattern; `json` selects JSON lines.

@@ -1,57 +1,37 @@
 #include "core/grid/occupancy_grid.h"
 
-#include <openssl/evp.h>
-
-#include <bit>
 #include <cmath>
 #include <cstring>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
+#include "core/grid/grid_digest.h"
 
 namespace relayplan {
-namespace {
-
-void AppendUint32(std::string& out, uint32_t value) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
-}
-
-void AppendFloat64(std::string& out, double value) {
-  const uint64_t bits = std::bit_cast<uint64_t>(value);
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((bits >> (8 * i)) & 0xff));
-}
-
-}  // namespace
 
 std::string GridDigest(const OccupancyMessage& message) {
-  std::string header = "relayplan-grid-v1";
-  AppendUint32(header, static_cast<uint32_t>(message.width));
-  AppendUint32(header, static_cast<uint32_t>(message.height));
-  AppendFloat64(header, message.resolution);
-  AppendFloat64(header, message.origin.x);
-  AppendFloat64(header, message.origin.y);
-  AppendFloat64(header, message.origin.yaw);
-
-  unsigned char hash[EVP_MAX_MD_SIZE];
-  unsigned int hash_length = 0;
-  EVP_MD_CTX* context = EVP_MD_CTX_new();
-  EVP_DigestInit_ex(context, EVP_sha256(), nullptr);
-  EVP_DigestUpdate(context, header.data(), header.size());
-  EVP_DigestUpdate(context, message.data.data(), message.data.size());
-  EVP_DigestFinal_ex(context, hash, &hash_length);
-  EVP_MD_CTX_free(context);
-
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string hex;
-  hex.reserve(2 * hash_length);
-  for (unsigned int i = 0; i < hash_length; ++i) {
-    hex.push_back(kHex[hash[i] >> 4]);
-    hex.push_back(kHex[hash[i] & 0xf]);
-  }
-  return hex;
+  return GridDigestOf(GridDigestInput{
+      static_cast<uint32_t>(message.width), static_cast<uint32_t>(message.height), message.resolution,
+      message.origin.x, message.origin.y, message.origin.yaw,
+      std::string_view(reinterpret_cast<const char*>(message.data.data()), message.data.size())});
 }
 
 absl::StatusOr<OccupancyGrid> OccupancyGrid::Create(OccupancyMessage message, BlockingRule rule) {
+  RELAYPLAN_RETURN_IF_ERROR(Check(message));
+  std::string digest = GridDigest(message);
+  return OccupancyGrid(std::make_shared<const OccupancyMessage>(std::move(message)), rule,
+                       std::make_shared<const std::string>(std::move(digest)));
+}
+
+absl::StatusOr<OccupancyGrid> OccupancyGrid::CreateWithDigest(OccupancyMessage message, std::string digest,
+                                                              BlockingRule rule) {
+  RELAYPLAN_RETURN_IF_ERROR(Check(message));
+  return OccupancyGrid(std::make_shared<const OccupancyMessage>(std::move(message)), rule,
+                       std::make_shared<const std::string>(std::move(digest)));
+}
+
+absl::Status OccupancyGrid::Check(const OccupancyMessage& message) {
   if (message.width < 1 || message.height < 1) {
     return absl::InvalidArgumentError(absl::StrCat("width and height must be at least 1, got ",
                                                    message.width, " x ", message.height));
@@ -80,9 +60,7 @@ absl::StatusOr<OccupancyGrid> OccupancyGrid::Create(OccupancyMessage message, Bl
           absl::StrCat("data[", i, "] = ", static_cast<int>(v), " is outside -1 and 0..100"));
     }
   }
-  auto digest = std::make_shared<const std::string>(GridDigest(message));
-  return OccupancyGrid(std::make_shared<const OccupancyMessage>(std::move(message)), rule,
-                       std::move(digest));
+  return absl::OkStatus();
 }
 
 OccupancyGrid::OccupancyGrid(std::shared_ptr<const OccupancyMessage> message, BlockingRule rule,

@@ -12,7 +12,8 @@
 // non-zero origin yaw rotates the grid frame about the origin, and world↔cell
 // conversions apply that rotation. Row 0 is at the origin.
 //
-// The digest is SHA-256 over "relayplan-grid-v1", width and height (uint32
+// The digest is DESIGN.md's (core/grid/grid_digest.h, the one
+// implementation): SHA-256 over "relayplan-grid-v1", width and height (uint32
 // LE), resolution, origin x, y, yaw (float64 LE), then the int8 values row by
 // row, written as 64 lowercase hex digits. It does not include the blocking
 // rule (caches key on both).
@@ -69,6 +70,12 @@ class OccupancyGrid {
   // outside {-1, 0..100}.
   [[nodiscard]] static absl::StatusOr<OccupancyGrid> Create(
       OccupancyMessage message, BlockingRule rule = BlockingRule::kUnknownIsBlocked);
+  // The same checks, with the digest the caller has already computed over the
+  // same content (e.g. ComputeGridDigest on the wire message the grid came
+  // from, for the map cache lookup), so a grid is hashed once. Precondition:
+  // digest == GridDigest(message); it is not recomputed.
+  [[nodiscard]] static absl::StatusOr<OccupancyGrid> CreateWithDigest(
+      OccupancyMessage message, std::string digest, BlockingRule rule = BlockingRule::kUnknownIsBlocked);
 
   int width() const { return message_->width; }
   int height() const { return message_->height; }
@@ -108,6 +115,8 @@ class OccupancyGrid {
   OccupancyGrid WithBlockingRule(BlockingRule rule) const;
 
  private:
+  // Create's checks (InvalidArgument naming the field).
+  static absl::Status Check(const OccupancyMessage& message);
   OccupancyGrid(std::shared_ptr<const OccupancyMessage> message, BlockingRule rule,
                 std::shared_ptr<const std::string> digest);
 
@@ -122,7 +131,8 @@ class OccupancyGrid {
   double sin_yaw_ = 0.0;
 };
 
-// The digest of DESIGN.md over a message's fields (no validation).
+// The digest of DESIGN.md over a message's fields (no validation; GridDigestOf
+// in core/grid/grid_digest.h).
 [[nodiscard]] std::string GridDigest(const OccupancyMessage& message);
 
 }  // namespace relayplan

@@ -3,5 +3,5 @@
 relayplan_cc_library(NAME vda5050
   HDRS orders.h fleet_release.h
   SRCS orders.cc fleet_release.cc
-  DEPS relayplan::mission relayplan::common absl::status absl::statusor absl::span
-  PRIVATE_DEPS absl::strings absl::str_format)
+  DEPS relayplan::plan relayplan::task_graph relayplan::common absl::status absl::statusor absl::span
+  PRIVATE_DEPS relayplan::json_string absl::strings absl::str_format)

@@ -137,7 +137,7 @@ struct MessageHeader {
 [[nodiscard]] std::string OrderJson(const Order& order, const MessageHeader& header, size_t first_node = 0);
 
 // `text` as a JSON string literal (quotes included, control characters
-// escaped).
+// escaped; core/common/json_string.h).
 [[nodiscard]] std::string JsonQuote(std::string_view text);
 
 // The shortest decimal text that reads back as `value` (finite).

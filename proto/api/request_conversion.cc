@@ -54,7 +54,8 @@ PendingMap ResolveMap(const relayplan::v1::MapRef& map, bool present, MapResolve
     }
     std::optional<OccupancyMessage> message = FromProto(map.grid(), "map.grid", violations);
     if (!message.has_value()) return pending;
-    absl::StatusOr<OccupancyGrid> grid = OccupancyGrid::Create(std::move(*message));
+    // Hashed once: the digest of the lookup above is the grid's.
+    absl::StatusOr<OccupancyGrid> grid = OccupancyGrid::CreateWithDigest(std::move(*message), digest);
     if (!grid.ok()) {
       violations.Add("map.grid", std::string(grid.status().message()));
       return pending;

@@ -19,6 +19,7 @@ fail() { echo "check.sh: $*" >&2; exit 1; }
 
 cmake --install "$build_dir" --prefix "$prefix" > "$work/install.log"
 for file in lib/cmake/relayplan/relayplanConfig.cmake lib/cmake/relayplan/relayplan-core-targets.cmake \
+            lib/cmake/relayplan/relayplan-shared-targets.cmake \
             lib/cmake/relayplan/relayplan-client-targets.cmake include/core/grid/occupancy_grid.h \
             include/client/deployment_planner_client.h include/relayplan/v1/grid.pb.h; do
   [ -f "$prefix/$file" ] || fail "not installed: $file"

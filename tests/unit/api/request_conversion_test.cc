@@ -3,11 +3,13 @@
 #include "proto/api/request_conversion.h"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "core/grid/grid_digest.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "proto/api/grid_conversion.h"
@@ -63,6 +65,40 @@ TEST(RequestConversionTest, ValidRequestResolvesAndCachesTheMap) {
   ASSERT_OK_AND_ASSIGN(ComputeRelayTreeCall cached, FromProto(by_digest, cache));
   EXPECT_TRUE(cached.map.cache_hit);
   EXPECT_EQ(cached.map.grid->blocking_rule(), BlockingRule::kUnknownIsFree);
+}
+
+// A grid sent in full is hashed once per request (for the cache lookup; a new
+// grid takes that digest), a grid named by its digest not at all.
+TEST(RequestConversionTest, AGridSentInFullIsHashedOnce) {
+  HeldGrids cache;
+  const OccupancyGrid grid = UniformGrid(6, 6);
+  const relayplan::v1::ComputeRelayTreeRequest request = OneGoalTreeRequest(grid);
+  uint64_t before = GridDigestsComputed();
+  ASSERT_OK_AND_ASSIGN(const ComputeRelayTreeCall first, FromProto(request, cache));
+  EXPECT_FALSE(first.map.cache_hit);
+  EXPECT_EQ(first.map.grid->digest(), grid.digest());
+  EXPECT_EQ(GridDigestsComputed() - before, 1u);
+
+  before = GridDigestsComputed();
+  ASSERT_OK_AND_ASSIGN(const ComputeRelayTreeCall again, FromProto(request, cache));
+  EXPECT_TRUE(again.map.cache_hit);
+  EXPECT_EQ(GridDigestsComputed() - before, 1u);
+
+  relayplan::v1::ComputeRelayTreeRequest by_digest = OneGoalTreeRequest(grid);
+  by_digest.mutable_map()->set_digest(grid.digest());
+  before = GridDigestsComputed();
+  ASSERT_OK_AND_ASSIGN(const ComputeRelayTreeCall named, FromProto(by_digest, cache));
+  EXPECT_TRUE(named.map.cache_hit);
+  EXPECT_EQ(GridDigestsComputed() - before, 0u);
+
+  // A new grid with the other blocking rule: still one.
+  relayplan::v1::ComputeRelayTreeRequest free_unknown = OneGoalTreeRequest(UniformGrid(7, 5, -1));
+  free_unknown.mutable_map()->set_unknown_is_free(true);
+  before = GridDigestsComputed();
+  ASSERT_OK_AND_ASSIGN(const ComputeRelayTreeCall unknown_free, FromProto(free_unknown, cache));
+  EXPECT_FALSE(unknown_free.map.cache_hit);
+  EXPECT_EQ(unknown_free.map.grid->blocking_rule(), BlockingRule::kUnknownIsFree);
+  EXPECT_EQ(GridDigestsComputed() - before, 1u);
 }
 
 TEST(RequestConversionTest, OrderOfErrors) {
