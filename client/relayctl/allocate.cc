@@ -24,22 +24,16 @@ absl::Status RunAllocate(const CliFlags& flags) {
   RELAYPLAN_ASSIGN_OR_RETURN(v1::ClusterOrder order, ReadOrderJson(*order_path));
   RELAYPLAN_ASSIGN_OR_RETURN(std::vector<v1::Robot> robots, RobotsFromFlags(flags, tree.base_station()));
   RELAYPLAN_ASSIGN_OR_RETURN(const ExecutionFields execution, ExecutionFieldsFromFlags(flags));
-  Progress progress("allocate", !flags.Bool("quiet"));
-  RELAYPLAN_ASSIGN_OR_RETURN(Backend backend, BackendFromFlags(flags, &progress));
 
   v1::AllocateRequest request;
-  SetMap(map, request);
   *request.mutable_tree() = tree;
   *request.mutable_order() = std::move(order);
   for (v1::Robot& robot : robots) *request.add_robots() = std::move(robot);
   SetExecutionFields(execution, request);
-  SetTimeout(backend.timeout, request.mutable_timeout());
-  progress.SetStage(backend.WaitingStage());
-  auto response = backend.client->Allocate(request);
-  progress.Stop();
-  if (!response.ok()) return response.status();
-  RELAYPLAN_RETURN_IF_ERROR(WritePlanFiles(flags, map, tree, response->plan()));
-  return PrintResponse(flags, *response, Summarise(*response, tree.goals_size()));
+  RELAYPLAN_ASSIGN_OR_RETURN(const v1::AllocateResponse response,
+                             CallBackend(flags, "allocate", map, request, &DeploymentPlannerClient::Allocate));
+  RELAYPLAN_RETURN_IF_ERROR(WritePlanFiles(flags, map, tree, response.plan()));
+  return PrintResponse(flags, response, Summarise(response, tree.goals_size()));
 }
 
 }  // namespace

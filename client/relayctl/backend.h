@@ -15,8 +15,10 @@
 
 #include "absl/status/statusor.h"
 #include "client/cli_flags.h"
+#include "client/cli_inputs.h"
 #include "client/deployment_planner_client.h"
 #include "client/progress.h"
+#include "client/relayctl/request_flags.h"
 #include "server/server_runner.h"
 
 namespace relayplan::client {
@@ -40,6 +42,29 @@ struct Backend {
 // a margin (the server's own DEADLINE_EXCEEDED arrives first), or `fallback`.
 [[nodiscard]] absl::StatusOr<std::unique_ptr<DeploymentPlannerClient>> ClientFromFlags(
     const CliFlags& flags, std::optional<std::chrono::milliseconds> timeout, std::chrono::milliseconds fallback);
+
+// One of the client's four RPCs, e.g. &DeploymentPlannerClient::Allocate.
+template <typename Request, typename Response>
+using Rpc = absl::StatusOr<Response> (DeploymentPlannerClient::*)(const Request&, const CallOptions&,
+                                                                  HandshakeInfo*) const;
+
+// What every planning subcommand does around its one call, once the request
+// is built from the flags: a progress line labelled `command` (unless
+// --quiet), the backend of the flags, `map` and --timeout-s into `request`,
+// then `rpc` through the backend's client.
+template <typename Request, typename Response>
+absl::StatusOr<Response> CallBackend(const CliFlags& flags, const std::string& command, const LoadedMap& map,
+                                     Request& request, Rpc<Request, Response> rpc) {
+  Progress progress(command, !flags.Bool("quiet"));
+  absl::StatusOr<Backend> backend = BackendFromFlags(flags, &progress);
+  if (!backend.ok()) return backend.status();
+  SetMap(map, request);
+  SetTimeout(backend->timeout, request.mutable_timeout());
+  progress.SetStage(backend->WaitingStage());
+  absl::StatusOr<Response> response = ((*backend->client).*rpc)(request, CallOptions{}, nullptr);
+  progress.Stop();
+  return response;
+}
 
 }  // namespace relayplan::client
 

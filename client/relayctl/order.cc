@@ -20,20 +20,14 @@ absl::Status RunOrder(const CliFlags& flags) {
   RELAYPLAN_ASSIGN_OR_RETURN(v1::RelayTree tree, ReadTreeJson(*tree_path));
   RELAYPLAN_ASSIGN_OR_RETURN(std::vector<v1::Robot> robots, RobotsFromFlags(flags, tree.base_station()));
   RELAYPLAN_ASSIGN_OR_RETURN(const v1::Strategy strategy, StrategyFromFlags(flags, /*allow_auto=*/false));
-  Progress progress("order", !flags.Bool("quiet"));
-  RELAYPLAN_ASSIGN_OR_RETURN(Backend backend, BackendFromFlags(flags, &progress));
 
   v1::OrderClustersRequest request;
-  SetMap(map, request);
   *request.mutable_tree() = std::move(tree);
   for (v1::Robot& robot : robots) *request.add_robots() = std::move(robot);
   request.set_strategy(strategy);
-  SetTimeout(backend.timeout, request.mutable_timeout());
-  progress.SetStage(backend.WaitingStage());
-  auto response = backend.client->OrderClusters(request);
-  progress.Stop();
-  if (!response.ok()) return response.status();
-  return PrintResponse(flags, *response, Summarise(*response));
+  RELAYPLAN_ASSIGN_OR_RETURN(const v1::OrderClustersResponse response,
+                             CallBackend(flags, "order", map, request, &DeploymentPlannerClient::OrderClusters));
+  return PrintResponse(flags, response, Summarise(response));
 }
 
 }  // namespace

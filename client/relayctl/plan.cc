@@ -28,11 +28,8 @@ absl::Status RunPlan(const CliFlags& flags) {
   RELAYPLAN_ASSIGN_OR_RETURN(const v1::Strategy strategy, StrategyFromFlags(flags, /*allow_auto=*/true));
   RELAYPLAN_ASSIGN_OR_RETURN(const double range, OptionalNonNegative(flags, "range-m", /*strictly_positive=*/true));
   RELAYPLAN_ASSIGN_OR_RETURN(const ExecutionFields execution, ExecutionFieldsFromFlags(flags));
-  Progress progress("plan", !flags.Bool("quiet"));
-  RELAYPLAN_ASSIGN_OR_RETURN(Backend backend, BackendFromFlags(flags, &progress));
 
   v1::PlanDeploymentRequest request;
-  SetMap(map, request);
   *request.mutable_base_station() = std::move(bs);
   for (v1::Goal& goal : goals) *request.add_goals() = std::move(goal);
   for (v1::Robot& robot : robots) *request.add_robots() = std::move(robot);
@@ -44,14 +41,11 @@ absl::Status RunPlan(const CliFlags& flags) {
     request.mutable_vda5050()->set_include_orders(true);
     request.mutable_vda5050()->set_map_id(flags.String("vda5050-map-id").value_or(""));
   }
-  SetTimeout(backend.timeout, request.mutable_timeout());
-  progress.SetStage(backend.WaitingStage());
-  auto response = backend.client->PlanDeployment(request);
-  progress.Stop();
-  if (!response.ok()) return response.status();
-  RELAYPLAN_RETURN_IF_ERROR(WritePlanFiles(flags, map, response->tree(), response->plan()));
-  if (vda5050_out.has_value()) RELAYPLAN_RETURN_IF_ERROR(WriteVda5050Orders(*vda5050_out, *response));
-  return PrintResponse(flags, *response, Summarise(*response));
+  RELAYPLAN_ASSIGN_OR_RETURN(const v1::PlanDeploymentResponse response,
+                             CallBackend(flags, "plan", map, request, &DeploymentPlannerClient::PlanDeployment));
+  RELAYPLAN_RETURN_IF_ERROR(WritePlanFiles(flags, map, response.tree(), response.plan()));
+  if (vda5050_out.has_value()) RELAYPLAN_RETURN_IF_ERROR(WriteVda5050Orders(*vda5050_out, response));
+  return PrintResponse(flags, response, Summarise(response));
 }
 
 }  // namespace

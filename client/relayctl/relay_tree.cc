@@ -18,21 +18,16 @@ absl::Status RunRelayTree(const CliFlags& flags) {
   RELAYPLAN_ASSIGN_OR_RETURN(v1::Point2 bs, BaseStationFromFlags(flags, map));
   RELAYPLAN_ASSIGN_OR_RETURN(std::vector<v1::Goal> goals, GoalsFromFlags(flags, map, bs));
   RELAYPLAN_ASSIGN_OR_RETURN(const double range, OptionalNonNegative(flags, "range-m", /*strictly_positive=*/true));
-  Progress progress("relay-tree", !flags.Bool("quiet"));
-  RELAYPLAN_ASSIGN_OR_RETURN(Backend backend, BackendFromFlags(flags, &progress));
 
   v1::ComputeRelayTreeRequest request;
-  SetMap(map, request);
   *request.mutable_base_station() = std::move(bs);
   for (v1::Goal& goal : goals) *request.add_goals() = std::move(goal);
   request.set_comm_range_m(range);
-  SetTimeout(backend.timeout, request.mutable_timeout());
-  progress.SetStage(backend.WaitingStage());
-  auto response = backend.client->ComputeRelayTree(request);
-  progress.Stop();
-  if (!response.ok()) return response.status();
-  RELAYPLAN_RETURN_IF_ERROR(WritePictures(flags, map, [&](Scene& scene) { AddRelayTree(scene, response->tree()); }));
-  return PrintResponse(flags, *response, Summarise(*response));
+  RELAYPLAN_ASSIGN_OR_RETURN(
+      const v1::ComputeRelayTreeResponse response,
+      CallBackend(flags, "relay-tree", map, request, &DeploymentPlannerClient::ComputeRelayTree));
+  RELAYPLAN_RETURN_IF_ERROR(WritePictures(flags, map, [&](Scene& scene) { AddRelayTree(scene, response.tree()); }));
+  return PrintResponse(flags, response, Summarise(response));
 }
 
 }  // namespace
