@@ -1,5 +1,5 @@
 relayplan_cc_library(NAME testing
-  HDRS testing/status_matchers.h testing/paths.h testing/random_maps.h testing/wire_fixtures.h
+  HDRS testing/status_matchers.h testing/paths.h testing/random_maps.h testing/small_maps.h testing/wire_fixtures.h
   DEPS relayplan::common GTest::gmock)
 if(RELAYPLAN_BUILD_TESTS)
   foreach(module common grid fmm comm relay order allocate travel mission team planner api vda5050)

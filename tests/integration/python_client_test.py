@@ -13,7 +13,9 @@ import os
 import subprocess
 import sys
 import tempfile
-import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "testing"))
+from port_file import read_port  # noqa: E402
 
 SKIP = 77
 
@@ -61,19 +63,10 @@ def main():
         server = subprocess.Popen([server_binary, "--listen=127.0.0.1:0", f"--port_file={port_file}"],
                                   stderr=log, stdout=log)
         try:
-            deadline = time.monotonic() + 20
-            port = 0
-            while time.monotonic() < deadline and server.poll() is None:
-                try:
-                    with open(port_file) as f:
-                        port = int(f.read().strip() or 0)
-                except (OSError, ValueError):
-                    port = 0
-                if port:
-                    break
-                time.sleep(0.02)
-            if not port:
-                print("FAIL: the server did not start")
+            try:
+                port = read_port(port_file, server, seconds=20)
+            except RuntimeError as error:
+                print(f"FAIL: the server did not start: {error}")
                 return 1
             channel = grpc.insecure_channel(f"127.0.0.1:{port}")
             health = health_pb2_grpc.HealthStub(channel)

@@ -8,28 +8,16 @@ Environment (set by ctest, tests/python/CMakeLists.txt):
 """
 import os
 import subprocess
+import sys
 import tempfile
-import time
 
 import pytest
 
 SOURCE_DIR = os.environ.get("RELAYPLAN_SOURCE_DIR",
                             os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+sys.path.insert(0, os.path.join(SOURCE_DIR, "tests", "testing"))
+from port_file import read_port  # noqa: E402
 EXAMPLES = os.path.join(SOURCE_DIR, "examples")
-
-
-def _read_port(path, process, seconds=30):
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline and process.poll() is None:
-        try:
-            with open(path) as f:
-                port = int(f.read().strip() or 0)
-            if port:
-                return port
-        except (OSError, ValueError):
-            pass
-        time.sleep(0.02)
-    raise RuntimeError("relayplan-server did not start")
 
 
 class Server:
@@ -46,9 +34,9 @@ class Server:
              f"--metrics_port_file={metrics_port_file}", "--drain_delay_s=0",
              "--drain_grace_s=2", *flags], stdout=self.log, stderr=self.log)
         try:
-            self.port = _read_port(port_file, self.process)
-            self.http_port = _read_port(http_port_file, self.process)
-            self.metrics_port = _read_port(metrics_port_file, self.process)
+            self.port = read_port(port_file, self.process)
+            self.http_port = read_port(http_port_file, self.process)
+            self.metrics_port = read_port(metrics_port_file, self.process)
         except RuntimeError:
             self.stop()
             raise

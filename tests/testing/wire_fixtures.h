@@ -1,4 +1,4 @@
-// Fixtures of tests at the wire boundary: uniform grids, a minimal request,
+// Fixtures of tests at the wire boundary: uniform grids (small_maps.h), a minimal request,
 // and the rich error details (proto/status_details.h) of a status.
 // Header-only: the tests that include it link relayplan::api.
 #ifndef RELAYPLAN_TESTS_TESTING_WIRE_FIXTURES_H_
@@ -16,18 +16,9 @@
 #include "proto/api/grid_conversion.h"
 #include "proto/status_details.h"
 #include "relayplan/v1/planner_service.pb.h"
+#include "tests/testing/small_maps.h"
 
 namespace relayplan::testing {
-
-// A width x height grid of 1 m cells, every cell `fill`.
-inline OccupancyGrid UniformGrid(int width, int height, int8_t fill = 0) {
-  OccupancyMessage message;
-  message.width = width;
-  message.height = height;
-  message.resolution = 1.0;
-  message.data.assign(static_cast<size_t>(width) * height, fill);
-  return OccupancyGrid::Create(std::move(message)).value();
-}
 
 // A ComputeRelayTree request on `grid` (sent in full): the BS at (0.5, 0.5)
 // m, one goal at (3.5, 3.5) m, everything else left at its default.

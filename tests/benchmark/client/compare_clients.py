@@ -21,21 +21,8 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
-
-
-def wait_port(path, process):
-    for _ in range(3000):
-        if process.poll() is not None:
-            raise SystemExit("relayplan-server exited")
-        try:
-            with open(path) as f:
-                port = int(f.read().strip() or 0)
-            if port:
-                return port
-        except (OSError, ValueError):
-            pass
-        time.sleep(0.01)
-    raise SystemExit("relayplan-server did not start")
+sys.path.insert(0, os.path.join(SOURCE, "tests", "testing"))
+from port_file import read_port  # noqa: E402
 
 
 def python_medians(target, repetitions, iterations):
@@ -72,8 +59,11 @@ def main():
              f"--port_file={work}/port", "--http_listen=127.0.0.1:0", f"--http_port_file={work}/http_port"],
             stdout=log, stderr=log)
         try:
-            port = wait_port(f"{work}/port", server)
-            http_port = wait_port(f"{work}/http_port", server)
+            try:
+                port = read_port(f"{work}/port", server)
+                http_port = read_port(f"{work}/http_port", server)
+            except RuntimeError as error:
+                raise SystemExit(str(error))
             target = f"127.0.0.1:{port}"
             rounds = {"cpp": [], "http": [], "python": []}
             missions = set()

@@ -20,21 +20,14 @@
 #include "gtest/gtest.h"
 #include "tests/testing/paths.h"
 #include "tests/testing/random_maps.h"
+#include "tests/testing/small_maps.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan {
 namespace {
 
-OccupancyGrid OpenField(int width, int height, double resolution = 1.0) {
-  OccupancyMessage message;
-  message.width = width;
-  message.height = height;
-  message.resolution = resolution;
-  message.data.assign(static_cast<size_t>(width) * height, 0);
-  return OccupancyGrid::Create(std::move(message)).value();
-}
-
-Point2 At(const OccupancyGrid& grid, int x, int y) { return grid.CellCentre(Cell{x, y}); }
+using ::relayplan::testing::At;
+using ::relayplan::testing::OpenField;
 
 MissionOptions Options(double service_time_s) {
   MissionOptions options;

@@ -13,42 +13,19 @@
 #include "core/planner/planner.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/small_maps.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan {
 namespace {
 
+using ::relayplan::testing::At;
+using ::relayplan::testing::Corridor;
+using ::relayplan::testing::OpenField;
 using ::relayplan::testing::StatusIs;
+using ::relayplan::testing::Team;
 using ::testing::_;
 using ::testing::HasSubstr;
-
-// A one-cell corridor `length` metres long between two walls, 1 m cells.
-OccupancyGrid Corridor(int length) {
-  OccupancyMessage message;
-  message.width = length;
-  message.height = 3;
-  message.resolution = 1.0;
-  message.data.assign(static_cast<size_t>(length) * 3, 100);
-  for (int x = 0; x < length; ++x) message.data[length + x] = 0;
-  return OccupancyGrid::Create(std::move(message)).value();
-}
-
-OccupancyGrid OpenField(int width, int height) {
-  OccupancyMessage message;
-  message.width = width;
-  message.height = height;
-  message.resolution = 1.0;
-  message.data.assign(static_cast<size_t>(width) * height, 0);
-  return OccupancyGrid::Create(std::move(message)).value();
-}
-
-Point2 At(const OccupancyGrid& grid, int x, int y) { return grid.CellCentre(Cell{x, y}); }
-
-std::vector<Robot> Team(int count, Point2 start) {
-  std::vector<Robot> robots;
-  for (int i = 0; i < count; ++i) robots.push_back({absl::StrCat("r", i), start});
-  return robots;
-}
 
 absl::StatusOr<PlanResult> PlanAndValidate(const OccupancyGrid& grid, PlanRequest request, FieldCache& cache) {
   auto result = PlanDeployment(grid, request, cache);

@@ -20,46 +20,20 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/paths.h"
+#include "tests/testing/small_maps.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan {
 namespace {
 
+using ::relayplan::testing::At;
+using ::relayplan::testing::Corridor;
 using ::relayplan::testing::StatusIs;
+using ::relayplan::testing::Team;
+using ::relayplan::testing::Tee;
 using ::testing::_;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-OccupancyGrid Corridor(int length) {
-  OccupancyMessage message;
-  message.width = length;
-  message.height = 3;
-  message.resolution = 1.0;
-  message.data.assign(static_cast<size_t>(length) * 3, 100);
-  for (int x = 0; x < length; ++x) message.data[length + x] = 0;
-  return OccupancyGrid::Create(std::move(message)).value();
-}
-
-// A T of one-cell corridors, 1 m cells: the trunk along row 20 from x = 0
-// (the BS) to x = 30, the cross-bar along column 30 from y = 0 to y = 42.
-OccupancyGrid Tee() {
-  OccupancyMessage message;
-  message.width = 32;
-  message.height = 44;
-  message.resolution = 1.0;
-  message.data.assign(static_cast<size_t>(32) * 44, 100);
-  for (int x = 0; x <= 30; ++x) message.data[20 * 32 + x] = 0;
-  for (int y = 0; y <= 42; ++y) message.data[y * 32 + 30] = 0;
-  return OccupancyGrid::Create(std::move(message)).value();
-}
-
-Point2 At(const OccupancyGrid& grid, int x, int y) { return grid.CellCentre(Cell{x, y}); }
-
-std::vector<Robot> Team(int count, Point2 start) {
-  std::vector<Robot> robots;
-  for (int i = 0; i < count; ++i) robots.push_back({absl::StrCat("r", i), start});
-  return robots;
-}
 
 // Tour budgets the solvers never reach: they stop on their effort limits, so
 // runs compare deterministically.

@@ -15,23 +15,19 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/paths.h"
+#include "tests/testing/small_maps.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan {
 namespace {
 
 using ::relayplan::testing::StatusIs;
+using ::relayplan::testing::Team;
 
 std::vector<Goal> MakeGoals(const std::vector<Point2>& positions) {
   std::vector<Goal> goals;
   for (size_t i = 0; i < positions.size(); ++i) goals.push_back({absl::StrCat("g", i), positions[i]});
   return goals;
-}
-
-std::vector<Robot> TeamAt(int count, Point2 start) {
-  std::vector<Robot> robots;
-  for (int i = 0; i < count; ++i) robots.push_back({absl::StrCat("r", i), start});
-  return robots;
 }
 
 // Every strategy and AUTO on one scenario: each plan valid, mission time at
@@ -81,7 +77,7 @@ TEST(PlannerPropertyTest, DefaultMapAllStrategiesAndTeamSizes) {
       PlanRequest request;
       request.base_station = bs;
       request.goals = MakeGoals(RandomReachableGoals(grid, bs, 100, 3));
-      request.robots = TeamAt(robots, bs);
+      request.robots = Team(robots, bs);
       request.mission.service_time_s = robots == 10 ? 2.0 : 0.0;
       CheckAllStrategies(grid, request, cache);
     }
@@ -113,7 +109,7 @@ TEST(PlannerPropertyTest, SharedMaps) {
       PlanRequest request;
       request.base_station = bs;
       request.goals = MakeGoals(RandomReachableGoals(grid, bs, 40, 5));
-      request.robots = TeamAt(robots, bs);
+      request.robots = Team(robots, bs);
       CheckAllStrategies(grid, request, cache);
     }
   }
@@ -147,7 +143,7 @@ TEST(PlannerTest, ExpiredDeadlineIsReported) {
   PlanRequest request;
   request.base_station = bs;
   request.goals = MakeGoals(RandomReachableGoals(grid, bs, 200, 1));
-  request.robots = TeamAt(20, bs);
+  request.robots = Team(20, bs);
   const StopCondition expired(StopCondition::Clock::now());
   EXPECT_THAT(PlanDeployment(grid, request, cache, expired),
               StatusIs(absl::StatusCode::kDeadlineExceeded, ::testing::_));
@@ -167,10 +163,10 @@ TEST(PlannerTest, RobotsUsedPlansTheFirstRobotsOnly) {
   PlanRequest small;
   small.base_station = bs;
   small.goals = MakeGoals(RandomReachableGoals(grid, bs, 60, 2));
-  small.robots = TeamAt(10, bs);
+  small.robots = Team(10, bs);
   small.strategy = Strategy::kS1ClusterDistance;
   PlanRequest limited = small;
-  limited.robots = TeamAt(20, bs);
+  limited.robots = Team(20, bs);
   limited.mission.robots_used = 10;
   for (const ExecutionMode mode : {ExecutionMode::kPaper, ExecutionMode::kPipelined}) {
     SCOPED_TRACE(ExecutionModeName(mode));
@@ -210,7 +206,7 @@ TEST(PlannerTest, LargerTeamIsNeverWorseUnderAuto) {
       PlanRequest request;
       request.base_station = bs;
       request.goals = MakeGoals(RandomReachableGoals(grid, bs, 60, 2));
-      request.robots = TeamAt(robots, bs);
+      request.robots = Team(robots, bs);
       ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache, StopCondition(), options));
       ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
       EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size() - 1);
