@@ -16,11 +16,9 @@ namespace v1 = relayplan::v1;
 
 absl::Status RunAllocate(const CliFlags& flags) {
   RELAYPLAN_ASSIGN_OR_RETURN(const LoadedMap map, LoadMapFromFlags(flags));
-  const std::optional<std::string> tree_path = flags.String("tree");
-  if (!tree_path.has_value()) return absl::InvalidArgumentError("--tree: required (the JSON of relay-tree --json)");
+  RELAYPLAN_ASSIGN_OR_RETURN(const v1::RelayTree tree, TreeFromFlags(flags));
   const std::optional<std::string> order_path = flags.String("order");
   if (!order_path.has_value()) return absl::InvalidArgumentError("--order: required (the JSON of order --json)");
-  RELAYPLAN_ASSIGN_OR_RETURN(const v1::RelayTree tree, ReadTreeJson(*tree_path));
   RELAYPLAN_ASSIGN_OR_RETURN(v1::ClusterOrder order, ReadOrderJson(*order_path));
   RELAYPLAN_ASSIGN_OR_RETURN(std::vector<v1::Robot> robots, RobotsFromFlags(flags, tree.base_station()));
   RELAYPLAN_ASSIGN_OR_RETURN(const ExecutionFields execution, ExecutionFieldsFromFlags(flags));

@@ -15,9 +15,7 @@ namespace v1 = relayplan::v1;
 
 absl::Status RunOrder(const CliFlags& flags) {
   RELAYPLAN_ASSIGN_OR_RETURN(const LoadedMap map, LoadMapFromFlags(flags));
-  const std::optional<std::string> tree_path = flags.String("tree");
-  if (!tree_path.has_value()) return absl::InvalidArgumentError("--tree: required (the JSON of relay-tree --json)");
-  RELAYPLAN_ASSIGN_OR_RETURN(v1::RelayTree tree, ReadTreeJson(*tree_path));
+  RELAYPLAN_ASSIGN_OR_RETURN(v1::RelayTree tree, TreeFromFlags(flags));
   RELAYPLAN_ASSIGN_OR_RETURN(std::vector<v1::Robot> robots, RobotsFromFlags(flags, tree.base_station()));
   RELAYPLAN_ASSIGN_OR_RETURN(const v1::Strategy strategy, StrategyFromFlags(flags, /*allow_auto=*/false));
 

@@ -22,6 +22,12 @@ absl::StatusOr<std::optional<std::chrono::milliseconds>> TimeoutFromFlags(const 
       std::chrono::milliseconds(static_cast<int64_t>(std::ceil(**seconds * 1000.0))));
 }
 
+absl::StatusOr<v1::RelayTree> TreeFromFlags(const CliFlags& flags) {
+  const std::optional<std::string> path = flags.String("tree");
+  if (!path.has_value()) return absl::InvalidArgumentError("--tree: required (the JSON of relay-tree --json)");
+  return ReadTreeJson(*path);
+}
+
 void SetTimeout(std::optional<std::chrono::milliseconds> timeout, google::protobuf::Duration* duration) {
   if (!timeout.has_value()) return;
   duration->set_seconds(timeout->count() / 1000);

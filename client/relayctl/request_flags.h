@@ -16,6 +16,7 @@
 #include "google/protobuf/duration.pb.h"
 #include "relayplan/v1/plan.pb.h"
 #include "relayplan/v1/common.pb.h"
+#include "relayplan/v1/relay_tree.pb.h"
 
 namespace relayplan::client {
 
@@ -29,6 +30,9 @@ void SetTimeout(std::optional<std::chrono::milliseconds> timeout, google::protob
 // (strictly_positive false) V >= 0.
 [[nodiscard]] absl::StatusOr<double> OptionalNonNegative(const CliFlags& flags, const std::string& name,
                                                          bool strictly_positive);
+
+// --tree FILE (required): the JSON of relay-tree --json (order, allocate).
+[[nodiscard]] absl::StatusOr<relayplan::v1::RelayTree> TreeFromFlags(const CliFlags& flags);
 
 // --execution pipelined|paper (default pipelined).
 [[nodiscard]] absl::StatusOr<relayplan::v1::ExecutionMode> ExecutionFromFlags(const CliFlags& flags);
