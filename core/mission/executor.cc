@@ -245,6 +245,16 @@ struct Event {
   }
 };
 
+// What one simulation hands back (Mission::Finish).
+struct MissionCandidates {
+  std::optional<Plan> paper;  // whole but for lower_bound_s
+  // Graph, schedule, services and robots; DeriveScheduleFromTasks and the
+  // lower bound still to do (with pipelined_go_length, per task).
+  std::optional<Plan> pipelined;
+  std::vector<double> pipelined_go_length;
+  double pipelined_time = 0.0;  // its mission time (the last SERVE's end)
+};
+
 // How a simulation opens clusters and fills their posts.
 enum class Dispatching : uint8_t {
   // The rules of executor.h: clusters open when robots are freed, posts go
@@ -274,7 +284,7 @@ class Mission {
         policy_(order, cluster_distance),
         lookahead_(dispatching == Dispatching::kLookahead) {}
 
-  absl::StatusOr<MissionPlans> Run(bool paper, bool pipelined) {
+  absl::StatusOr<MissionCandidates> Run(bool paper, bool pipelined) {
     Initialise();
     RELAYPLAN_RETURN_IF_ERROR(Dispatch(0.0));
     int64_t handled = 0;
@@ -733,6 +743,7 @@ class Mission {
     task.position = runtime_[r].position;
     tasks_.push_back(std::move(task));
     barriers_.emplace_back();
+    go_length_.push_back(0.0);
     runtime_[r].last_task = tasks_.back().id;
     return tasks_.back().id;
   }
@@ -757,6 +768,7 @@ class Mission {
       const double length = PathLength(path.points);
       arrival_time = now + length / options_.speed_mps;
       const int go = NewTask(r, TaskKind::kGo, now, role, cluster);
+      go_length_[go] = length;
       tasks_[go].end_s = arrival_time;
       tasks_[go].position = path.points.back();
       tasks_[go].path = std::move(path.points);
@@ -904,55 +916,79 @@ class Mission {
   // The task graph with PAPER's barriers: its earliest-start schedule must
   // reproduce the simulated times. PIPELINED then drops the barriers and
   // merges a robot's consecutive HOLDs on one post (a relay that stays).
-  absl::StatusOr<MissionPlans> Finish(bool want_paper, bool want_pipelined) {
+  // The PAPER plan comes back whole except its lower bound; the PIPELINED
+  // one with its graph and schedule, services and robots, but not yet what
+  // DeriveScheduleFromTasks adds (only the winner of the candidates is
+  // derived, see Execute).
+  absl::StatusOr<MissionCandidates> Finish(bool want_paper, bool want_pipelined) {
     for (size_t i = 0; i < tasks_.size(); ++i) {
       std::vector<int>& depends = tasks_[i].depends_on;
       std::sort(depends.begin(), depends.end());
       depends.erase(std::unique(depends.begin(), depends.end()), depends.end());
     }
-    std::vector<Task> paper = tasks_;
-    for (size_t i = 0; i < paper.size(); ++i) {
-      std::vector<int>& depends = paper[i].depends_on;
+    // PAPER's dependencies (the essential ones and the barriers), swapped
+    // into tasks_ for its schedule and swapped back when PIPELINED is wanted
+    // too (no task, with its path, is copied for the check).
+    std::vector<std::vector<int>> paper_depends(tasks_.size());
+    for (size_t i = 0; i < tasks_.size(); ++i) {
+      std::vector<int>& depends = paper_depends[i];
+      depends.reserve(tasks_[i].depends_on.size() + barriers_[i].size());
+      depends = tasks_[i].depends_on;
       depends.insert(depends.end(), barriers_[i].begin(), barriers_[i].end());
       std::sort(depends.begin(), depends.end());
       depends.erase(std::unique(depends.begin(), depends.end()), depends.end());
+      tasks_[i].depends_on.swap(depends);
     }
     const int robot_count = static_cast<int>(robots_.size());
-    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<TaskTimes> times,
-                               EarliestStartSchedule(paper, robot_count, NominalDurations(paper, options_)));
-    for (size_t i = 0; i < paper.size(); ++i) {
-      Task& task = paper[i];
+    RELAYPLAN_ASSIGN_OR_RETURN(
+        const std::vector<TaskTimes> times,
+        EarliestStartSchedule(tasks_, robot_count, NominalDurations(tasks_, options_, go_length_)));
+    for (size_t i = 0; i < tasks_.size(); ++i) {
+      const Task& task = tasks_[i];
       if (task.kind != TaskKind::kHold &&
           (std::abs(times[i].start_s - task.start_s) > 1e-6 || std::abs(times[i].end_s - task.end_s) > 1e-6)) {
         return absl::InternalError(absl::StrCat("task ", i, "'s schedule (", times[i].start_s, " s) differs from the execution's (",
                                                 task.start_s, " s)"));
       }
-      task.start_s = times[i].start_s;
-      task.end_s = times[i].end_s;
     }
-    MissionPlans plans;
-    if (want_pipelined) {
-      plans.pipelined = plan_;
-      plans.pipelined->execution = ExecutionMode::kPipelined;
-      RELAYPLAN_ASSIGN_OR_RETURN(plans.pipelined->tasks, WithoutBarriers(tasks_, plans.pipelined->services));
-      RELAYPLAN_RETURN_IF_ERROR(DeriveScheduleFromTasks(*plans.pipelined));
-      plans.pipelined->lower_bound_s = MissionLowerBound(grid_, tree_, *plans.pipelined, options_);
-    }
+    MissionCandidates plans;
     if (want_paper) {
-      plans.paper = std::move(plan_);
+      std::vector<Task> paper;
+      if (want_pipelined) {
+        paper = tasks_;
+      } else {
+        paper = std::move(tasks_);
+      }
+      for (size_t i = 0; i < paper.size(); ++i) {
+        paper[i].start_s = times[i].start_s;
+        paper[i].end_s = times[i].end_s;
+      }
+      plans.paper = want_pipelined ? plan_ : std::move(plan_);
       plans.paper->execution = ExecutionMode::kPaper;
       plans.paper->tasks = std::move(paper);
-      RELAYPLAN_RETURN_IF_ERROR(DeriveScheduleFromTasks(*plans.paper));
-      plans.paper->lower_bound_s = MissionLowerBound(grid_, tree_, *plans.paper, options_);
+      RELAYPLAN_RETURN_IF_ERROR(DeriveScheduleFromTasks(*plans.paper, go_length_));
+    }
+    if (want_pipelined) {
+      for (size_t i = 0; i < tasks_.size(); ++i) tasks_[i].depends_on.swap(paper_depends[i]);
+      plans.pipelined = std::move(plan_);
+      plans.pipelined->execution = ExecutionMode::kPipelined;
+      RELAYPLAN_RETURN_IF_ERROR(WithoutBarriers(*plans.pipelined, plans.pipelined_go_length));
+      plans.pipelined_time = 0.0;
+      for (const Service& service : plans.pipelined->services) {
+        plans.pipelined_time = std::max(plans.pipelined_time, plans.pipelined->tasks[service.task].end_s);
+      }
     }
     return plans;
   }
 
-  // PIPELINED's graph: the essential dependencies only, a robot's
-  // consecutive HOLDs on one position merged (what depended on the first
-  // HOLD, as the task before the second, now depends on the task before the
-  // first), ids renumbered; then its earliest-start schedule.
-  absl::StatusOr<std::vector<Task>> WithoutBarriers(std::vector<Task> tasks, std::vector<Service>& services) {
+  // PIPELINED's graph into plan.tasks: tasks_ with the essential
+  // dependencies only, a robot's consecutive HOLDs on one position merged
+  // (what depended on the first HOLD, as the task before the second, now
+  // depends on the task before the first), ids renumbered (also the
+  // services'); then its earliest-start schedule. `go_length`: per task of
+  // the result, as go_length_.
+  absl::Status WithoutBarriers(Plan& plan, std::vector<double>& go_length) {
+    std::vector<Task>& tasks = tasks_;
     const int n = static_cast<int>(tasks.size());
     std::vector<int> previous(n, -1);
     std::vector<int> last(robots_.size(), -1);
@@ -980,12 +1016,16 @@ class Mission {
     int count = 0;
     for (int i = 0; i < n; ++i)
       if (merged_into[i] < 0) new_id[i] = count++;
-    std::vector<Task> result;
+    std::vector<Task>& result = plan.tasks;
+    result.clear();
     result.reserve(count);
+    go_length.clear();
+    go_length.reserve(count);
+    std::vector<int> depends;
     for (int i = 0; i < n; ++i) {
       if (merged_into[i] >= 0) continue;
       Task task = std::move(tasks[i]);
-      std::vector<int> depends;
+      depends.clear();
       for (int d : task.depends_on) {
         if (merged_into[d] >= 0) d = merged_into[d];
         if (redirect[d]) d = previous[d];
@@ -993,19 +1033,20 @@ class Mission {
       }
       std::sort(depends.begin(), depends.end());
       depends.erase(std::unique(depends.begin(), depends.end()), depends.end());
-      task.depends_on = std::move(depends);
+      task.depends_on.assign(depends.begin(), depends.end());
       task.id = new_id[i];
       result.push_back(std::move(task));
+      go_length.push_back(go_length_[i]);
     }
-    for (Service& service : services) service.task = new_id[service.task];
+    for (Service& service : plan.services) service.task = new_id[service.task];
     RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<TaskTimes> times,
                                EarliestStartSchedule(result, static_cast<int>(robots_.size()),
-                                                     NominalDurations(result, options_)));
+                                                     NominalDurations(result, options_, go_length)));
     for (size_t i = 0; i < result.size(); ++i) {
       result[i].start_s = times[i].start_s;
       result[i].end_s = times[i].end_s;
     }
-    return result;
+    return absl::OkStatus();
   }
 
   const OccupancyGrid& grid_;
@@ -1026,6 +1067,7 @@ class Mission {
   int trigger_ = -1;  // the SERVE whose end freed robots for the next dispatch
   std::vector<Task> tasks_;
   std::vector<std::vector<int>> barriers_;  // PAPER-only dependencies per task
+  std::vector<double> go_length_;           // per task: a GO's PathLength (metres), else 0
   Plan plan_;
 };
 
@@ -1073,20 +1115,27 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
   // One Travel for every simulation of this order: they share paths.
   Travel travel(grid, cache, stop, *table);
   Mission mission(grid, tree, robots, order, cluster_distance, options, stop, travel, Dispatching::kAtFreeing);
-  RELAYPLAN_ASSIGN_OR_RETURN(MissionPlans plans, mission.Run(paper, pipelined));
+  RELAYPLAN_ASSIGN_OR_RETURN(MissionCandidates first, mission.Run(paper, pipelined));
+  MissionPlans plans;
+  plans.paper = std::move(first.paper);
   if (pipelined) {
     // PIPELINED's second candidate: the look-ahead dispatch (a cluster may
     // open once the previous one's goals are all given out; its posts go to
     // whoever reaches them first, counted from when each robot is free;
     // standing relays stay for the next chain), without barriers too. The
     // shorter wins (ties: the look-ahead one); either is never longer than
-    // PAPER.
+    // PAPER. Only the winner's schedule is derived.
     Mission lookahead(grid, tree, robots, order, cluster_distance, options, stop, travel, Dispatching::kLookahead);
-    RELAYPLAN_ASSIGN_OR_RETURN(MissionPlans other, lookahead.Run(false, true));
-    if (other.pipelined->mission_time_s <= plans.pipelined->mission_time_s) {
-      plans.pipelined = std::move(other.pipelined);
-    }
+    RELAYPLAN_ASSIGN_OR_RETURN(MissionCandidates other, lookahead.Run(false, true));
+    MissionCandidates& winner = other.pipelined_time <= first.pipelined_time ? other : first;
+    plans.pipelined = std::move(winner.pipelined);
+    RELAYPLAN_RETURN_IF_ERROR(DeriveScheduleFromTasks(*plans.pipelined, winner.pipelined_go_length));
   }
+  // Every candidate serves every goal of the tree with the same robots, so
+  // they share one lower bound (it depends on nothing else).
+  Plan& any = plans.pipelined ? *plans.pipelined : *plans.paper;
+  any.lower_bound_s = MissionLowerBound(grid, tree, any, options);
+  if (plans.paper) plans.paper->lower_bound_s = any.lower_bound_s;
   return plans;
 }
 

@@ -38,16 +38,19 @@ std::vector<uint8_t> ConnectedToCell(const OccupancyGrid& grid, CellIndex start)
   return reachable;
 }
 
-absl::Status CheckStep(const OccupancyGrid& grid, const Point2& from, const Point2& to, const std::string& name) {
-  const std::optional<Cell> a = grid.WorldToCell(from);
-  const std::optional<Cell> b = grid.WorldToCell(to);
-  if (!a || !b) return Violation(name + " leaves the map");
-  if (grid.IsBlocked(a->x, a->y) || grid.IsBlocked(b->x, b->y)) return Violation(name + " enters a blocked cell");
+// `name()` names the step; it is only called for a violation (a plan has
+// ~10^5 steps).
+// `a` and `b` are the cells of the step's ends (WorldToCell).
+template <typename Name>
+absl::Status CheckStep(const OccupancyGrid& grid, const std::optional<Cell>& a, const std::optional<Cell>& b,
+                       const Name& name) {
+  if (!a || !b) return Violation(name() + " leaves the map");
+  if (grid.IsBlocked(a->x, a->y) || grid.IsBlocked(b->x, b->y)) return Violation(name() + " enters a blocked cell");
   const int dx = b->x - a->x;
   const int dy = b->y - a->y;
-  if (std::abs(dx) > 1 || std::abs(dy) > 1) return Violation(name + " jumps between cells that are not adjacent");
+  if (std::abs(dx) > 1 || std::abs(dy) > 1) return Violation(name() + " jumps between cells that are not adjacent");
   if (dx != 0 && dy != 0 && (grid.IsBlocked(a->x + dx, a->y) || grid.IsBlocked(a->x, a->y + dy))) {
-    return Violation(name + " cuts the corner of a blocked cell");
+    return Violation(name() + " cuts the corner of a blocked cell");
   }
   return absl::OkStatus();
 }
@@ -105,32 +108,34 @@ absl::Status CheckSchedule(const OccupancyGrid& grid, const RobotPlan& robot, co
   double distance = 0.0;
   for (size_t i = 0; i < robot.segments.size(); ++i) {
     const Segment& s = robot.segments[i];
-    const std::string segment = absl::StrCat(name, " segment ", i);
-    if (s.path.empty()) return Violation(segment + " has no points");
+    // Named only for a violation.
+    const auto segment_name = [&name, i] { return absl::StrCat(name, " segment ", i); };
+    if (s.path.empty()) return Violation(segment_name() + " has no points");
     if (std::abs(s.start_s - time) > TimeTolerance(time)) {
-      return Violation(absl::StrCat(segment, " starts at ", s.start_s, " s, the previous ended at ", time, " s"));
+      return Violation(absl::StrCat(segment_name(), " starts at ", s.start_s, " s, the previous ended at ", time, " s"));
     }
-    if (s.end_s < s.start_s - TimeTolerance(s.start_s)) return Violation(segment + " ends before it starts");
-    if (!Near(s.path.front(), position)) return Violation(segment + " does not start where the robot is");
+    if (s.end_s < s.start_s - TimeTolerance(s.start_s)) return Violation(segment_name() + " ends before it starts");
+    if (!Near(s.path.front(), position)) return Violation(segment_name() + " does not start where the robot is");
     if (s.is_leg) {
-      if (s.path.size() < 2) return Violation(segment + " is a leg with fewer than two points");
+      if (s.path.size() < 2) return Violation(segment_name() + " is a leg with fewer than two points");
+      std::optional<Cell> from = grid.WorldToCell(s.path[0]);
       for (size_t k = 1; k < s.path.size(); ++k) {
-        if (absl::Status step = CheckStep(grid, s.path[k - 1], s.path[k], absl::StrCat(segment, " step ", k));
-            !step.ok()) {
-          return step;
-        }
+        const std::optional<Cell> to = grid.WorldToCell(s.path[k]);
+        const auto step_name = [&segment_name, k] { return absl::StrCat(segment_name(), " step ", k); };
+        if (absl::Status step = CheckStep(grid, from, to, step_name); !step.ok()) return step;
+        from = to;
       }
       const double length = Length(s.path);
       if (s.end_s - s.start_s <
           length / options.speed_mps - TimeTolerance(s.end_s) - DistanceTolerance(length) / options.speed_mps) {
-        return Violation(absl::StrCat(segment, " covers ", length, " m in ", s.end_s - s.start_s,
+        return Violation(absl::StrCat(segment_name(), " covers ", length, " m in ", s.end_s - s.start_s,
                                       " s, faster than the speed allows"));
       }
       distance += length;
     } else {
-      if (s.path.size() != 1) return Violation(segment + " is a stay with more than one point");
+      if (s.path.size() != 1) return Violation(segment_name() + " is a stay with more than one point");
       const std::optional<Cell> cell = grid.WorldToCell(s.path[0]);
-      if (!cell || grid.IsBlocked(cell->x, cell->y)) return Violation(segment + " stays off the free cells");
+      if (!cell || grid.IsBlocked(cell->x, cell->y)) return Violation(segment_name() + " stays off the free cells");
     }
     time = s.end_s;
     position = s.path.back();
@@ -160,40 +165,40 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
   std::vector<size_t> next_leg(robot_count, 0);
   for (int i = 0; i < n; ++i) {
     const Task& task = plan.tasks[i];
-    const std::string name = absl::StrCat("task ", i);
-    if (task.id != i) return Violation(absl::StrCat(name, " has id ", task.id));
-    if (task.robot < 0 || task.robot >= robot_count) return Violation(name + " names no robot");
-    if (!plan.robots[task.robot].reaches_base_station) return Violation(name + " belongs to a robot that cannot reach the BS");
-    if (!(task.end_s >= task.start_s - TimeTolerance(task.end_s))) return Violation(name + " ends before it starts");
+    const auto name = [i] { return absl::StrCat("task ", i); };  // named only for a violation
+    if (task.id != i) return Violation(absl::StrCat(name(), " has id ", task.id));
+    if (task.robot < 0 || task.robot >= robot_count) return Violation(name() + " names no robot");
+    if (!plan.robots[task.robot].reaches_base_station) return Violation(name() + " belongs to a robot that cannot reach the BS");
+    if (!(task.end_s >= task.start_s - TimeTolerance(task.end_s))) return Violation(name() + " ends before it starts");
     for (const int d : task.depends_on) {
-      if (d < 0 || d >= n || d == i) return Violation(absl::StrCat(name, " depends on ", d, ", which is no other task"));
+      if (d < 0 || d >= n || d == i) return Violation(absl::StrCat(name(), " depends on ", d, ", which is no other task"));
     }
     const Point2 here = position[task.robot];
     switch (task.kind) {
       case TaskKind::kGo: {
-        if (task.path.size() < 2) return Violation(name + " is a GO with fewer than two points");
-        if (!Near(task.path.front(), here)) return Violation(name + " does not start where its robot is");
+        if (task.path.size() < 2) return Violation(name() + " is a GO with fewer than two points");
+        if (!Near(task.path.front(), here)) return Violation(name() + " does not start where its robot is");
         // Its leg: the robot's next leg, with the same path and times.
         const RobotPlan& robot = plan.robots[task.robot];
-        if (next_leg[task.robot] >= legs_of[task.robot].size()) return Violation(name + " has no leg in the schedule");
+        if (next_leg[task.robot] >= legs_of[task.robot].size()) return Violation(name() + " has no leg in the schedule");
         const Segment& leg = robot.segments[legs_of[task.robot][next_leg[task.robot]++]];
         if (leg.path != task.path || std::abs(leg.start_s - task.start_s) > TimeTolerance(task.end_s) ||
             std::abs(leg.end_s - task.end_s) > TimeTolerance(task.end_s)) {
-          return Violation(name + " differs from its robot's leg in the schedule");
+          return Violation(name() + " differs from its robot's leg in the schedule");
         }
         position[task.robot] = task.path.back();
         break;
       }
       case TaskKind::kHold:
       case TaskKind::kServe: {
-        if (!Near(task.position, here)) return Violation(name + " does not stand where its robot is");
+        if (!Near(task.position, here)) return Violation(name() + " does not stand where its robot is");
         const std::optional<Cell> cell = grid.WorldToCell(task.position);
-        if (!cell || grid.IsBlocked(cell->x, cell->y)) return Violation(name + " stands off the free cells");
+        if (!cell || grid.IsBlocked(cell->x, cell->y)) return Violation(name() + " stands off the free cells");
         if (!timelines[task.robot].StillAt(task.position, task.start_s, task.end_s)) {
-          return Violation(name + ": the schedule does not stand still on its position throughout");
+          return Violation(name() + ": the schedule does not stand still on its position throughout");
         }
         if (task.kind == TaskKind::kServe) {
-          if (task.goal < 0 || task.goal >= static_cast<int>(tree.goals.size())) return Violation(name + " names no goal");
+          if (task.goal < 0 || task.goal >= static_cast<int>(tree.goals.size())) return Violation(name() + " names no goal");
         }
         break;
       }
@@ -230,7 +235,7 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
     ready.pop_back();
     ++visited;
     const Task& task = plan.tasks[i];
-    const std::string name = absl::StrCat("task ", i, " (", TaskKindName(task.kind), ")");
+    const auto name = [i, &task] { return absl::StrCat("task ", i, " (", TaskKindName(task.kind), ")"); };
     const double after_previous = previous[i] >= 0 ? plan.tasks[previous[i]].end_s : 0.0;
     double after_dependencies = 0.0;
     for (const int d : task.depends_on) after_dependencies = std::max(after_dependencies, plan.tasks[d].end_s);
@@ -243,19 +248,19 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
                                                              : task.start_s + nominal;
     if (check.nominal_schedule) {
       if (std::abs(task.start_s - earliest_start) > TimeTolerance(task.end_s)) {
-        return Violation(absl::StrCat(name, " starts at ", task.start_s, " s, its earliest start is ", earliest_start,
+        return Violation(absl::StrCat(name(), " starts at ", task.start_s, " s, its earliest start is ", earliest_start,
                                       " s"));
       }
       if (std::abs(task.end_s - earliest_end) > TimeTolerance(task.end_s) + DistanceTolerance(nominal)) {
-        return Violation(absl::StrCat(name, " ends at ", task.end_s, " s, its nominal end is ", earliest_end, " s"));
+        return Violation(absl::StrCat(name(), " ends at ", task.end_s, " s, its nominal end is ", earliest_end, " s"));
       }
     } else {
       if (task.start_s < earliest_start - TimeTolerance(task.end_s)) {
-        return Violation(absl::StrCat(name, " starts at ", task.start_s, " s, before its predecessors end (",
+        return Violation(absl::StrCat(name(), " starts at ", task.start_s, " s, before its predecessors end (",
                                       earliest_start, " s)"));
       }
       if (task.end_s < earliest_end - TimeTolerance(task.end_s) - DistanceTolerance(nominal)) {
-        return Violation(absl::StrCat(name, " ends at ", task.end_s, " s, before ", earliest_end, " s"));
+        return Violation(absl::StrCat(name(), " ends at ", task.end_s, " s, before ", earliest_end, " s"));
       }
     }
     for (const int s : successors[i])
@@ -267,27 +272,27 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
   std::vector<int> service_of_task(n, -1);
   for (size_t k = 0; k < plan.services.size(); ++k) {
     const Service& service = plan.services[k];
-    const std::string name = absl::StrCat("service ", k, " (goal ", service.goal, ")");
+    const auto name = [k, &service] { return absl::StrCat("service ", k, " (goal ", service.goal, ")"); };
     if (service.task < 0 || service.task >= n || plan.tasks[service.task].kind != TaskKind::kServe) {
-      return Violation(name + " names no SERVE task");
+      return Violation(name() + " names no SERVE task");
     }
-    if (service_of_task[service.task] >= 0) return Violation(name + " shares its SERVE task with another service");
+    if (service_of_task[service.task] >= 0) return Violation(name() + " shares its SERVE task with another service");
     service_of_task[service.task] = static_cast<int>(k);
     const Task& serve = plan.tasks[service.task];
     if (serve.robot != service.robot || serve.goal != service.goal ||
         std::abs(serve.start_s - service.start_s) > TimeTolerance(serve.end_s) ||
         std::abs(serve.end_s - service.end_s) > TimeTolerance(serve.end_s)) {
-      return Violation(name + " differs from its SERVE task");
+      return Violation(name() + " differs from its SERVE task");
     }
     const auto depends = [](const Task& task, int id) {
       return std::find(task.depends_on.begin(), task.depends_on.end(), id) != task.depends_on.end();
     };
     if (previous[service.task] >= 0 && !depends(serve, previous[service.task])) {
-      return Violation(name + ": its SERVE does not depend on its visitor's arrival");
+      return Violation(name() + ": its SERVE does not depend on its visitor's arrival");
     }
     for (size_t h = 0; h < service.chain.size(); ++h) {
       const ChainLink& link = service.chain[h];
-      if (link.robot < 0 || link.robot >= robot_count) return Violation(absl::StrCat(name, " chain link ", h, " names no robot"));
+      if (link.robot < 0 || link.robot >= robot_count) return Violation(absl::StrCat(name(), " chain link ", h, " names no robot"));
       int hold = -1;
       for (int i = last[link.robot]; i >= 0; i = previous[i]) {
         const Task& task = plan.tasks[i];
@@ -297,11 +302,11 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
         }
       }
       if (hold < 0) {
-        return Violation(absl::StrCat(name, " chain link ", h, ": no HOLD of robot ", link.robot,
+        return Violation(absl::StrCat(name(), " chain link ", h, ": no HOLD of robot ", link.robot,
                                       " at its post depends on the SERVE"));
       }
       if (previous[hold] >= 0 && !depends(serve, previous[hold])) {
-        return Violation(absl::StrCat(name, " chain link ", h, ": the SERVE does not depend on robot ", link.robot,
+        return Violation(absl::StrCat(name(), " chain link ", h, ": the SERVE does not depend on robot ", link.robot,
                                       "'s arrival at its post"));
       }
     }
@@ -350,37 +355,37 @@ absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& m
   double last_end = 0.0;
   for (size_t i = 0; i < plan.services.size(); ++i) {
     const Service& service = plan.services[i];
-    const std::string name = absl::StrCat("service ", i, " (goal ", service.goal, ")");
-    if (service.goal < 0 || service.goal >= static_cast<int>(tree.goals.size())) return Violation(name + " names no goal");
-    if (service.robot < 0 || service.robot >= static_cast<int>(robots.size())) return Violation(name + " names no robot");
+    const auto name = [i, &service] { return absl::StrCat("service ", i, " (goal ", service.goal, ")"); };
+    if (service.goal < 0 || service.goal >= static_cast<int>(tree.goals.size())) return Violation(name() + " names no goal");
+    if (service.robot < 0 || service.robot >= static_cast<int>(robots.size())) return Violation(name() + " names no robot");
     ++seen[service.goal];
     if (service.end_s - service.start_s < options.service_time_s - TimeTolerance(service.end_s)) {
-      return Violation(name + " is shorter than the service time");
+      return Violation(name() + " is shorter than the service time");
     }
     last_end = std::max(last_end, service.end_s);
     const std::optional<Cell> goal_cell = grid.WorldToCell(tree.goals[service.goal].position);
-    if (!goal_cell) return Violation(name + " serves a goal outside the map");
+    if (!goal_cell) return Violation(name() + " serves a goal outside the map");
     const Point2 visitor = timelines[service.robot].At(service.start_s);
     const std::optional<Cell> visitor_cell = grid.WorldToCell(visitor);
-    if (!visitor_cell || !(*visitor_cell == *goal_cell)) return Violation(name + ": the visitor is not on the goal's cell");
+    if (!visitor_cell || !(*visitor_cell == *goal_cell)) return Violation(name() + ": the visitor is not on the goal's cell");
     if (!timelines[service.robot].StillAt(visitor, service.start_s, service.end_s)) {
-      return Violation(name + ": the visitor moves during the service");
+      return Violation(name() + ": the visitor moves during the service");
     }
     CellIndex previous = bs;
     for (size_t k = 0; k < service.chain.size(); ++k) {
       const ChainLink& link = service.chain[k];
-      const std::string hop = absl::StrCat(name, " chain link ", k);
-      if (link.robot < 0 || link.robot >= static_cast<int>(robots.size())) return Violation(hop + " names no robot");
+      const auto hop = [&name, k] { return absl::StrCat(name(), " chain link ", k); };
+      if (link.robot < 0 || link.robot >= static_cast<int>(robots.size())) return Violation(hop() + " names no robot");
       if (!timelines[link.robot].StillAt(link.position, service.start_s, service.end_s)) {
-        return Violation(hop + ": the robot is not standing still on its position throughout the service");
+        return Violation(hop() + ": the robot is not standing still on its position throughout the service");
       }
       const std::optional<Cell> cell = grid.WorldToCell(link.position);
-      if (!cell) return Violation(hop + " is outside the map");
-      if (!model.Linked(grid, previous, grid.Index(*cell))) return Violation(hop + " is not linked to the hop before it");
+      if (!cell) return Violation(hop() + " is outside the map");
+      if (!model.Linked(grid, previous, grid.Index(*cell))) return Violation(hop() + " is not linked to the hop before it");
       previous = grid.Index(*cell);
     }
     if (!model.Linked(grid, previous, grid.Index(*goal_cell))) {
-      return Violation(name + ": the goal is not linked to the last hop of its chain");
+      return Violation(name() + ": the goal is not linked to the last hop of its chain");
     }
   }
   for (const UnservedGoal& unserved : plan.unserved) {

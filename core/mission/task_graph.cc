@@ -9,10 +9,19 @@
 
 namespace relayplan {
 
-std::vector<double> NominalDurations(absl::Span<const Task> tasks, const MissionOptions& options) {
+namespace {
+
+double GoLength(absl::Span<const Task> tasks, size_t i, absl::Span<const double> go_lengths) {
+  return go_lengths.size() == tasks.size() ? go_lengths[i] : PathLength(tasks[i].path);
+}
+
+}  // namespace
+
+std::vector<double> NominalDurations(absl::Span<const Task> tasks, const MissionOptions& options,
+                                     absl::Span<const double> go_lengths) {
   std::vector<double> durations(tasks.size(), 0.0);
   for (size_t i = 0; i < tasks.size(); ++i) {
-    if (tasks[i].kind == TaskKind::kGo) durations[i] = PathLength(tasks[i].path) / options.speed_mps;
+    if (tasks[i].kind == TaskKind::kGo) durations[i] = GoLength(tasks, i, go_lengths) / options.speed_mps;
     if (tasks[i].kind == TaskKind::kServe) durations[i] = options.service_time_s;
   }
   return durations;
@@ -80,7 +89,7 @@ absl::StatusOr<std::vector<TaskTimes>> EarliestStartSchedule(absl::Span<const Ta
   return times;
 }
 
-absl::Status DeriveScheduleFromTasks(Plan& plan) {
+absl::Status DeriveScheduleFromTasks(Plan& plan, absl::Span<const double> go_lengths) {
   const int robot_count = static_cast<int>(plan.robots.size());
   std::vector<int> serve_of_task(plan.tasks.size(), -1);
   for (size_t s = 0; s < plan.services.size(); ++s) {
@@ -146,7 +155,7 @@ absl::Status DeriveScheduleFromTasks(Plan& plan) {
           leg.end_s = task->end_s;
           leg.role = task->role;
           leg.cluster = task->cluster;
-          const double length = PathLength(task->path);
+          const double length = GoLength(plan.tasks, static_cast<size_t>(task - plan.tasks.data()), go_lengths);
           robot.distance_m += length;
           robot.segments.push_back(std::move(leg));
           position = task->path.back();

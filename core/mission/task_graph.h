@@ -29,7 +29,11 @@ struct TaskTimes {
 
 // Seconds per task: GO its path length / speed_mps, SERVE service_time_s,
 // HOLD 0 (a HOLD lasts until its dependencies end). Precondition: speed > 0.
-[[nodiscard]] std::vector<double> NominalDurations(absl::Span<const Task> tasks, const MissionOptions& options);
+// `go_lengths` (optional): per task, a GO's PathLength of its path when the
+// caller has it (the executor measured each leg when it made it), so the
+// paths are not measured again; empty: measured here.
+[[nodiscard]] std::vector<double> NominalDurations(absl::Span<const Task> tasks, const MissionOptions& options,
+                                                   absl::Span<const double> go_lengths = {});
 
 // The earliest-start schedule of `tasks` when GO and SERVE task i lasts
 // `durations[i]` seconds (durations.size() == tasks.size()).
@@ -48,7 +52,8 @@ struct TaskTimes {
 // SERVE task, Service::task), the services' order (start, then goal) and
 // mission_time_s (the last service end). Robots that do not reach the BS keep
 // no segments. FailedPrecondition when a service names no SERVE task.
-[[nodiscard]] absl::Status DeriveScheduleFromTasks(Plan& plan);
+// `go_lengths`: as for NominalDurations (per task of plan.tasks).
+[[nodiscard]] absl::Status DeriveScheduleFromTasks(Plan& plan, absl::Span<const double> go_lengths = {});
 
 }  // namespace relayplan
 

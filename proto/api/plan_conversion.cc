@@ -19,22 +19,32 @@ int32_t SaturatingInt32(int64_t value) {
   return static_cast<int32_t>(std::clamp<int64_t>(value, 0, std::numeric_limits<int32_t>::max()));
 }
 
-relayplan::v1::Segment SegmentToProto(const Segment& segment) {
-  relayplan::v1::Segment out;
+// A plan has ~10^5 path points: each is set in place in its message (no
+// temporary message copied in), and the repeated fields are reserved.
+void SetPoint(const Point2& point, relayplan::v1::Point2* out) {
+  out->set_x(point.x);
+  out->set_y(point.y);
+}
+
+void AddPath(absl::Span<const Point2> path, google::protobuf::RepeatedPtrField<relayplan::v1::Point2>* out) {
+  out->Reserve(out->size() + static_cast<int>(path.size()));
+  for (const Point2& point : path) SetPoint(point, out->Add());
+}
+
+void SegmentToProto(const Segment& segment, relayplan::v1::Segment* out) {
   if (segment.is_leg) {
-    relayplan::v1::Leg* leg = out.mutable_leg();
-    for (const Point2& point : segment.path) *leg->add_path() = ToProto(point);
+    relayplan::v1::Leg* leg = out->mutable_leg();
+    AddPath(segment.path, leg->mutable_path());
     leg->set_start_s(segment.start_s);
     leg->set_end_s(segment.end_s);
   } else {
-    relayplan::v1::Stay* stay = out.mutable_stay();
-    if (!segment.path.empty()) *stay->mutable_position() = ToProto(segment.path.front());
+    relayplan::v1::Stay* stay = out->mutable_stay();
+    if (!segment.path.empty()) SetPoint(segment.path.front(), stay->mutable_position());
     stay->set_from_s(segment.start_s);
     stay->set_to_s(segment.end_s);
   }
-  out.set_role(ToProto(segment.role));
-  out.set_cluster(segment.cluster);
-  return out;
+  out->set_role(ToProto(segment.role));
+  out->set_cluster(segment.cluster);
 }
 
 }  // namespace
@@ -116,15 +126,17 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
   const auto robot_id = [&plan](int robot) -> std::string {
     return robot >= 0 && robot < static_cast<int>(plan.robots.size()) ? plan.robots[robot].id : std::string();
   };
+  out.mutable_robots()->Reserve(static_cast<int>(plan.robots.size()));
   for (const RobotPlan& robot : plan.robots) {
     relayplan::v1::RobotSchedule* schedule = out.add_robots();
     schedule->set_robot_id(robot.id);
-    *schedule->mutable_start_position() = ToProto(robot.start);
+    SetPoint(robot.start, schedule->mutable_start_position());
     schedule->set_reaches_base_station(robot.reaches_base_station);
     schedule->set_distance_m(robot.distance_m);
     bool worked = false;
+    schedule->mutable_segments()->Reserve(static_cast<int>(robot.segments.size()));
     for (const Segment& segment : robot.segments) {
-      *schedule->add_segments() = SegmentToProto(segment);
+      SegmentToProto(segment, schedule->add_segments());
       worked = worked || segment.role != RobotRole::kIdle;
     }
     if (!robot.reaches_base_station || robot.exclusion != RobotExclusion::kNone) {
@@ -136,6 +148,7 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
       out.add_idle_robot_ids(robot.id);
     }
   }
+  out.mutable_services()->Reserve(static_cast<int>(plan.services.size()));
   for (const Service& service : plan.services) {
     relayplan::v1::GoalService* wire = out.add_services();
     wire->set_goal_index(service.goal);
@@ -150,7 +163,7 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
       relayplan::v1::ChainLink* wire_link = wire->add_chain();
       wire_link->set_robot_index(link.robot);
       wire_link->set_robot_id(robot_id(link.robot));
-      *wire_link->mutable_position() = ToProto(link.position);
+      SetPoint(link.position, wire_link->mutable_position());
     }
   }
   for (const UnservedGoal& unserved : plan.unserved) {
@@ -159,6 +172,7 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
     wire->set_goal_id(goal_id(unserved.goal));
     wire->set_reason(ToProto(unserved.reason));
   }
+  out.mutable_tasks()->Reserve(static_cast<int>(plan.tasks.size()));
   for (const Task& task : plan.tasks) {
     relayplan::v1::Task* wire = out.add_tasks();
     wire->set_id(task.id);
@@ -167,11 +181,11 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
     wire->set_kind(ToProto(task.kind));
     wire->set_start_s(task.start_s);
     wire->set_end_s(task.end_s);
-    for (const int d : task.depends_on) wire->add_depends_on(d);
+    wire->mutable_depends_on()->Add(task.depends_on.begin(), task.depends_on.end());
     if (task.kind == TaskKind::kGo) {
-      for (const Point2& point : task.path) *wire->add_path() = ToProto(point);
+      AddPath(task.path, wire->mutable_path());
     } else {
-      *wire->mutable_position() = ToProto(task.position);
+      SetPoint(task.position, wire->mutable_position());
     }
     if (task.kind == TaskKind::kServe) {
       wire->set_goal_index(task.goal);
