@@ -21,17 +21,32 @@ int64_t SquaredGap(int a, int b) {
 
 double LowerBoundTerms::bound_s() const { return std::max({reach_s, serving_s, span_s}); }
 
-double DistanceToCell(const OccupancyGrid& grid, const Point2& point, CellIndex cell) {
+namespace {
+
+// A point in the grid's frame (metres from the origin along the cell axes).
+struct GridFramePoint {
+  double x;
+  double y;
+};
+
+GridFramePoint InGridFrame(const OccupancyGrid& grid, const Point2& point) {
   const double yaw = grid.origin().yaw;
   const double dx = point.x - grid.origin().x;
   const double dy = point.y - grid.origin().y;
-  const double gx = std::cos(yaw) * dx + std::sin(yaw) * dy;
-  const double gy = -std::sin(yaw) * dx + std::cos(yaw) * dy;
-  const Cell c = grid.CellOf(cell);
+  return {std::cos(yaw) * dx + std::sin(yaw) * dy, -std::sin(yaw) * dx + std::cos(yaw) * dy};
+}
+
+double DistanceToCellInGridFrame(const OccupancyGrid& grid, const GridFramePoint& g, const Cell& c) {
   const double r = grid.resolution();
-  const double ex = std::max({c.x * r - gx, 0.0, gx - (c.x + 1) * r});
-  const double ey = std::max({c.y * r - gy, 0.0, gy - (c.y + 1) * r});
+  const double ex = std::max({c.x * r - g.x, 0.0, g.x - (c.x + 1) * r});
+  const double ey = std::max({c.y * r - g.y, 0.0, g.y - (c.y + 1) * r});
   return std::hypot(ex, ey);
+}
+
+}  // namespace
+
+double DistanceToCell(const OccupancyGrid& grid, const Point2& point, CellIndex cell) {
+  return DistanceToCellInGridFrame(grid, InGridFrame(grid, point), grid.CellOf(cell));
 }
 
 double DistanceBetweenCells(const OccupancyGrid& grid, CellIndex a, CellIndex b) {
@@ -59,12 +74,15 @@ LowerBoundTerms ComputeLowerBoundTerms(const OccupancyGrid& grid, absl::Span<con
   std::vector<int> ys(cells.size());
   std::vector<double> key(cells.size());
   double farthest = 0.0;
+  std::vector<GridFramePoint> framed;  // the starts, turned into the grid's frame once
+  framed.reserve(starts.size());
+  for (const Point2& start : starts) framed.push_back(InGridFrame(grid, start));
   for (size_t i = 0; i < cells.size(); ++i) {
     const Cell c = grid.CellOf(cells[i]);
     xs[i] = c.x;
     ys[i] = c.y;
     double nearest = std::numeric_limits<double>::infinity();
-    for (const Point2& start : starts) nearest = std::min(nearest, DistanceToCell(grid, start, cells[i]));
+    for (const GridFramePoint& start : framed) nearest = std::min(nearest, DistanceToCellInGridFrame(grid, start, c));
     farthest = std::max(farthest, nearest);
     key[i] = nearest * nearest;
   }
