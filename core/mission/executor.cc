@@ -16,6 +16,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/allocate/linear_assignment.h"
 #include "core/allocate/reassign.h"
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/fmm/path_descent.h"
 #include "core/grid/scenarios.h"
@@ -1089,7 +1090,7 @@ namespace {
 absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree& tree, absl::Span<const Robot> robots,
                                      const ClusterOrder& order, const Eigen::MatrixXd& cluster_distance,
                                      const MissionOptions& options, FieldCache& cache, const StopCondition& stop,
-                                     const TravelTable* table, bool paper, bool pipelined) {
+                                     const TravelTable* table, ThreadPool* pool, bool paper, bool pipelined) {
   RELAYPLAN_RETURN_IF_ERROR(ValidateTeamInput(robots, options));
   if (tree.map_digest != grid.digest()) return absl::InvalidArgumentError("tree: it was made for another map");
   RELAYPLAN_RETURN_IF_ERROR(ValidateOrderForTree(tree, order, cluster_distance));
@@ -1112,21 +1113,32 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
   } else if (!table->Fits(tree)) {
     return absl::InvalidArgumentError("travel table: it was made for another tree");
   }
-  // One Travel for every simulation of this order: they share paths.
-  Travel travel(grid, cache, stop, *table);
-  Mission mission(grid, tree, robots, order, cluster_distance, options, stop, travel, Dispatching::kAtFreeing);
-  RELAYPLAN_ASSIGN_OR_RETURN(MissionCandidates first, mission.Run(paper, pipelined));
+  // PIPELINED's second candidate: the look-ahead dispatch (a cluster may
+  // open once the previous one's goals are all given out; its posts go to
+  // whoever reaches them first, counted from when each robot is free;
+  // standing relays stay for the next chain), without barriers too. The
+  // shorter wins (ties: the look-ahead one); either is never longer than
+  // PAPER. Only the winner's schedule is derived. Without a pool the
+  // simulations run one after the other on one Travel (they share paths);
+  // with one they may run side by side, each on its own Travel (a Travel
+  // is not thread-safe; its answers do not depend on what it holds).
+  std::optional<Travel> travels[2];
+  travels[0].emplace(grid, cache, stop, *table);
+  if (pipelined && pool != nullptr) travels[1].emplace(grid, cache, stop, *table);
+  MissionCandidates candidates[2];
+  RELAYPLAN_RETURN_IF_ERROR(
+      ParallelFor(pool, pipelined ? 2 : 1, /*threads=*/2, [&](int k) -> absl::Status {
+        Travel& travel = travels[k].has_value() ? *travels[k] : *travels[0];
+        Mission mission(grid, tree, robots, order, cluster_distance, options, stop, travel,
+                        k == 0 ? Dispatching::kAtFreeing : Dispatching::kLookahead);
+        RELAYPLAN_ASSIGN_OR_RETURN(candidates[k], mission.Run(k == 0 && paper, pipelined));
+        return absl::OkStatus();
+      }));
+  MissionCandidates& first = candidates[0];
   MissionPlans plans;
   plans.paper = std::move(first.paper);
   if (pipelined) {
-    // PIPELINED's second candidate: the look-ahead dispatch (a cluster may
-    // open once the previous one's goals are all given out; its posts go to
-    // whoever reaches them first, counted from when each robot is free;
-    // standing relays stay for the next chain), without barriers too. The
-    // shorter wins (ties: the look-ahead one); either is never longer than
-    // PAPER. Only the winner's schedule is derived.
-    Mission lookahead(grid, tree, robots, order, cluster_distance, options, stop, travel, Dispatching::kLookahead);
-    RELAYPLAN_ASSIGN_OR_RETURN(MissionCandidates other, lookahead.Run(false, true));
+    MissionCandidates& other = candidates[1];
     MissionCandidates& winner = other.pipelined_time <= first.pipelined_time ? other : first;
     plans.pipelined = std::move(winner.pipelined);
     RELAYPLAN_RETURN_IF_ERROR(DeriveScheduleFromTasks(*plans.pipelined, winner.pipelined_go_length));
@@ -1144,10 +1156,11 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
 absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
                                     absl::Span<const Robot> robots, const ClusterOrder& order,
                                     const Eigen::MatrixXd& cluster_distance, const MissionOptions& options,
-                                    FieldCache& cache, const StopCondition& stop, const TravelTable* table) {
+                                    FieldCache& cache, const StopCondition& stop, const TravelTable* table,
+                                    ThreadPool* pool) {
   const bool paper = options.execution == ExecutionMode::kPaper;
   RELAYPLAN_ASSIGN_OR_RETURN(MissionPlans plans, Execute(grid, tree, robots, order, cluster_distance, options, cache,
-                                                         stop, table, paper, !paper));
+                                                         stop, table, pool, paper, !paper));
   return paper ? *std::move(plans.paper) : *std::move(plans.pipelined);
 }
 
@@ -1155,8 +1168,9 @@ absl::StatusOr<MissionPlans> ExecuteMissionBothModes(const OccupancyGrid& grid, 
                                                      absl::Span<const Robot> robots, const ClusterOrder& order,
                                                      const Eigen::MatrixXd& cluster_distance,
                                                      const MissionOptions& options, FieldCache& cache,
-                                                     const StopCondition& stop, const TravelTable* table) {
-  return Execute(grid, tree, robots, order, cluster_distance, options, cache, stop, table, true, true);
+                                                     const StopCondition& stop, const TravelTable* table,
+                                                     ThreadPool* pool) {
+  return Execute(grid, tree, robots, order, cluster_distance, options, cache, stop, table, pool, true, true);
 }
 
 }  // namespace relayplan

@@ -73,6 +73,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "core/common/stop_condition.h"
+#include "core/common/thread_pool.h"
 #include "core/fmm/field_cache.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/mission/plan.h"
@@ -88,12 +89,16 @@ namespace relayplan {
 // thread (pass it when several missions share a tree). InvalidArgument
 // ("travel table") when it was made for another tree.
 // The plan is in options.execution's mode, with its task graph.
+// `pool` (optional): PIPELINED's two simulations (PAPER's assignments and the
+// look-ahead dispatch) run side by side on the caller and one helper of it
+// (ParallelFor; one after the other when no helper is free), each with its
+// own paths; null: one after the other, sharing paths. The plan is the same.
 [[nodiscard]] absl::StatusOr<Plan> ExecuteMission(const OccupancyGrid& grid, const RelayTree& tree,
                                                   absl::Span<const Robot> robots, const ClusterOrder& order,
                                                   const Eigen::MatrixXd& cluster_distance,
                                                   const MissionOptions& options, FieldCache& cache,
                                                   const StopCondition& stop = StopCondition(),
-                                                  const TravelTable* table = nullptr);
+                                                  const TravelTable* table = nullptr, ThreadPool* pool = nullptr);
 
 struct MissionPlans {
   std::optional<Plan> paper;
@@ -102,13 +107,15 @@ struct MissionPlans {
 
 // Both modes from one execution (PIPELINED is PAPER's graph without its
 // barriers, so the two share the simulation); options.execution is ignored.
+// `pool`: as for ExecuteMission.
 [[nodiscard]] absl::StatusOr<MissionPlans> ExecuteMissionBothModes(const OccupancyGrid& grid, const RelayTree& tree,
                                                                    absl::Span<const Robot> robots,
                                                                    const ClusterOrder& order,
                                                                    const Eigen::MatrixXd& cluster_distance,
                                                                    const MissionOptions& options, FieldCache& cache,
                                                                    const StopCondition& stop = StopCondition(),
-                                                                   const TravelTable* table = nullptr);
+                                                                   const TravelTable* table = nullptr,
+                                                                   ThreadPool* pool = nullptr);
 
 }  // namespace relayplan
 

@@ -179,7 +179,7 @@ absl::StatusOr<AllocateResult> Pipeline::Allocate(const OccupancyGrid& grid, con
     StageTimer timer(kStageExecute, [this] { return Counts(); }, &result.timings);
     RELAYPLAN_ASSIGN_OR_RETURN(plan, ExecuteMission(grid, result.team.tree, admitted.placed, request.order,
                                                     result.team.costs.distance, request.mission, *cache_, stop,
-                                                    &admitted.table));
+                                                    &admitted.table, pool_.get()));
   }
   result.plan = PlanForWholeTeam(std::move(plan), request.robots, admitted.admission);
   {
@@ -261,8 +261,11 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
         run.plan = PlanForWholeTeam(*std::move(plans->pipelined), request.robots, admission);
         run.paper_plan = PlanForWholeTeam(*std::move(plans->paper), request.robots, admission);
       } else {
+        // One strategy alone (timings given): its two PIPELINED simulations
+        // share the pool; inside AUTO the pool runs the strategies.
         absl::StatusOr<Plan> plan = ExecuteMission(grid, result.tree, placed, run.order, result.costs.distance,
-                                                   mission, *cache_, stop, table);
+                                                   mission, *cache_, stop, table,
+                                                   timings != nullptr ? pool_.get() : nullptr);
         if (!plan.ok()) {
           run.status = plan.status();
           return run;

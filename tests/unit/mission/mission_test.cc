@@ -4,7 +4,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/comm/line_of_sight_model.h"
+#include "core/common/thread_pool.h"
 #include "core/fmm/field_cache.h"
+#include "core/grid/scenarios.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/mission/executor.h"
 #include "core/mission/lower_bound.h"
@@ -170,6 +172,65 @@ TEST(MissionTest, MostChainsOpensTwoClustersAtOnce) {
   request.mission.execution = ExecutionMode::kPipelined;
   ASSERT_OK_AND_ASSIGN(PlanResult pipelined, PlanAndValidate(grid, request, cache));
   EXPECT_DOUBLE_EQ(pipelined.plan.mission_time_s, 125.0);
+}
+
+// The same plan whether PIPELINED's two simulations run one after the other
+// on one Travel or side by side on a pool (each on its own Travel), to the
+// bit: graph, time stamps, paths, services, bound.
+void ExpectSamePlan(const Plan& a, const Plan& b) {
+  EXPECT_EQ(a.mission_time_s, b.mission_time_s);
+  EXPECT_EQ(a.lower_bound_s, b.lower_bound_s);
+  EXPECT_EQ(a.relays_used, b.relays_used);
+  EXPECT_EQ(a.total_distance_m, b.total_distance_m);
+  EXPECT_EQ(a.execution, b.execution);
+  ASSERT_EQ(a.tasks.size(), b.tasks.size());
+  for (size_t i = 0; i < a.tasks.size(); ++i) {
+    const Task& x = a.tasks[i];
+    const Task& y = b.tasks[i];
+    EXPECT_TRUE(x.robot == y.robot && x.kind == y.kind && x.start_s == y.start_s && x.end_s == y.end_s &&
+                x.depends_on == y.depends_on && x.path == y.path && x.position == y.position && x.goal == y.goal)
+        << "task " << i;
+  }
+  ASSERT_EQ(a.services.size(), b.services.size());
+  for (size_t i = 0; i < a.services.size(); ++i) {
+    EXPECT_TRUE(a.services[i].goal == b.services[i].goal && a.services[i].task == b.services[i].task &&
+                a.services[i].start_s == b.services[i].start_s && a.services[i].end_s == b.services[i].end_s)
+        << "service " << i;
+  }
+}
+
+TEST(MissionTest, SimulationsSideBySideGiveTheSamePlan) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  PlanRequest request;
+  request.base_station = DefaultBaseStation("centre").value();
+  const std::vector<Point2> goals = RandomReachableGoals(grid, request.base_station, 80, 3);
+  for (size_t i = 0; i < goals.size(); ++i) request.goals.push_back({absl::StrCat("g", i), goals[i]});
+  request.robots = Team(12, request.base_station);
+  ThreadPool pool(1);
+  for (const Strategy strategy : {Strategy::kS1ClusterDistance, Strategy::kC1RelayLevelLowestChains}) {
+    request.strategy = strategy;
+    ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, cache));
+    const auto execute = [&](ThreadPool* helpers) {
+      return ExecuteMission(grid, result.tree, request.robots, result.order, result.costs.distance, request.mission,
+                            cache, StopCondition(), nullptr, helpers);
+    };
+    ASSERT_OK_AND_ASSIGN(const Plan alone, execute(nullptr));
+    ASSERT_OK_AND_ASSIGN(const Plan side_by_side, execute(&pool));
+    ExpectSamePlan(alone, side_by_side);
+    ExpectSamePlan(alone, result.plan);
+    ASSERT_OK_AND_ASSIGN(const MissionPlans both_alone,
+                         ExecuteMissionBothModes(grid, result.tree, request.robots, result.order,
+                                                 result.costs.distance, request.mission, cache));
+    ASSERT_OK_AND_ASSIGN(const MissionPlans both_pool,
+                         ExecuteMissionBothModes(grid, result.tree, request.robots, result.order,
+                                                 result.costs.distance, request.mission, cache, StopCondition(),
+                                                 nullptr, &pool));
+    ExpectSamePlan(*both_alone.pipelined, *both_pool.pipelined);
+    ExpectSamePlan(*both_alone.paper, *both_pool.paper);
+    ExpectSamePlan(*both_alone.pipelined, alone);
+    EXPECT_EQ(both_alone.paper->lower_bound_s, alone.lower_bound_s);
+  }
 }
 
 TEST(MissionTest, RobotsThatCannotReachTheBaseStationStayIdle) {
