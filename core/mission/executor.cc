@@ -1122,12 +1122,13 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
   // simulations run one after the other on one Travel (they share paths);
   // with one they may run side by side, each on its own Travel (a Travel
   // is not thread-safe; its answers do not depend on what it holds).
+  const bool side_by_side = pipelined && pool != nullptr && pool->workers() > 0;
   std::optional<Travel> travels[2];
   travels[0].emplace(grid, cache, stop, *table);
-  if (pipelined && pool != nullptr) travels[1].emplace(grid, cache, stop, *table);
+  if (side_by_side) travels[1].emplace(grid, cache, stop, *table);
   MissionCandidates candidates[2];
   RELAYPLAN_RETURN_IF_ERROR(
-      ParallelFor(pool, pipelined ? 2 : 1, /*threads=*/2, [&](int k) -> absl::Status {
+      ParallelFor(side_by_side ? pool : nullptr, pipelined ? 2 : 1, /*threads=*/2, [&](int k) -> absl::Status {
         Travel& travel = travels[k].has_value() ? *travels[k] : *travels[0];
         Mission mission(grid, tree, robots, order, cluster_distance, options, stop, travel,
                         k == 0 ? Dispatching::kAtFreeing : Dispatching::kLookahead);
