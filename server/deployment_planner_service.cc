@@ -9,6 +9,7 @@
 #include "absl/strings/str_format.h"
 #include "core/common/allocator_tuning.h"
 #include "core/common/status_macros.h"
+#include "google/protobuf/arena.h"
 #include "grpcpp/grpcpp.h"
 #include "proto/api/field_violations.h"
 #include "proto/api/order_conversion.h"
@@ -160,7 +161,9 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
       return scope.Finish(absl::InvalidArgumentError("the request bytes do not parse as a " +
                                                      Request::descriptor()->full_name() + " message"));
     }
-    Response response;
+    // On an arena: a plan's ~10^5 path points are allocated and freed at once.
+    google::protobuf::Arena arena;
+    Response& response = *google::protobuf::Arena::CreateMessage<Response>(&arena);
     const grpc::Status status = scope.Finish((this->*work)(context, request, response, scope));
     if (status.ok()) stream.Write(response);  // false only when the caller has gone
     return status;
@@ -230,8 +233,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                         AllocateResult result,
                         api::WithFieldViolation(deps_.pipeline->Allocate(*call.map.grid, call.request, stop)));
                     api::AppendTimings(result.timings, metrics);
-                    *response.mutable_plan() =
-                        api::ToProto(result.plan, result.team.tree, call.request.order.strategy);
+                    api::ToProto(result.plan, result.team.tree, call.request.order.strategy, *response.mutable_plan());
                     return absl::OkStatus();
                   });
   }
@@ -249,7 +251,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                     *response.mutable_tree() = api::ToProto(result.tree);
                     *response.mutable_order() =
                         api::ToProto(result.order, result.tree, result.costs.distance, result.removed_clusters);
-                    *response.mutable_plan() = api::ToProto(result.plan, result.tree, result.strategy);
+                    api::ToProto(result.plan, result.tree, result.strategy, *response.mutable_plan());
                     response.set_chosen_strategy(api::ToProto(result.strategy));
                     response.set_chosen_execution(api::ToProto(result.execution));
                     response.set_automatic(result.automatic);

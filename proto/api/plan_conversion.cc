@@ -118,6 +118,12 @@ relayplan::v1::RobotExclusionReason ToProto(RobotExclusion exclusion) {
 
 relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy strategy) {
   relayplan::v1::Plan out;
+  ToProto(plan, tree, strategy, out);
+  return out;
+}
+
+void ToProto(const Plan& plan, const RelayTree& tree, Strategy strategy, relayplan::v1::Plan& out) {
+  out.Clear();
   out.set_map_digest(plan.map_digest);
   out.set_strategy(ToProto(strategy));
   const auto goal_id = [&tree](int goal) -> std::string {
@@ -199,7 +205,6 @@ relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy st
   out.set_lower_bound_s(plan.lower_bound_s);
   out.set_relays_used(plan.relays_used);
   out.set_total_distance_m(plan.total_distance_m);
-  return out;
 }
 
 absl::StatusOr<Plan> FromProto(const relayplan::v1::Plan& plan) {

@@ -39,6 +39,9 @@ namespace relayplan::api {
 // and excluded_robots (those that take no part, with their reason; a robot
 // not reaching the BS without one is UNREACHABLE).
 [[nodiscard]] relayplan::v1::Plan ToProto(const Plan& plan, const RelayTree& tree, Strategy strategy);
+// The same written into `out` (cleared first), so that a message on an arena
+// (the server's responses) is filled in place instead of copied into.
+void ToProto(const Plan& plan, const RelayTree& tree, Strategy strategy, relayplan::v1::Plan& out);
 
 // The core plan of a wire plan (robot and goal references by index; derived
 // fields ignored). InvalidArgument naming the field ("plan.robots[2]
