@@ -50,8 +50,8 @@ struct TaskTimes {
 // same role and cluster merged; an idle stay to the mission end), its
 // distance_m and total_distance_m, each service's start and end (from its
 // SERVE task, Service::task), the services' order (start, then goal) and
-// mission_time_s (the last service end). Robots that do not reach the BS keep
-// no segments. FailedPrecondition when a service names no SERVE task.
+// mission_time_s (the last service end) and relays_used (robots with a HOLD
+// task). Robots that do not reach the BS keep no segments. FailedPrecondition when a service names no SERVE task.
 // `go_lengths`: as for NominalDurations (per task of plan.tasks).
 [[nodiscard]] absl::Status DeriveScheduleFromTasks(Plan& plan, absl::Span<const double> go_lengths = {});
 
