@@ -9,7 +9,9 @@ repr of the double) and a SHA-256 of each returned plan (the whole task graph, s
   plan_golden.py RELAYCTL > now.txt            # print
   plan_golden.py RELAYCTL --check GOLDEN.txt   # compare, exit 1 on any difference
 
-The golden file beside this script was made with the tree before the executor's speed-ups (issue 11).
+The golden file beside this script (plan_golden.txt) was made with main 8a61420, the tree before the
+executor's speed-ups of issue 11 (its mission times are also those of f767934, before the relays_used
+rename changed the plans' JSON). Regenerate it only for a change that is meant to change plans.
 """
 import argparse
 import hashlib
