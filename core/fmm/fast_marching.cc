@@ -10,6 +10,13 @@
 #include "absl/strings/str_cat.h"
 #include "core/fmm/path_descent.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#define RELAYPLAN_FMM_SSE2 1
+#else
+#define RELAYPLAN_FMM_SSE2 0
+#endif
+
 namespace relayplan {
 namespace {
 
@@ -368,23 +375,32 @@ absl::Status FastMarcher::EnsureFrozen(absl::Span<const CellIndex> targets, cons
     if (!IsFrozenPadded(p)) box.Add(p, padded_width_);  // blocked cells count as frozen
   }
   if (!box.empty()) GrowWindow(box.row_lo - 2, box.row_hi + 2, box.col_lo - 2, box.col_hi + 2);
-  return domain_->uniform() ? March<true, false>(*padded, stop) : March<false, false>(*padded, stop);
+  return domain_->uniform() ? March<true, false, true>(*padded, stop) : March<false, false, true>(*padded, stop);
 }
 
 absl::Status FastMarcher::EnsureAnyFrozen(absl::Span<const CellIndex> targets, const StopCondition& stop) {
   absl::StatusOr<std::vector<int64_t>> padded = PaddedTargets(targets);
   if (!padded.ok()) return padded.status();
   if (complete_ || padded->empty()) return absl::OkStatus();
-  return domain_->uniform() ? March<true, true>(*padded, stop) : March<false, true>(*padded, stop);
+  return domain_->uniform() ? March<true, true, true>(*padded, stop) : March<false, true, true>(*padded, stop);
 }
 
 absl::Status FastMarcher::Complete(const StopCondition& stop) {
   if (complete_) return absl::OkStatus();
   GrowWindow(0, padded_height_, 0, padded_width_);
-  return domain_->uniform() ? March<true, false>({}, stop) : March<false, false>({}, stop);
+  return domain_->uniform() ? March<true, false, true>({}, stop) : March<false, false, true>({}, stop);
 }
 
-template <bool kUniform, bool kAny>
+namespace fmm_internal {
+absl::Status CompleteWithScalarUpdates(FastMarcher& march) {
+  if (march.complete_) return absl::OkStatus();
+  march.GrowWindow(0, march.padded_height_, 0, march.padded_width_);
+  return march.domain_->uniform() ? march.March<true, false, false>({}, StopCondition())
+                                  : march.March<false, false, false>({}, StopCondition());
+}
+}  // namespace fmm_internal
+
+template <bool kUniform, bool kAny, bool kVector>
 absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCondition& stop) {
   const float uniform_cost = static_cast<float>(domain_->resolution());
   const int64_t bucket_mask = static_cast<int64_t>(buckets_.size()) - 1;
@@ -441,6 +457,61 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     };
     return update(lc - 1, w) && update(lc + 1, w) && update(lc - w, 1) && update(lc + w, 1);
   };
+#if RELAYPLAN_FMM_SSE2
+  // The same four updates with the uniform speed, computed side by side: the
+  // 3 x 3 values around the popped cell hold every neighbour and every
+  // neighbour's other-axis pair, and each lane performs exactly the scalar
+  // operations of SolveQuadratic (IEEE single precision, no fused
+  // multiply-add), so the values are bit for bit the scalar ones; only the
+  // lanes that lower their neighbour go through `relax`, in the scalar order
+  // W, E, S, N. This replaces four data-dependent branches a pop by one.
+  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  const __m128 step = _mm_set1_ps(uniform_cost);
+  const __m128 two_step_squared = _mm_set1_ps(2.0f * uniform_cost * uniform_cost);
+  const __m128 half = _mm_set1_ps(0.5f);
+  const __m128 impassable = _mm_set1_ps(kImpassableValue);
+  const __m128 window_edge = _mm_set1_ps(kWindowEdge);
+  const auto update_neighbours_uniform = [&](int64_t lc, float v) {
+    const float* below = t + lc - w;
+    const float* row = t + lc;
+    const float* above = t + lc + w;
+    const __m128 raw = _mm_setr_ps(row[-1], row[1], below[0], above[0]);
+    if (_mm_movemask_ps(_mm_cmpeq_ps(raw, window_edge)) != 0) return false;
+    const __m128 magnitude = _mm_and_ps(raw, abs_mask);
+    const __m128 other = _mm_min_ps(_mm_and_ps(_mm_setr_ps(below[-1], below[1], below[-1], above[-1]), abs_mask),
+                                    _mm_and_ps(_mm_setr_ps(above[-1], above[1], below[1], above[1]), abs_mask));
+    const __m128 value = _mm_set1_ps(v);
+    const __m128 lo = _mm_min_ps(value, other);
+    const __m128 hi = _mm_max_ps(value, other);
+    const __m128 gap = _mm_sub_ps(hi, lo);
+    const __m128 one_sided = _mm_add_ps(lo, step);
+    const __m128 root = _mm_sqrt_ps(_mm_sub_ps(two_step_squared, _mm_mul_ps(gap, gap)));
+    const __m128 two_sided = _mm_mul_ps(half, _mm_add_ps(_mm_add_ps(lo, hi), root));
+    const __m128 use_one_sided = _mm_cmpge_ps(gap, step);
+    const __m128 candidate = _mm_max_ps(
+        _mm_or_ps(_mm_and_ps(use_one_sided, one_sided), _mm_andnot_ps(use_one_sided, two_sided)), value);
+    int lower = _mm_movemask_ps(
+        _mm_and_ps(_mm_cmplt_ps(candidate, magnitude), _mm_cmpneq_ps(magnitude, impassable)));
+    if (lower == 0) return true;
+    alignas(16) float candidates[4];
+    alignas(16) float raws[4];
+    _mm_store_ps(candidates, candidate);
+    _mm_store_ps(raws, raw);
+    const int64_t offsets[4] = {-1, 1, -w, w};
+    do {
+      const int k = std::countr_zero(static_cast<unsigned>(lower));
+      lower &= lower - 1;
+      relax(lc + offsets[k], raws[k], std::fabs(raws[k]), candidates[k]);
+    } while (lower != 0);
+    return true;
+  };
+#endif
+  const auto update = [&](int64_t lc, float v) {
+#if RELAYPLAN_FMM_SSE2
+    if constexpr (kUniform && kVector) return update_neighbours_uniform(lc, v);
+#endif
+    return update_neighbours(lc, v);
+  };
 
   while (entries_ > 0) {
     std::vector<int32_t>& slot = buckets_[static_cast<size_t>(current_bucket_ & bucket_mask)];
@@ -452,7 +523,7 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
       if (static_cast<int64_t>(v * inverse_width) != current_bucket_) continue;  // stale
       t[lc] = v;
       ++pops_;
-      while (!update_neighbours(lc, v)) {
+      while (!update(lc, v)) {
         lc = GrowAround(lc);
         refresh();
       }

@@ -88,9 +88,14 @@
 
 namespace relayplan {
 
+class FastMarcher;
 namespace fmm_internal {
 class DescentSteps;  // fast_marching.cc: reads a field's window for path_descent.h
-}
+// FastMarcher::Complete with the neighbour updates one at a time (the code
+// the four-at-a-time updates replace), for the test that they agree bit for
+// bit.
+[[nodiscard]] absl::Status CompleteWithScalarUpdates(FastMarcher& march);
+}  // namespace fmm_internal
 
 // See the file comment. Tests check these on the default map, random
 // obstacle maps and obstacle-free grids.
@@ -162,6 +167,7 @@ class FastMarcher {
   friend class DescentMap;  // read the window directly (path_descent.h)
   friend class DescentTree;
   friend class fmm_internal::DescentSteps;
+  friend absl::Status fmm_internal::CompleteWithScalarUpdates(FastMarcher& march);
 
   FastMarcher(FastMarcher&&) noexcept = default;
   FastMarcher& operator=(FastMarcher&&) noexcept = default;
@@ -229,7 +235,9 @@ class FastMarcher {
   void Finish();
   // Marches until every target (kAny: one target) is frozen; no targets:
   // to the end.
-  template <bool kUniform, bool kAny>
+  // kVector: the uniform speed's neighbour updates four at a time (the same
+  // values; false only for the test that checks so).
+  template <bool kUniform, bool kAny, bool kVector>
   absl::Status March(absl::Span<const int64_t> targets, const StopCondition& stop);
   // Padded targets, InvalidArgument for one outside the map.
   absl::StatusOr<std::vector<int64_t>> PaddedTargets(absl::Span<const CellIndex> targets) const;

@@ -4,6 +4,7 @@
 // large scenario. Counters: mission time, stage milliseconds.
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <string>
@@ -19,6 +20,8 @@
 #include "core/comm/line_of_sight_model.h"
 #include "core/common/parallel_for.h"
 #include "core/travel/travel_table.h"
+#include "core/fmm/fast_marching.h"
+#include "core/fmm/path_descent.h"
 
 namespace relayplan {
 namespace {
@@ -152,6 +155,86 @@ double BreadthFirstFloorMs(const OccupancyGrid& grid, absl::Span<const CellIndex
   });
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
+
+// One breadth-first pass per source on the calling thread (the floor of one
+// march), CPU seconds.
+double BreadthFirstFloorCpuSeconds(const OccupancyGrid& grid, absl::Span<const CellIndex> sources) {
+  const double before = CpuSeconds();
+  (void)BreadthFirstFloorMs(grid, sources, 1);
+  return CpuSeconds() - before;
+}
+
+// The travel table of the large grid (2000 goals, range 10 m; smoke: a 300 x
+// 300 crop with 50 goals) on one thread, CPU time, with the same number of
+// breadth-first passes measured in the same run: `table_over_bfs` is the
+// issue's ratio without the second thread's noise. Arg: 0 the whole table,
+// 1 only the marches (values, no descent trees), 2 only the descent trees of
+// marched fields (the marches are done before the timed loop; first 8 anchors).
+struct LargeTableInputs {
+  OccupancyGrid grid;
+  RelayTree tree;
+};
+const LargeTableInputs& LargeTable() {
+  static const LargeTableInputs* inputs = [] {
+    OccupancyGrid grid = Smoke() ? benchmarking::LargeScenarioCrop(300) : MakeLargeScenarioGrid(1);
+    const Point2 bs = NearestFreeToCentre(grid);
+    RelayTreeRequest request{bs, {}};
+    const std::vector<Point2> positions = RandomReachableGoals(grid, bs, Smoke() ? 50 : 2000, 1);
+    for (size_t i = 0; i < positions.size(); ++i) request.goals.push_back({absl::StrCat("g", i), positions[i]});
+    FieldCache cache;
+    RelayTree tree = BuildRelayTree(grid, request, LineOfSightModel::Create(10.0).value(), cache).value();
+    return new LargeTableInputs{std::move(grid), std::move(tree)};
+  }();
+  return *inputs;
+}
+
+void BM_TravelTableLarge(benchmark::State& state) {
+  const LargeTableInputs& in = LargeTable();
+  const std::vector<CellIndex> anchors = TravelTable::AnchorsOf(in.tree);
+  const std::vector<CellIndex> points = TravelTable::PointsOf(in.tree);
+  const auto domain = SpeedGrid::Uniform(in.grid);
+  const int part = static_cast<int>(state.range(0));
+  const size_t sample = std::min<size_t>(anchors.size(), 8);
+  std::vector<FastMarcher> marched;
+  if (part == 2) {
+    for (size_t a = 0; a < sample; ++a) {
+      marched.push_back(FastMarcher::Create(domain, {anchors[a]}).value());
+      (void)marched.back().EnsureFrozen(points);
+    }
+  }
+  std::vector<int32_t> scratch(static_cast<size_t>(in.grid.cell_count()), 0);
+  double cpu_s = 0.0;
+  int64_t tree_cells = 0;
+  for (auto _ : state) {
+    const double before = CpuSeconds();
+    if (part == 0) {
+      FieldCache cache;
+      auto table = ComputeTravelTable(in.grid, in.tree, cache, 1);
+      benchmark::DoNotOptimize(table);
+    } else if (part == 1) {
+      for (size_t a = 0; a < sample; ++a) {
+        auto march = FastMarcher::Create(domain, {anchors[a]});
+        benchmark::DoNotOptimize(march->EnsureFrozen(points));
+      }
+    } else {
+      tree_cells = 0;
+      for (const FastMarcher& march : marched) {
+        auto tree = DescentTree::Build(march, points, &scratch);
+        tree_cells += tree->tree_cells();
+      }
+    }
+    cpu_s = CpuSeconds() - before;
+  }
+  const size_t passes = part == 0 ? anchors.size() : sample;
+  const double bfs_s = BreadthFirstFloorCpuSeconds(in.grid, absl::MakeConstSpan(anchors).first(passes));
+  state.counters["anchors"] = static_cast<double>(anchors.size());
+  state.counters["points"] = static_cast<double>(points.size());
+  state.counters["cpu_ms_per_anchor"] = cpu_s * 1e3 / static_cast<double>(passes);
+  state.counters["bfs_ms_per_anchor"] = bfs_s * 1e3 / static_cast<double>(passes);
+  state.counters["table_over_bfs"] = cpu_s / bfs_s;
+  if (part == 2) state.counters["tree_cells_per_anchor"] = static_cast<double>(tree_cells) / passes;
+}
+BENCHMARK(BM_TravelTableLarge)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The large scenario on a grid (a crop of the large grid, or all of it).
 void LargeScenario(benchmark::State& state, const OccupancyGrid& grid, int goals, int robots) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -14,6 +15,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/status_matchers.h"
+#include "tests/testing/random_maps.h"
 #include "tests/unit/fmm/fmm_test_maps.h"
 
 namespace relayplan {
@@ -80,6 +82,50 @@ TEST(FastMarchingTest, MatchesHeapReferenceOnRandomMaps) {
     ASSERT_OK_AND_ASSIGN(const std::vector<double> ref, ReferenceFastMarching(grid, {source}));
     ExpectMatchesReference(t, ref);
   }
+}
+
+// The uniform speed's four-at-a-time neighbour updates against the scalar
+// ones they replace: the same values bit for bit and the same pops, on
+// random maps (tests/testing/random_maps.h, several sources, partial marches
+// resumed), an obstacle-heavy grid and the default map.
+void ExpectVectorUpdatesEqualScalar(const OccupancyGrid& grid, std::vector<CellIndex> sources) {
+  const auto domain = SpeedGrid::Uniform(grid);
+  ASSERT_OK_AND_ASSIGN(FastMarcher scalar, FastMarcher::Create(domain, sources));
+  ASSERT_OK(fmm_internal::CompleteWithScalarUpdates(scalar));
+  ASSERT_OK_AND_ASSIGN(FastMarcher vector, FastMarcher::Create(domain, sources));
+  // Partly, then to the end: also exercises the window's growth.
+  CellIndex target = grid.cell_count() - 1;
+  while (target > 0 && grid.IsBlocked(target)) --target;
+  ASSERT_OK(vector.EnsureAnyFrozen({target, sources[0]}));
+  ASSERT_OK(vector.EnsureFrozen({target}));
+  ASSERT_OK(vector.Complete());
+  const std::vector<float> a = scalar.FrozenValues();
+  const std::vector<float> b = vector.FrozenValues();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(std::bit_cast<uint32_t>(a[i]), std::bit_cast<uint32_t>(b[i])) << "cell " << i;
+  }
+  EXPECT_EQ(scalar.pops(), vector.pops());
+}
+
+TEST(FastMarchingTest, VectorUpdatesEqualScalarUpdatesBitForBit) {
+  std::mt19937 rng(16);
+  for (int round = 0; round < 40; ++round) {
+    const OccupancyGrid grid = *OccupancyGrid::Create(testing::RandomBlockMap(rng, 1 + round * 2));
+    std::vector<CellIndex> sources;
+    for (int k = 0; k < 1 + round % 3; ++k) {
+      CellIndex s = static_cast<CellIndex>(rng() % grid.cell_count());
+      while (grid.IsBlocked(s)) s = (s + 1) % grid.cell_count();
+      sources.push_back(s);
+    }
+    ExpectVectorUpdatesEqualScalar(grid, sources);
+  }
+  const OccupancyGrid dense = testing::RandomObstacleGrid(400, 300, 0.05, 5, 0.35, 9);
+  CellIndex s = dense.Index(200, 150);
+  while (dense.IsBlocked(s)) ++s;
+  ExpectVectorUpdatesEqualScalar(dense, {s});
+  const OccupancyGrid& office = DefaultMap();
+  ExpectVectorUpdatesEqualScalar(office, {office.Index(*office.WorldToCell(*DefaultBaseStation("centre")))});
 }
 
 TEST(FastMarchingTest, MatchesHeapReferenceOnOfficeMapAndLargeRandomMap) {
