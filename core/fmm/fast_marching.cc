@@ -475,6 +475,8 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     const float* below = t + lc - w;
     const float* row = t + lc;
     const float* above = t + lc + w;
+    _mm_prefetch(reinterpret_cast<const char*>(above + 2 * w), _MM_HINT_T0);
+    _mm_prefetch(reinterpret_cast<const char*>(below - 2 * w), _MM_HINT_T0);
     const __m128 raw = _mm_setr_ps(row[-1], row[1], below[0], above[0]);
     if (_mm_movemask_ps(_mm_cmpeq_ps(raw, window_edge)) != 0) return false;
     const __m128 magnitude = _mm_and_ps(raw, abs_mask);
