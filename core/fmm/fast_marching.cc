@@ -623,6 +623,9 @@ class DescentSteps {
            (p % field_.padded_width_ - field_.col_begin_);
   }
   bool Blocked(int64_t p) const { return blocked_[p] != 0; }
+  // The padded and local index offsets of step `code` (1-8).
+  int64_t PaddedStep(uint8_t code) const { return step_padded_[code - 1]; }
+  int64_t LocalStep(uint8_t code) const { return step_local_[code - 1]; }
 
  private:
   float Value(int64_t local) const {
@@ -733,11 +736,14 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     node_of[static_cast<size_t>(start)] = static_cast<int32_t>(++next_node);
     visited.push_back(start);
     CellIndex c = start;
+    int64_t local = steps.Local(p);  // then followed step by step, without divisions
     int32_t length = 0;
     while (code != kSourceCode) {
       if (code > 8 || length > cells) return absl::InternalError("a descent found no lower neighbour");
       const Step& step = kSteps[code - 1];
       c += step.dy * w + step.dx;
+      p += steps.PaddedStep(code);
+      local += steps.LocalStep(code);
       codes.push_back(code);
       ++length;
       const int32_t seen = node_of[static_cast<size_t>(c)];
@@ -749,8 +755,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       }
       node_of[static_cast<size_t>(c)] = static_cast<int32_t>(++next_node);
       visited.push_back(c);
-      p = padded(c);
-      if (!steps.CodeOf(p, steps.Local(p), &code)) return absl::InternalError("a descent left the frozen cells");
+      if (!steps.CodeOf(p, local, &code)) return absl::InternalError("a descent left the frozen cells");
     }
     tree.segments_[static_cast<size_t>(segment)].steps = length;
   }
