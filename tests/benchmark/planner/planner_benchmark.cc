@@ -169,7 +169,9 @@ double BreadthFirstFloorCpuSeconds(const OccupancyGrid& grid, absl::Span<const C
 // breadth-first passes measured in the same run: `table_over_bfs` is the
 // issue's ratio without the second thread's noise. Arg: 0 the whole table,
 // 1 only the marches (values, no descent trees), 2 only the descent trees of
-// marched fields (the marches are done before the timed loop; first 8 anchors).
+// marched fields (the marches are done before the timed loop; first 8 anchors),
+// 3 the whole table on two threads (CPU seconds of both, against one thread's
+// breadth-first passes: what the second thread costs beyond the work).
 struct LargeTableInputs {
   OccupancyGrid grid;
   RelayTree tree;
@@ -207,9 +209,9 @@ void BM_TravelTableLarge(benchmark::State& state) {
   int64_t tree_cells = 0;
   for (auto _ : state) {
     const double before = CpuSeconds();
-    if (part == 0) {
+    if (part == 0 || part == 3) {
       FieldCache cache;
-      auto table = ComputeTravelTable(in.grid, in.tree, cache, 1);
+      auto table = ComputeTravelTable(in.grid, in.tree, cache, part == 0 ? 1 : 2);
       benchmark::DoNotOptimize(table);
     } else if (part == 1) {
       for (size_t a = 0; a < sample; ++a) {
@@ -225,7 +227,7 @@ void BM_TravelTableLarge(benchmark::State& state) {
     }
     cpu_s = CpuSeconds() - before;
   }
-  const size_t passes = part == 0 ? anchors.size() : sample;
+  const size_t passes = part == 0 || part == 3 ? anchors.size() : sample;
   const double bfs_s = BreadthFirstFloorCpuSeconds(in.grid, absl::MakeConstSpan(anchors).first(passes));
   state.counters["anchors"] = static_cast<double>(anchors.size());
   state.counters["points"] = static_cast<double>(points.size());
@@ -234,7 +236,7 @@ void BM_TravelTableLarge(benchmark::State& state) {
   state.counters["table_over_bfs"] = cpu_s / bfs_s;
   if (part == 2) state.counters["tree_cells_per_anchor"] = static_cast<double>(tree_cells) / passes;
 }
-BENCHMARK(BM_TravelTableLarge)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TravelTableLarge)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The large scenario on a grid (a crop of the large grid, or all of it).
 void LargeScenario(benchmark::State& state, const OccupancyGrid& grid, int goals, int robots) {
