@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <utility>
 #include <vector>
 
 #include "core/fmm/fast_marching.h"
+#include "core/fmm/obstacle_distance.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/random_maps.h"
 #include "tests/testing/status_matchers.h"
 #include "tests/unit/fmm/fmm_test_maps.h"
 
@@ -189,6 +192,38 @@ TEST(DescentTreeTest, GivesDescendPathsPathsAndLeavesTheScratchClean) {
     CellIndex far = 0;
     while (grid.IsBlocked(far) || partial.IsFrozen(far)) ++far;
     EXPECT_THAT(DescentTree::Build(partial, {far}), StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr("not frozen")));
+  }
+}
+
+// The clearance field (speed = distance to obstacles, impassable where it is
+// 0), whose descents are the Voronoi paths: tree and map steps equal
+// DescendPath's, which reads passability from the domain, on random maps
+// (tests/testing/random_maps.h) with many narrow gaps.
+TEST(DescentTreeTest, ClearanceFieldsGiveDescendPathsPaths) {
+  std::mt19937 rng(61);
+  for (int round = 0; round < 12; ++round) {
+    const OccupancyGrid grid = *OccupancyGrid::Create(testing::RandomBlockMap(rng, 10 + round * 4));
+    ASSERT_OK_AND_ASSIGN(const std::vector<float> speed, ClearanceSpeed(grid));
+    ASSERT_OK_AND_ASSIGN(auto domain, SpeedGrid::WithSpeed(grid, speed));
+    CellIndex source = static_cast<CellIndex>(rng() % grid.cell_count());
+    while (!domain->IsPassable(source)) source = (source + 1) % grid.cell_count();
+    ASSERT_OK_AND_ASSIGN(FastMarcher field, FastMarcher::Create(domain, {source}));
+    ASSERT_OK(field.Complete());
+    std::vector<CellIndex> starts;
+    for (CellIndex c = round % 5; c < grid.cell_count(); c += 5) starts.push_back(c);
+    ASSERT_OK_AND_ASSIGN(const DescentTree tree, DescentTree::Build(field, starts));
+    const DescentMap map = DescentMap::Build(field);
+    for (const CellIndex start : starts) {
+      absl::StatusOr<GridPath> expected = DescendPath(grid, field, start);
+      if (!expected.ok()) {
+        EXPECT_FALSE(tree.DescendFrom(grid, start).ok());
+        continue;
+      }
+      ASSERT_OK_AND_ASSIGN(const GridPath from_tree, tree.DescendFrom(grid, start));
+      ASSERT_OK_AND_ASSIGN(const GridPath from_map, map.DescendFrom(grid, start));
+      ASSERT_EQ(from_tree.cells, expected->cells) << "round " << round << " start " << start;
+      ASSERT_EQ(from_map.cells, expected->cells) << "round " << round << " start " << start;
+    }
   }
 }
 
