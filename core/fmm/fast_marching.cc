@@ -623,6 +623,15 @@ class DescentSteps {
            (p % field_.padded_width_ - field_.col_begin_);
   }
   bool Blocked(int64_t p) const { return blocked_[p] != 0; }
+  // Asks the cache for the three rows around window index `local` (any
+  // index: a prefetch never faults).
+  void Prefetch(int64_t local) const {
+    const float* v = field_.values_.data() + local;
+    const int64_t ww = field_.window_width_;
+    __builtin_prefetch(v - ww);
+    __builtin_prefetch(v);
+    __builtin_prefetch(v + ww);
+  }
   // The padded and local index offsets of step `code` (1-8).
   int64_t PaddedStep(uint8_t code) const { return step_padded_[code - 1]; }
   int64_t LocalStep(uint8_t code) const { return step_local_[code - 1]; }
@@ -670,6 +679,9 @@ DescentMap DescentMap::Build(const FastMarcher& field) {
   }
   return map;
 }
+
+// How far ahead a descent prefetches, in steps.
+constexpr int64_t kPrefetchSteps = 8;
 
 absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::Span<const CellIndex> starts,
                                                std::vector<int32_t>* scratch) {
@@ -744,6 +756,11 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       c += step.dy * w + step.dx;
       p += steps.PaddedStep(code);
       local += steps.LocalStep(code);
+      // A descent is a chain of dependent reads; ask now for the rows a few
+      // steps on in this direction (most steps keep it), whose reads would
+      // otherwise wait for memory one after the other.
+      steps.Prefetch(local + kPrefetchSteps * steps.LocalStep(code));
+      __builtin_prefetch(node_of.data() + c + kPrefetchSteps * (step.dy * w + step.dx), 1);
       codes.push_back(code);
       ++length;
       const int32_t seen = node_of[static_cast<size_t>(c)];
