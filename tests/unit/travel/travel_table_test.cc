@@ -1,18 +1,23 @@
 #include "core/travel/travel_table.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "core/comm/line_of_sight_model.h"
+#include "core/fmm/fast_marching.h"
 #include "core/fmm/field_cache.h"
+#include "core/fmm/path_descent.h"
 #include "core/grid/scenarios.h"
 #include "core/relay/relay_tree_builder.h"
 #include "core/travel/travel_costs.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/testing/random_maps.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan {
@@ -172,6 +177,47 @@ TEST(TravelTableTest, MemoryBudgetRefusesBeforeMarchingOrOnceTheTreesPassIt) {
   options.max_bytes = fixed + table.bytes();
   EXPECT_OK(ComputeTravelTable(grid, tree, fresh, options));
   EXPECT_EQ(MemoryBudgetOf(absl::InvalidArgumentError("x")), std::nullopt);
+}
+
+// The table against the computation it stands for, on random maps
+// (tests/testing/random_maps.h): each anchor's complete field marched with
+// the scalar neighbour updates (fmm_internal::CompleteWithScalarUpdates, the
+// march before the four-at-a-time updates) and descended cell by cell
+// (DescendPath). Distances equal bit for bit, paths cell for cell, with 1
+// and 2 threads, in the cache's fields and in private marches.
+TEST(TravelTableTest, EqualsScalarMarchesAndDescentsOnRandomMaps) {
+  std::mt19937 rng(1616);
+  for (int round = 0; round < 8; ++round) {
+    const OccupancyGrid grid = *OccupancyGrid::Create(testing::RandomBlockMap(rng, 12 + round * 3));
+    CellIndex bs = static_cast<CellIndex>(rng() % grid.cell_count());
+    while (grid.IsBlocked(bs)) bs = (bs + 1) % grid.cell_count();
+    RelayTreeRequest request{grid.CellCentre(bs), {}};
+    const std::vector<Point2> positions = RandomReachableGoals(grid, request.base_station, 40, 100 + round);
+    for (size_t i = 0; i < positions.size(); ++i) request.goals.push_back({absl::StrCat("g", i), positions[i]});
+    FieldCache tree_cache;
+    ASSERT_OK_AND_ASSIGN(const RelayTree tree,
+                         BuildRelayTree(grid, request, LineOfSightModel::Create(4.0).value(), tree_cache));
+    FieldCache roomy;
+    FieldCache tight(FieldCacheOptions{1 << 10});  // private marches
+    ASSERT_OK_AND_ASSIGN(const TravelTable one, ComputeTravelTable(grid, tree, roomy, 1));
+    ASSERT_OK_AND_ASSIGN(const TravelTable two, ComputeTravelTable(grid, tree, tight, 2));
+    ASSERT_EQ(one.points().size(), TravelTable::PointsOf(tree).size());
+    const auto domain = SpeedGrid::Uniform(grid);
+    for (const CellIndex anchor : one.anchors()) {
+      ASSERT_OK_AND_ASSIGN(FastMarcher scalar, FastMarcher::Create(domain, {anchor}));
+      ASSERT_OK(fmm_internal::CompleteWithScalarUpdates(scalar));
+      for (const CellIndex point : one.points()) {
+        ASSERT_EQ(std::bit_cast<uint32_t>(one.Distance(anchor, point)), std::bit_cast<uint32_t>(scalar.Value(point)))
+            << "round " << round << " anchor " << anchor << " point " << point;
+        ASSERT_EQ(std::bit_cast<uint32_t>(two.Distance(anchor, point)), std::bit_cast<uint32_t>(scalar.Value(point)));
+        ASSERT_OK_AND_ASSIGN(const GridPath expected, DescendPath(grid, scalar, point));
+        ASSERT_OK_AND_ASSIGN(const GridPath a, one.Descent(anchor).DescendFrom(grid, point));
+        ASSERT_OK_AND_ASSIGN(const GridPath b, two.Descent(anchor).DescendFrom(grid, point));
+        ASSERT_EQ(a.cells, expected.cells) << "round " << round << " anchor " << anchor << " point " << point;
+        ASSERT_EQ(b.cells, expected.cells);
+      }
+    }
+  }
 }
 
 }  // namespace
