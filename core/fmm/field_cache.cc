@@ -260,8 +260,10 @@ absl::Status Field::Advance(MarchFn&& march) {
     if (marcher_.progress() != progress) {
       marches_.fetch_add(1, std::memory_order_relaxed);
       descent_.reset();  // out of date
+      tree_.reset();
+      std::vector<CellIndex>().swap(tree_starts_);
     }
-    after = marcher_.bytes_held() + (descent_ != nullptr ? descent_->bytes() : 0);
+    after = marcher_.bytes_held() + KeptDescentBytes();
     bytes_.store(after, std::memory_order_relaxed);
     if (marcher_.complete()) complete_.store(true, std::memory_order_release);
   }
@@ -325,18 +327,40 @@ std::shared_ptr<const DescentMap> Field::MakeDescentMap() const {
     descent_ = std::make_shared<const DescentMap>(DescentMap::Build(marcher_));
     descent_progress_ = marcher_.progress();
     map = descent_;
-    bytes_.store(marcher_.bytes_held() + map->bytes(), std::memory_order_relaxed);
+    bytes_.store(marcher_.bytes_held() + KeptDescentBytes(), std::memory_order_relaxed);
   }
   if (march_lock.owns_lock()) march_lock.unlock();
   if (std::shared_ptr<fmm_internal::CacheCore> owner = owner_.lock()) owner->AccountField(key_, this);
   return map;
 }
 
+int64_t Field::KeptDescentBytes() const {
+  return (descent_ != nullptr ? descent_->bytes() : 0) + (tree_ != nullptr ? tree_->bytes() : 0) +
+         static_cast<int64_t>(tree_starts_.capacity() * sizeof(CellIndex));
+}
+
 absl::StatusOr<DescentTree> Field::MakeDescentTree(absl::Span<const CellIndex> starts,
                                                   std::vector<int32_t>* scratch) const {
   std::unique_lock<std::mutex> march_lock(mutex_, std::defer_lock);
   if (!complete()) march_lock.lock();  // the march may not advance while the tree is built
-  return DescentTree::Build(marcher_, starts, scratch);
+  {
+    std::lock_guard<std::mutex> lock(descent_mutex_);
+    if (tree_ != nullptr && tree_progress_ == marcher_.progress() && absl::MakeConstSpan(tree_starts_) == starts) {
+      return *tree_;
+    }
+  }
+  absl::StatusOr<DescentTree> tree = DescentTree::Build(marcher_, starts, scratch);
+  if (!tree.ok()) return tree;
+  {
+    std::lock_guard<std::mutex> lock(descent_mutex_);
+    tree_ = std::make_shared<const DescentTree>(*tree);
+    tree_starts_.assign(starts.begin(), starts.end());
+    tree_progress_ = marcher_.progress();
+    bytes_.store(marcher_.bytes_held() + KeptDescentBytes(), std::memory_order_relaxed);
+  }
+  if (march_lock.owns_lock()) march_lock.unlock();
+  if (std::shared_ptr<fmm_internal::CacheCore> owner = owner_.lock()) owner->AccountField(key_, this);
+  return tree;
 }
 
 absl::StatusOr<GridPath> Field::DescendFrom(const OccupancyGrid& grid, CellIndex start, const StopCondition& stop) {

@@ -125,8 +125,12 @@ class Field {
   [[nodiscard]] std::shared_ptr<const DescentMap> MakeDescentMap() const;
 
   // The descent tree of this field from `starts` (DescentTree::Build,
-  // path_descent.h; not kept). FailedPrecondition when a start is not frozen
-  // yet (EnsureFrozen first); InvalidArgument as DescentTree::Build.
+  // path_descent.h). FailedPrecondition when a start is not frozen yet
+  // (EnsureFrozen first); InvalidArgument as DescentTree::Build. The last
+  // tree is kept, as the descent map is, until the march advances: a call
+  // with the same starts in the same state gets a copy of it instead of a
+  // new build (a warm request's travel table asks each anchor's field for
+  // the same tree again); the field counts its bytes as its own.
   [[nodiscard]] absl::StatusOr<DescentTree> MakeDescentTree(absl::Span<const CellIndex> starts,
                                                             std::vector<int32_t>* scratch = nullptr) const;
 
@@ -156,6 +160,13 @@ class Field {
   mutable std::mutex descent_mutex_;
   mutable std::shared_ptr<const DescentMap> descent_;
   mutable int64_t descent_progress_ = -1;
+  // The last MakeDescentTree, its starts and the progress() it was built at
+  // (the same rules as descent_).
+  mutable std::shared_ptr<const DescentTree> tree_;
+  mutable std::vector<CellIndex> tree_starts_;
+  mutable int64_t tree_progress_ = -1;
+  // Bytes of what the field keeps besides the march. Requires descent_mutex_.
+  int64_t KeptDescentBytes() const;
   mutable std::atomic<int64_t> bytes_{0};
   std::atomic<int64_t> marches_{0};
   const std::weak_ptr<fmm_internal::CacheCore> owner_;

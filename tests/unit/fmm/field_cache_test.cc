@@ -27,6 +27,18 @@ CellIndex FreeNear(const OccupancyGrid& grid, int x, int y) {
   return c;
 }
 
+// The uniform field of `grid` from the free cell near (x, y), from `cache`,
+// and the bytes the cache holds besides it (the domain).
+struct CachedField {
+  std::shared_ptr<Field> field;
+  int64_t domain_bytes = 0;
+};
+absl::StatusOr<CachedField> UniformFieldNear(FieldCache& cache, const OccupancyGrid& grid, int x, int y) {
+  absl::StatusOr<std::shared_ptr<Field>> field = cache.GetField(grid, FreeNear(grid, x, y), SpeedKind::kUniform);
+  if (!field.ok()) return field.status();
+  return CachedField{*field, cache.stats().bytes - (*field)->bytes_held()};
+}
+
 TEST(FieldCacheTest, SameKeyGivesTheSameFieldAndCountsHits) {
   const OccupancyGrid grid = testing::OfficeGrid();
   FieldCache cache;
@@ -142,10 +154,10 @@ TEST(FieldCacheTest, ConcurrentPartialReadsMatchTheFullSolve) {
 
 TEST(FieldCacheTest, PartialFieldsCountOnlyWhatTheyHoldAndGrowthIsAccounted) {
   const OccupancyGrid grid = testing::RandomObstacleGrid(500, 800, 0.05, 3, 0.2, 10);
-  const CellIndex s = FreeNear(grid, 250, 400);
   FieldCache cache;
-  ASSERT_OK_AND_ASSIGN(auto field, cache.GetField(grid, s, SpeedKind::kUniform));
-  const int64_t domain_bytes = cache.stats().bytes - field->bytes_held();
+  ASSERT_OK_AND_ASSIGN(const CachedField cached, UniformFieldNear(cache, grid, 250, 400));
+  const std::shared_ptr<Field>& field = cached.field;
+  const int64_t domain_bytes = cached.domain_bytes;
   ASSERT_OK(field->EnsureFrozen({FreeNear(grid, 260, 405)}));
   const int64_t small = field->bytes_held();
   EXPECT_EQ(cache.stats().bytes, domain_bytes + small);
@@ -162,10 +174,10 @@ TEST(FieldCacheTest, PartialFieldsCountOnlyWhatTheyHoldAndGrowthIsAccounted) {
 
 TEST(FieldCacheTest, DescentMapIsBuiltOncePerMarchStateAndCounted) {
   const OccupancyGrid grid = testing::RandomObstacleGrid(300, 400, 0.05, 3, 0.2, 11);
-  const CellIndex s = FreeNear(grid, 150, 200);
   FieldCache cache;
-  ASSERT_OK_AND_ASSIGN(auto field, cache.GetField(grid, s, SpeedKind::kUniform));
-  const int64_t domain_bytes = cache.stats().bytes - field->bytes_held();
+  ASSERT_OK_AND_ASSIGN(const CachedField cached, UniformFieldNear(cache, grid, 150, 200));
+  const std::shared_ptr<Field>& field = cached.field;
+  const int64_t domain_bytes = cached.domain_bytes;
   const CellIndex near = FreeNear(grid, 160, 205);
   const CellIndex far = FreeNear(grid, 20, 380);
   ASSERT_OK(field->EnsureFrozen({near}));
@@ -186,6 +198,40 @@ TEST(FieldCacheTest, DescentMapIsBuiltOncePerMarchStateAndCounted) {
   ASSERT_OK(field->Complete());
   const std::shared_ptr<const DescentMap> last = field->MakeDescentMap();
   EXPECT_EQ(field->MakeDescentMap().get(), last.get());
+}
+
+TEST(FieldCacheTest, LastDescentTreeIsKeptPerMarchStateAndStartsAndCounted) {
+  const OccupancyGrid grid = testing::RandomObstacleGrid(300, 400, 0.05, 3, 0.2, 11);
+  FieldCache cache;
+  ASSERT_OK_AND_ASSIGN(const CachedField cached, UniformFieldNear(cache, grid, 150, 200));
+  Field* const field = cached.field.get();
+  const std::vector<CellIndex> starts{FreeNear(grid, 160, 205), FreeNear(grid, 140, 190), FreeNear(grid, 150, 230)};
+  const std::vector<CellIndex> fewer{starts[0], starts[2]};
+  ASSERT_OK(field->EnsureFrozen(starts));
+  const int64_t march_bytes = field->bytes_held();
+  ASSERT_OK_AND_ASSIGN(const DescentTree first, field->MakeDescentTree(starts));
+  const int64_t kept = field->bytes_held() - march_bytes;
+  EXPECT_EQ(cache.stats().bytes, cached.domain_bytes + field->bytes_held());
+  ASSERT_OK_AND_ASSIGN(const DescentTree again, field->MakeDescentTree(starts));  // a copy of the kept one
+  EXPECT_EQ(kept, again.bytes() + static_cast<int64_t>(starts.size() * sizeof(CellIndex)));
+  EXPECT_EQ(field->bytes_held(), march_bytes + kept);
+  ASSERT_OK_AND_ASSIGN(const DescentTree other, field->MakeDescentTree(fewer));  // other starts: built
+  for (const DescentTree* tree : {&first, &again, &other}) {
+    for (const CellIndex start : fewer) {
+      ASSERT_OK_AND_ASSIGN(const GridPath from_tree, tree->DescendFrom(grid, start));
+      ASSERT_OK_AND_ASSIGN(const GridPath from_field, field->DescendFrom(grid, start));
+      EXPECT_EQ(from_tree.cells, from_field.cells);
+    }
+  }
+  EXPECT_EQ(again.tree_cells(), first.tree_cells());
+  EXPECT_LT(other.tree_cells(), first.tree_cells());
+  // The march advances: the kept tree is dropped.
+  ASSERT_OK(field->EnsureFrozen({FreeNear(grid, 20, 380)}));
+  EXPECT_EQ(cache.stats().bytes, cached.domain_bytes + field->bytes_held());
+  const int64_t advanced = field->bytes_held();
+  ASSERT_OK_AND_ASSIGN(const DescentTree after, field->MakeDescentTree(starts));
+  EXPECT_EQ(after.tree_cells(), first.tree_cells());
+  EXPECT_EQ(field->bytes_held(), advanced + kept);
 }
 
 // A march stopped on the last entry of a bucket resumes by freezing that
