@@ -134,8 +134,8 @@ class Field {
   [[nodiscard]] absl::StatusOr<DescentTree> MakeDescentTree(absl::Span<const CellIndex> starts,
                                                             std::vector<int32_t>* scratch = nullptr) const;
 
-  // Heap bytes held now (values, front, queue and the kept descent map; not
-  // the shared domain).
+  // Heap bytes held now (values, front, queue and the kept descent map and
+  // tree; not the shared domain).
   int64_t bytes_held() const { return bytes_.load(std::memory_order_relaxed); }
   // Number of calls that advanced the march (for tests and metrics).
   int64_t marches() const { return marches_.load(std::memory_order_relaxed); }

@@ -184,7 +184,7 @@ TEST(TravelTableTest, MemoryBudgetRefusesBeforeMarchingOrOnceTheTreesPassIt) {
 // the scalar neighbour updates (fmm_internal::CompleteWithScalarUpdates, the
 // march before the four-at-a-time updates) and descended cell by cell
 // (DescendPath). Distances equal bit for bit, paths cell for cell, with 1
-// and 2 threads, in the cache's fields and in private marches.
+// and 2 threads, in the cache's fields (cold and warm) and in private marches.
 TEST(TravelTableTest, EqualsScalarMarchesAndDescentsOnRandomMaps) {
   std::mt19937 rng(1616);
   for (int round = 0; round < 8; ++round) {
@@ -201,6 +201,8 @@ TEST(TravelTableTest, EqualsScalarMarchesAndDescentsOnRandomMaps) {
     FieldCache tight(FieldCacheOptions{1 << 10});  // private marches
     ASSERT_OK_AND_ASSIGN(const TravelTable one, ComputeTravelTable(grid, tree, roomy, 1));
     ASSERT_OK_AND_ASSIGN(const TravelTable two, ComputeTravelTable(grid, tree, tight, 2));
+    // Warm: the cache's fields again, with the descent trees they kept.
+    ASSERT_OK_AND_ASSIGN(const TravelTable warm, ComputeTravelTable(grid, tree, roomy, 2));
     ASSERT_EQ(one.points().size(), TravelTable::PointsOf(tree).size());
     const auto domain = SpeedGrid::Uniform(grid);
     for (const CellIndex anchor : one.anchors()) {
@@ -210,11 +212,14 @@ TEST(TravelTableTest, EqualsScalarMarchesAndDescentsOnRandomMaps) {
         ASSERT_EQ(std::bit_cast<uint32_t>(one.Distance(anchor, point)), std::bit_cast<uint32_t>(scalar.Value(point)))
             << "round " << round << " anchor " << anchor << " point " << point;
         ASSERT_EQ(std::bit_cast<uint32_t>(two.Distance(anchor, point)), std::bit_cast<uint32_t>(scalar.Value(point)));
+        ASSERT_EQ(std::bit_cast<uint32_t>(warm.Distance(anchor, point)), std::bit_cast<uint32_t>(scalar.Value(point)));
         ASSERT_OK_AND_ASSIGN(const GridPath expected, DescendPath(grid, scalar, point));
         ASSERT_OK_AND_ASSIGN(const GridPath a, one.Descent(anchor).DescendFrom(grid, point));
         ASSERT_OK_AND_ASSIGN(const GridPath b, two.Descent(anchor).DescendFrom(grid, point));
         ASSERT_EQ(a.cells, expected.cells) << "round " << round << " anchor " << anchor << " point " << point;
         ASSERT_EQ(b.cells, expected.cells);
+        ASSERT_OK_AND_ASSIGN(const GridPath c, warm.Descent(anchor).DescendFrom(grid, point));
+        ASSERT_EQ(c.cells, expected.cells);
       }
     }
   }
