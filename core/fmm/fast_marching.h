@@ -23,7 +23,9 @@
 // current bucket), so the solver converges to the exact solution of the
 // discrete upwind system above, the same field a heap-ordered FMM computes;
 // δ only trades re-pops for bucket scans, it does not change the result
-// (δ = 4 × the smallest step cost r / F). Why it is exact: an update never
+// (δ = 4 × the smallest step cost r / F). With the uniform speed the four
+// neighbour updates of a pop are computed side by side (SSE2, the same IEEE
+// operations lane by lane: the same values bit for bit as one at a time). Why it is exact: an update never
 // yields less than the popped value, so once bucket k is empty every value
 // below (k + 1)·δ is final (that is what "frozen" means); and when a cell
 // pops, each neighbour is updated from the popped value on that axis and the
