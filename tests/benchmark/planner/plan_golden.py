@@ -11,7 +11,10 @@ repr of the double) and a SHA-256 of each returned plan (the whole task graph, s
 
 The golden file beside this script (plan_golden.txt) was made with main 8a61420, the tree before the
 executor's speed-ups of issue 11 (its mission times are also those of f767934, before the relays_used
-rename changed the plans' JSON). Regenerate it only for a change that is meant to change plans.
+rename changed the plans' JSON), regenerated on branch evalx for the LS strategy: AUTO lists LS among
+its runners-up and picks it in PIPELINED mode (seed 1/2/3: 1800.31 -> 1790.31, 1774.31 -> 1769.74,
+1796.80 -> 1795.01 s); every other line is unchanged. Regenerate it only for a change that is meant to
+change plans.
 """
 import argparse
 import hashlib
