@@ -40,6 +40,9 @@ ABSL_FLAG(int64_t, request_memory_bytes, int64_t{256} << 20,
           "Bound on one request's buffers outside the field cache (the travel table's distances and descent trees, "
           "its marches and scratch), bytes; a request beyond it is INVALID_ARGUMENT with reason LIMIT_EXCEEDED. "
           "0: no bound.");
+ABSL_FLAG(bool, auto_local_search, true,
+          "AUTO also runs LS, the local search over the cluster order (about twice AUTO's time on the default "
+          "scenario for a 0.5-5 % shorter mission); false: AUTO compares the 17 strategies only.");
 ABSL_FLAG(int64_t, map_cache_bytes, int64_t{256} << 20,
           "Bound on the map cache (grids by digest, for the digest handshake), bytes; LRU.");
 ABSL_FLAG(double, drain_delay_s, 1.0,
@@ -115,6 +118,7 @@ int main(int argc, char** argv) {
   options.cache_bytes = absl::GetFlag(FLAGS_cache_bytes);
   options.map_cache_bytes = absl::GetFlag(FLAGS_map_cache_bytes);
   options.request_memory_bytes = absl::GetFlag(FLAGS_request_memory_bytes);
+  options.auto_local_search = absl::GetFlag(FLAGS_auto_local_search);
   options.drain_delay = Seconds(absl::GetFlag(FLAGS_drain_delay_s));
   options.drain_grace = Seconds(absl::GetFlag(FLAGS_drain_grace_s));
   options.tls_cert = absl::GetFlag(FLAGS_tls_cert);

@@ -78,6 +78,7 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Server
   pipeline.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   pipeline.field_cache_bytes = options.cache_bytes;
   pipeline.request_memory_bytes = options.request_memory_bytes;
+  pipeline.auto_local_search = options.auto_local_search;
   server->pipeline_ = std::make_unique<Pipeline>(pipeline);
   server->metrics_ = std::make_unique<ServerMetrics>();
   {

@@ -51,6 +51,9 @@ struct ServerOptions {
   int64_t map_cache_bytes = int64_t{256} << 20;  // grids by digest
   // One request's buffers outside the caches (PipelineOptions); 0: no bound.
   int64_t request_memory_bytes = int64_t{256} << 20;
+  // AUTO also runs LS, the local search (PipelineOptions::auto_local_search):
+  // about 2x AUTO's time for a better plan (README "Beyond the paper").
+  bool auto_local_search = true;
   std::chrono::milliseconds drain_delay{1000};
   std::chrono::milliseconds drain_grace{10000};
   std::string tls_cert;       // PEM file; with tls_key enables TLS

@@ -641,6 +641,25 @@ TEST_F(PlanningTest, ConcurrentMixedLoadWithinTheMemoryBound) {
   }
 }
 
+// --auto_local_search=false: AUTO compares the 17 strategies in both modes
+// only, so LS is neither chosen nor among the runners-up.
+TEST(PlanningAutoOptionsTest, AutoWithoutLocalSearchComparesTheSeventeenStrategiesOnly) {
+  ServerProcess server({"--auto_local_search=false"}, /*metrics=*/false);
+  ASSERT_TRUE(server.ok()) << server.log();
+  auto channel = grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials());
+  const pb::PlanDeploymentRequest request = DefaultScenario(Goals(80), 10, 3, pb::STRATEGY_UNSPECIFIED, true);
+  pb::PlanDeploymentResponse response;
+  auto context = ContextWithDeadline(kCall);
+  const grpc::Status status = pb::DeploymentPlanner::NewStub(channel)->PlanDeployment(context.get(), request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_TRUE(response.automatic());
+  EXPECT_NE(response.chosen_strategy(), pb::STRATEGY_LS_LOCAL_SEARCH);
+  EXPECT_EQ(response.runners_up_size(), 33);  // 17 strategies in both modes, less the chosen pair
+  for (const pb::StrategyOutcome& outcome : response.runners_up()) {
+    EXPECT_NE(outcome.strategy(), pb::STRATEGY_LS_LOCAL_SEARCH);
+  }
+}
+
 TEST(PlanningDrainTest, SigtermDuringLoadFinishesInFlightCallsAndExitsZero) {
   ServerProcess server({"--drain_delay_s=0.3", "--drain_grace_s=20", "--max_concurrent_solves=8"},
                        /*metrics=*/false);
