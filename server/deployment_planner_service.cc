@@ -4,6 +4,7 @@
 #include <chrono>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "absl/strings/str_format.h"
@@ -186,7 +187,12 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
       RELAYPLAN_RETURN_IF_ERROR(solve(call, stop, metrics));
     }
     metrics.set_total_ms(MillisecondsSince(scope.start()));
-    return CheckResponseSize(response.ByteSizeLong(), deps_.max_response_bytes);
+    // A plan with full paths is often small enough with only their corners.
+    constexpr bool kHasPlan = std::is_same_v<Response, relayplan::v1::AllocateResponse> ||
+                              std::is_same_v<Response, relayplan::v1::PlanDeploymentResponse>;
+    const bool corners_would_help = kHasPlan && call.path_detail == PathDetail::kFull;
+    return CheckResponseSize(response.ByteSizeLong(), deps_.max_response_bytes,
+                             corners_would_help ? "path_detail=PATH_DETAIL_CORNERS" : "");
   }
 
   absl::Status DoComputeRelayTree(grpc::ServerContext& context,
@@ -230,6 +236,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                         AllocateResult result,
                         api::WithFieldViolation(deps_.pipeline->Allocate(*call.map.grid, call.request, stop)));
                     api::AppendTimings(result.timings, metrics);
+                    if (call.path_detail == PathDetail::kCorners) KeepPathCorners(result.plan);
                     *response.mutable_plan() =
                         api::ToProto(result.plan, result.team.tree, call.request.order.strategy);
                     return absl::OkStatus();
@@ -246,6 +253,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                                                api::WithFieldViolation(deps_.pipeline->PlanDeployment(
                                                    *call.map.grid, call.request, stop)));
                     api::AppendTimings(result.timings, metrics);
+                    if (call.path_detail == PathDetail::kCorners) KeepPathCorners(result.plan);
                     *response.mutable_tree() = api::ToProto(result.tree);
                     *response.mutable_order() =
                         api::ToProto(result.order, result.tree, result.costs.distance, result.removed_clusters);

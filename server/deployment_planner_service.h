@@ -7,7 +7,10 @@
 // hashed or cached for a refused request. Request bytes that do not parse are
 // INVALID_ARGUMENT; a response larger than max_response_bytes is
 // INVALID_ARGUMENT with ErrorInfo RESPONSE_TOO_LARGE (the transport would
-// otherwise fail it as a bare RESOURCE_EXHAUSTED, which reads as "retry").
+// otherwise fail it as a bare RESOURCE_EXHAUSTED, which reads as "retry"),
+// naming path_detail=PATH_DETAIL_CORNERS (metadata "smaller_with") for a plan
+// sent with full paths. Allocate and PlanDeployment with path_detail CORNERS
+// thin the validated plan's paths to their corners (KeepPathCorners).
 //
 // Each call gets a request id: the client's `x-request-id` metadata when it is
 // 1..128 printable ASCII characters, a fresh one otherwise; it is sent back in

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 #include "absl/status/status.h"
 #include "proto/api/request_limits.h"
@@ -24,7 +25,11 @@ using api::RequestLimits;
 // "maximum" and "response_bytes", and a message saying how to get a smaller
 // one. Checked before sending: the transport would fail the call with a bare
 // RESOURCE_EXHAUSTED, which clients read as "busy, retry".
-[[nodiscard]] absl::Status CheckResponseSize(size_t response_bytes, int64_t max_message_bytes);
+// `smaller_with`: a request option that makes the response smaller
+// ("path_detail=PATH_DETAIL_CORNERS" for a plan with full paths), named first
+// in the message and in metadata "smaller_with"; empty: none applies.
+[[nodiscard]] absl::Status CheckResponseSize(size_t response_bytes, int64_t max_message_bytes,
+                                             std::string_view smaller_with = {});
 
 }  // namespace relayplan::server
 

@@ -47,10 +47,10 @@ absl::Status RunAllocate(const CliFlags& flags) {
 Command AllocateCommand() {
   return {{"allocate"},
           Union({kMapFlags, kRemoteFlags, kRobotFlags},
-                {"tree", "order", "speed-mps", "service-time-s", "execution", "svg", "png", "html"}),
+                {"tree", "order", "speed-mps", "service-time-s", "execution", "path-detail", "svg", "png", "html"}),
           "relayctl allocate (map flags) --tree TREE.json --order ORDER.json (--robots N | --robots-at FILE.csv)\n"
-          "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]\n"
-          "  [--html FILE] [--local | --server HOST:PORT]\n"
+          "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--path-detail full|corners]\n"
+          "  [--json] [--svg FILE] [--png FILE] [--html FILE] [--local | --server HOST:PORT]\n"
           "  assigns robots and executes the order into a time-stamped plan (paper Sect. 5.1)\n",
           RunAllocate};
 }

@@ -37,11 +37,11 @@ usage: relayctl COMMAND [FLAGS]   (relayctl COMMAND --help for details)
   relay-tree  (map flags) --bs ... (goals) [--range-m R] [--json] [--svg FILE] [--png FILE]
   order       (map flags) --tree TREE.json (robots) --strategy S1..S8|C1..C9 [--json]
   allocate    (map flags) --tree TREE.json --order ORDER.json (robots) [--speed-mps V]
-              [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]
-              [--html FILE]
+              [--service-time-s T] [--execution pipelined|paper] [--path-detail full|corners]
+              [--json] [--svg FILE] [--png FILE] [--html FILE]
   plan        (map flags) --bs ... (goals) (robots) [--strategy S1..C9|auto] [--range-m R]
-              [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json]
-              [--svg FILE] [--png FILE] [--html FILE]
+              [--speed-mps V] [--service-time-s T] [--execution pipelined|paper]
+              [--path-detail full|corners] [--json] [--svg FILE] [--png FILE] [--html FILE]
               (--html: the plan viewer, one self-contained page with a time slider)
   simulate    (map flags) --plan PLAN.json [--delay D] [--seed K] [--json]   delays vs the task graph
   health      [--server HOST:PORT] [--service NAME]

@@ -59,11 +59,12 @@ absl::Status RunPlan(const CliFlags& flags) {
 Command PlanCommand() {
   return {{"plan"},
           Union({kMapFlags, kRemoteFlags, kGoalFlags, kRobotFlags},
-                {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "svg", "png", "html",
-                 "vda5050-out", "vda5050-map-id"}),
+                {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "path-detail", "svg", "png",
+                 "html", "vda5050-out", "vda5050-map-id"}),
           "relayctl plan (map flags) --bs ... (goals) (robots) [--strategy S1..S8|C1..C9|auto] [--range-m R]\n"
-          "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--json] [--svg FILE] [--png FILE]\n"
-          "  [--html FILE] [--vda5050-out DIR [--vda5050-map-id ID]] [--local | --server HOST:PORT]\n"
+          "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--path-detail full|corners]\n"
+          "  [--json] [--svg FILE] [--png FILE] [--html FILE] [--vda5050-out DIR [--vda5050-map-id ID]]\n"
+          "  [--local | --server HOST:PORT]\n"
           "  the whole pipeline (Algorithm 1) in one call; the default strategy is auto, the default execution\n"
           "  pipelined (auto then tries every strategy in both modes; paper: only in the paper's mode)\n",
           RunPlan};

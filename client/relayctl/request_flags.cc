@@ -46,12 +46,21 @@ absl::StatusOr<v1::ExecutionMode> ExecutionFromFlags(const CliFlags& flags) {
   return absl::InvalidArgumentError(absl::StrCat("--execution: unknown mode '", *text, "' (use paper or pipelined)"));
 }
 
+absl::StatusOr<v1::PathDetail> PathDetailFromFlags(const CliFlags& flags) {
+  const std::optional<std::string> text = flags.String("path-detail");
+  if (!text.has_value() || *text == "full") return v1::PATH_DETAIL_FULL;
+  if (*text == "corners") return v1::PATH_DETAIL_CORNERS;
+  return absl::InvalidArgumentError(
+      absl::StrCat("--path-detail: unknown detail '", *text, "' (use full or corners)"));
+}
+
 absl::StatusOr<ExecutionFields> ExecutionFieldsFromFlags(const CliFlags& flags) {
   ExecutionFields fields;
   RELAYPLAN_ASSIGN_OR_RETURN(fields.speed_mps, OptionalNonNegative(flags, "speed-mps", /*strictly_positive=*/true));
   RELAYPLAN_ASSIGN_OR_RETURN(fields.service_time_s,
                              OptionalNonNegative(flags, "service-time-s", /*strictly_positive=*/false));
   RELAYPLAN_ASSIGN_OR_RETURN(fields.execution, ExecutionFromFlags(flags));
+  RELAYPLAN_ASSIGN_OR_RETURN(fields.path_detail, PathDetailFromFlags(flags));
   return fields;
 }
 

@@ -15,6 +15,7 @@
 #include "client/cli_inputs.h"
 #include "google/protobuf/duration.pb.h"
 #include "relayplan/v1/plan.pb.h"
+#include "relayplan/v1/planner_service.pb.h"
 #include "relayplan/v1/common.pb.h"
 
 namespace relayplan::client {
@@ -37,12 +38,17 @@ void SetTimeout(std::optional<std::chrono::milliseconds> timeout, google::protob
 // default). Without `allow_auto` the flag is required.
 [[nodiscard]] absl::StatusOr<relayplan::v1::Strategy> StrategyFromFlags(const CliFlags& flags, bool allow_auto);
 
-// --speed-mps V, --service-time-s T and --execution (allocate and plan);
-// 0 means the server's default.
+// --path-detail full|corners (default full): every cell centre of the plan's
+// paths, or only their corners (the response's path_detail).
+[[nodiscard]] absl::StatusOr<relayplan::v1::PathDetail> PathDetailFromFlags(const CliFlags& flags);
+
+// --speed-mps V, --service-time-s T, --execution and --path-detail (allocate
+// and plan); 0 means the server's default.
 struct ExecutionFields {
   double speed_mps = 0.0;
   double service_time_s = 0.0;
   relayplan::v1::ExecutionMode execution = relayplan::v1::EXECUTION_MODE_PIPELINED;
+  relayplan::v1::PathDetail path_detail = relayplan::v1::PATH_DETAIL_FULL;
 };
 [[nodiscard]] absl::StatusOr<ExecutionFields> ExecutionFieldsFromFlags(const CliFlags& flags);
 
@@ -51,6 +57,7 @@ void SetExecutionFields(const ExecutionFields& fields, Request& request) {
   request.set_speed_mps(fields.speed_mps);
   request.set_service_time_s(fields.service_time_s);
   request.set_execution(fields.execution);
+  request.set_path_detail(fields.path_detail);
 }
 
 // The request's map: the full grid; the client library replaces it by the

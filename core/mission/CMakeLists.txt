@@ -5,7 +5,7 @@
 relayplan_cc_library(NAME plan
   HDRS plan.h
   SRCS plan.cc
-  DEPS relayplan::relay relayplan::common)
+  DEPS relayplan::relay relayplan::common absl::span)
 
 relayplan_cc_library(NAME mission
   HDRS delay_simulator.h dispatch_policy.h executor.h lower_bound.h plan_validator.h task_graph.h

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/types/span.h"
 #include "core/common/geometry.h"
 #include "core/relay/relay_tree.h"
 
@@ -33,7 +34,8 @@ const char* RobotRoleName(RobotRole role);
 
 // One piece of a robot's schedule. A leg moves along `path` (at least two
 // points, consecutive points in the same or 8-adjacent free cells, no corner
-// cutting) during [start_s, end_s]; a stay holds `path[0]` during
+// cutting; after KeepPathCorners also straight runs of such steps, see
+// there) during [start_s, end_s]; a stay holds `path[0]` during
 // [start_s, end_s]. Segments of a robot are contiguous in time and space.
 struct Segment {
   bool is_leg = false;
@@ -153,6 +155,25 @@ struct MissionOptions {
   // teams, pipeline.h). 0: all of them.
   int robots_used = 0;
 };
+
+// How much of each path a plan carries (the request option path_detail).
+enum class PathDetail : uint8_t {
+  kFull = 0,     // every cell centre the robot passes (the executor's paths)
+  kCorners = 1,  // only where the direction changes (KeepPathCorners)
+};
+
+// Thins a path to its corners: the first and last points and every point
+// where the direction changes (collinear points going on in the same
+// direction are dropped, so the polyline and its length are the same). Points
+// closer than 1e-9 m to the previous kept one are dropped.
+[[nodiscard]] std::vector<Point2> ThinToCorners(absl::Span<const Point2> path);
+
+// Every GO task's path and every leg's path thinned to its corners (a path
+// that goes nowhere keeps two equal points). The executor's paths step
+// between 8-adjacent cell centres, so each step left is a straight run of
+// such steps along a row, a column or a diagonal; ValidatePlan accepts those
+// (plan_validator.h). Times, lengths and everything else are unchanged.
+void KeepPathCorners(Plan& plan);
 
 }  // namespace relayplan
 

@@ -38,6 +38,18 @@ std::vector<uint8_t> ConnectedToCell(const OccupancyGrid& grid, CellIndex start)
   return reachable;
 }
 
+// The distance of `p` from the line through `a` and `b` (a != b).
+double OffLine(const Point2& p, const Point2& a, const Point2& b) {
+  const double ux = b.x - a.x, uy = b.y - a.y;
+  return std::abs(ux * (p.y - a.y) - uy * (p.x - a.x)) / std::hypot(ux, uy);
+}
+
+// One step of a leg: `from` and `to` in the same or 8-adjacent free cells, a
+// diagonal step only with both side cells free; or, for a path thinned to its
+// corners (plan.h KeepPathCorners), a straight run of such steps: the two
+// cells on one row, column or diagonal, both points on the line through
+// their centres, every cell of the run free, and each diagonal step's side
+// cells free. Either way the segment touches no blocked cell.
 absl::Status CheckStep(const OccupancyGrid& grid, const Point2& from, const Point2& to, const std::string& name) {
   const std::optional<Cell> a = grid.WorldToCell(from);
   const std::optional<Cell> b = grid.WorldToCell(to);
@@ -45,9 +57,27 @@ absl::Status CheckStep(const OccupancyGrid& grid, const Point2& from, const Poin
   if (grid.IsBlocked(a->x, a->y) || grid.IsBlocked(b->x, b->y)) return Violation(name + " enters a blocked cell");
   const int dx = b->x - a->x;
   const int dy = b->y - a->y;
-  if (std::abs(dx) > 1 || std::abs(dy) > 1) return Violation(name + " jumps between cells that are not adjacent");
-  if (dx != 0 && dy != 0 && (grid.IsBlocked(a->x + dx, a->y) || grid.IsBlocked(a->x, a->y + dy))) {
-    return Violation(name + " cuts the corner of a blocked cell");
+  const int run = std::max(std::abs(dx), std::abs(dy));
+  if (run > 1) {
+    if (dx != 0 && dy != 0 && std::abs(dx) != std::abs(dy)) {
+      return Violation(name + " jumps between cells that are not adjacent nor on one row, column or diagonal");
+    }
+    const Point2 start = grid.CellCentre(*a);
+    const Point2 end = grid.CellCentre(*b);
+    const double tolerance = 1e-3 * grid.resolution();
+    if (OffLine(from, start, end) > tolerance || OffLine(to, start, end) > tolerance) {
+      return Violation(name + " runs over several cells off the line through their centres");
+    }
+  }
+  const int sx = (dx > 0) - (dx < 0);
+  const int sy = (dy > 0) - (dy < 0);
+  for (int k = 0; k < run; ++k) {
+    const int x = a->x + k * sx;
+    const int y = a->y + k * sy;
+    if (grid.IsBlocked(x + sx, y + sy)) return Violation(name + " runs through a blocked cell");
+    if (sx != 0 && sy != 0 && (grid.IsBlocked(x + sx, y) || grid.IsBlocked(x, y + sy))) {
+      return Violation(name + " cuts the corner of a blocked cell");
+    }
   }
   return absl::OkStatus();
 }

@@ -10,8 +10,10 @@
 // - each schedule starts at time 0 at the robot's start and is contiguous in
 //   time and space; a stay has one point; a leg's consecutive points lie in
 //   the same or 8-adjacent free cells, a diagonal step only with both side
-//   cells free; a leg lasts at least its length / speed; distance_m is the sum
-//   of leg lengths;
+//   cells free, or (a path thinned to its corners, plan.h KeepPathCorners)
+//   are a straight run of such steps along a row, column or diagonal, both
+//   on the line through their cells' centres; a leg lasts at least its
+//   length / speed; distance_m is the sum of leg lengths;
 // - each service: the visitor stands still in the goal's cell throughout
 //   [start, end], which lasts at least service_time_s; every chain robot
 //   stands still on its stated position throughout; the BS, the chain (BS

@@ -12,9 +12,6 @@ namespace relayplan::vda5050 {
 namespace {
 
 constexpr double kSamePointM = 1e-9;
-// Relative tolerance of the cross product when deciding that three points
-// lie on one line.
-constexpr double kCollinear = 1e-9;
 
 double Heading(const Point2& from, const Point2& to) { return std::atan2(to.y - from.y, to.x - from.x); }
 
@@ -50,27 +47,6 @@ void AppendActionJson(const Action& action, std::string& out) {
 }
 
 }  // namespace
-
-std::vector<Point2> ThinToCorners(absl::Span<const Point2> path) {
-  std::vector<Point2> points;
-  for (const Point2& p : path) {
-    if (points.empty() || Distance(points.back(), p) > kSamePointM) points.push_back(p);
-  }
-  if (points.size() <= 2) return points;
-  std::vector<Point2> corners = {points.front()};
-  for (size_t i = 1; i + 1 < points.size(); ++i) {
-    const Point2& a = corners.back();
-    const Point2& b = points[i];
-    const Point2& c = points[i + 1];
-    const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
-    const double cross = ux * vy - uy * vx;
-    const double dot = ux * vx + uy * vy;
-    const bool straight_on = std::abs(cross) <= kCollinear * std::hypot(ux, uy) * std::hypot(vx, vy) && dot > 0.0;
-    if (!straight_on) corners.push_back(b);
-  }
-  corners.push_back(points.back());
-  return corners;
-}
 
 absl::StatusOr<std::vector<Order>> BuildOrders(const Plan& plan, const OrderOptions& options) {
   if (options.map_id.empty()) return absl::InvalidArgumentError("map_id: must not be empty");

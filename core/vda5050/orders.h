@@ -97,12 +97,6 @@ struct OrderOptions {
   std::vector<std::string> goal_ids;
 };
 
-// Thins a path to its corners: the first and last points and every point
-// where the direction changes (collinear points going on in the same
-// direction are dropped, so the polyline is the same). Points closer than
-// 1e-9 m to the previous kept one are dropped.
-[[nodiscard]] std::vector<Point2> ThinToCorners(absl::Span<const Point2> path);
-
 // One order per robot with tasks (Plan::robots order), everything unreleased
 // except the start node; apply Release() for the base of the first order.
 // InvalidArgument naming the field for an empty map_id or

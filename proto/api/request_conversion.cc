@@ -140,6 +140,19 @@ MissionOptions MissionOptionsFromProto(const Request& request, ViolationCollecto
   return mission;
 }
 
+// path_detail of an AllocateRequest or a PlanDeploymentRequest.
+template <typename Request>
+PathDetail PathDetailFromProto(const Request& request, ViolationCollector& violations) {
+  switch (request.path_detail()) {
+    case relayplan::v1::PATH_DETAIL_UNSPECIFIED:
+    case relayplan::v1::PATH_DETAIL_FULL: return PathDetail::kFull;
+    case relayplan::v1::PATH_DETAIL_CORNERS: return PathDetail::kCorners;
+    default:
+      violations.Add("path_detail", "must be PATH_DETAIL_FULL, PATH_DETAIL_CORNERS or unspecified (FULL)");
+      return PathDetail::kFull;
+  }
+}
+
 // The limits of an OrderClusters or Allocate request: robots, the tree's
 // goals, the grid's cells.
 template <typename Request>
@@ -316,6 +329,7 @@ absl::StatusOr<AllocateCall> FromProto(const relayplan::v1::AllocateRequest& req
     violations.Add("order", "is required: the order OrderClusters returned for this tree");
   ReadRobots(request, call.request, violations);
   call.request.mission = MissionOptionsFromProto(request, violations);
+  call.path_detail = PathDetailFromProto(request, violations);
   ReadBudget(request, call, violations);
   std::optional<ClusterOrder> order;
   if (request.has_order()) order = FromProto(request.order(), "order", violations);
@@ -346,6 +360,7 @@ absl::StatusOr<PlanDeploymentCall> FromProto(const relayplan::v1::PlanDeployment
   call.request.range_m =
       NonNegativeOrDefault(request.comm_range_m(), kDefaultCommRangeM, "comm_range_m", "metres", violations);
   call.request.mission = MissionOptionsFromProto(request, violations);
+  call.path_detail = PathDetailFromProto(request, violations);
   ReadBudget(request, call, violations);
   CheckVda5050Options(request.vda5050(), violations);
   RELAYPLAN_RETURN_IF_ERROR(violations.ToStatus());

@@ -90,6 +90,10 @@ struct Call {
   CoreRequest request;
   std::optional<std::chrono::nanoseconds> timeout;  // nullopt: none beyond the gRPC deadline
   bool validate_only = false;
+  // Allocate and PlanDeployment (path_detail, UNSPECIFIED: FULL): how much of
+  // each path the response's plan carries (KeepPathCorners for kCorners,
+  // applied by the caller after planning); kFull for the other RPCs.
+  PathDetail path_detail = PathDetail::kFull;
 };
 
 // request.range_m defaulted.

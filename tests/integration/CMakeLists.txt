@@ -19,7 +19,8 @@ add_dependencies(server_integration_test relayplan-server)
 # with RELAYPLAN_SANITIZE.
 relayplan_cc_test(NAME planning_integration_test
   SRCS planning_integration_test.cc
-  DEPS relayplan::api relayplan::proto relayplan::grid relayplan::grpc_health_proto gRPC::grpc++
+  DEPS relayplan::api relayplan::proto relayplan::grid relayplan::mission relayplan::comm relayplan::grpc_health_proto
+       gRPC::grpc++
   LABELS integration
   TIMEOUT 240)
 target_compile_definitions(planning_integration_test PRIVATE

@@ -16,11 +16,16 @@
 #include <thread>
 #include <vector>
 
+#include "core/comm/line_of_sight_model.h"
+#include "core/mission/plan_validator.h"
 #include "gmock/gmock.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "gtest/gtest.h"
 #include "tests/integration/planning_scenarios.h"
+#include "proto/api/plan_conversion.h"
+#include "proto/api/relay_tree_conversion.h"
 #include "tests/integration/server_process.h"
+#include "tests/testing/status_matchers.h"
 
 namespace relayplan {
 namespace {
@@ -568,6 +573,97 @@ TEST_F(PlanningTest, ReplanningFromMidMissionPositions) {
   EXPECT_EQ(replanned.plan().services_size() + replanned.plan().unserved_size(), second.goals_size());
   EXPECT_GT(replanned.plan().services_size(), 0);
   for (const pb::RobotSchedule& robot : replanned.plan().robots()) EXPECT_TRUE(robot.reaches_base_station());
+}
+
+int PathPoints(const pb::Plan& plan) {
+  int points = 0;
+  for (const pb::Task& task : plan.tasks()) points += task.path_size();
+  for (const pb::RobotSchedule& robot : plan.robots()) {
+    for (const pb::Segment& segment : robot.segments()) points += segment.leg().path_size();
+  }
+  return points;
+}
+
+double PathLength(const google::protobuf::RepeatedPtrField<pb::Point2>& path) {
+  double length = 0.0;
+  for (int i = 1; i < path.size(); ++i) {
+    length += std::hypot(path[i].x() - path[i - 1].x(), path[i].y() - path[i - 1].y());
+  }
+  return length;
+}
+
+// Fewer path points (issue 15, fault 5): a plan too large for the server's
+// --max_message_bytes with full paths is RESPONSE_TOO_LARGE naming
+// path_detail=PATH_DETAIL_CORNERS, and fits with that option; the corner
+// plan is the full plan with the same times and passes the plan validator.
+TEST_F(PlanningTest, PathDetailCornersFitsWhereFullPathsAreTooLarge) {
+  pb::PlanDeploymentRequest request = DefaultScenario(100, 20, 7, pb::STRATEGY_S1_CLUSTER_DISTANCE, false);
+  pb::PlanDeploymentResponse full;
+  grpc::Status status = Plan(request, &full);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  request.set_path_detail(pb::PATH_DETAIL_CORNERS);
+  pb::PlanDeploymentResponse corners;
+  status = Plan(request, &corners);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+
+  ExpectSamePlan(full.plan(), corners.plan());
+  ASSERT_EQ(full.plan().tasks_size(), corners.plan().tasks_size());
+  for (int i = 0; i < full.plan().tasks_size(); ++i) {
+    const pb::Task& a = full.plan().tasks(i);
+    const pb::Task& b = corners.plan().tasks(i);
+    EXPECT_EQ(a.start_s(), b.start_s()) << i;
+    EXPECT_EQ(a.end_s(), b.end_s()) << i;
+    EXPECT_NEAR(PathLength(a.path()), PathLength(b.path()), 1e-6) << i;
+  }
+  const int full_points = PathPoints(full.plan());
+  const int corner_points = PathPoints(corners.plan());
+  const size_t full_bytes = full.ByteSizeLong();
+  const size_t corner_bytes = corners.ByteSizeLong();
+  std::printf("[path_detail] path points %d full, %d corners; response %zu vs %zu bytes\n", full_points,
+              corner_points, full_bytes, corner_bytes);
+  EXPECT_LT(corner_points, full_points);
+  ASSERT_LT(corner_bytes, full_bytes);
+
+  // The plan validator accepts the corner plan.
+  ASSERT_OK_AND_ASSIGN(const relayplan::Plan plan, api::FromProto(corners.plan()));
+  ASSERT_OK_AND_ASSIGN(const RelayTree tree, api::FromProto(corners.tree()));
+  std::vector<Robot> robots;
+  for (const pb::Robot& robot : request.robots()) robots.push_back({robot.id(), api::FromProto(robot.start_position())});
+  MissionOptions mission;
+  mission.speed_mps = request.speed_mps();
+  mission.execution = plan.execution;
+  const LineOfSightModel model = LineOfSightModel::Create(request.comm_range_m()).value();
+  EXPECT_OK(ValidatePlan(DefaultMap(), model, tree, robots, mission, plan));
+
+  // A server whose limit lies between the two responses (and above the
+  // request with its grid).
+  request.set_path_detail(pb::PATH_DETAIL_FULL);
+  *request.mutable_map()->mutable_grid() = DefaultMapMessage();
+  const int64_t limit = static_cast<int64_t>((full_bytes + corner_bytes) / 2);
+  ASSERT_GT(limit, static_cast<int64_t>(request.ByteSizeLong()) + 1024);
+  ServerProcess small({absl::StrCat("--max_message_bytes=", limit)}, /*metrics=*/false);
+  ASSERT_TRUE(small.ok()) << small.log();
+  auto stub = pb::DeploymentPlanner::NewStub(grpc::CreateChannel(small.address(), grpc::InsecureChannelCredentials()));
+  pb::PlanDeploymentResponse refused;
+  auto context = ContextWithDeadline(kCall);
+  status = stub->PlanDeployment(context.get(), request, &refused);
+  ASSERT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+  EXPECT_THAT(status.error_message(), HasSubstr("path_detail=PATH_DETAIL_CORNERS"));
+  const auto wire = ParseRpcStatus(status.error_details());
+  ASSERT_TRUE(wire.has_value());
+  const auto info = FindDetail<google::rpc::ErrorInfo>(*wire);
+  ASSERT_TRUE(info.has_value());
+  EXPECT_EQ(info->reason(), error_reason::kResponseTooLarge);
+  EXPECT_EQ(info->metadata().at("smaller_with"), "path_detail=PATH_DETAIL_CORNERS");
+  EXPECT_EQ(info->metadata().at("maximum"), absl::StrCat(limit));
+
+  request.set_path_detail(pb::PATH_DETAIL_CORNERS);
+  pb::PlanDeploymentResponse fits;
+  context = ContextWithDeadline(kCall);
+  status = stub->PlanDeployment(context.get(), request, &fits);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ExpectSamePlan(corners.plan(), fits.plan());
+  EXPECT_EQ(PathPoints(fits.plan()), corner_points);
 }
 
 TEST_F(PlanningTest, ConcurrentMixedLoadWithinTheMemoryBound) {

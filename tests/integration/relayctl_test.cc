@@ -362,6 +362,8 @@ TEST_F(RelayctlTest, BadInputIsExitTwoWithOneLine) {
                  "--bs");
   ExpectBadInput({"map", "info", "--map", absl::StrCat(dir_, "/missing.yaml")}, "no such file");
   ExpectBadInput(With({"plan", "--local", "--robots", "5", "--strategy", "S9"}, kScenario), "unknown strategy");
+  ExpectBadInput(With({"plan", "--local", "--robots", "5", "--path-detail", "some"}, kScenario),
+                 "--path-detail: unknown detail 'some' (use full or corners)");
   ExpectBadInput(With({"relay-tree", "--local", "--range-m", "-1"}, kScenario), "--range-m");
   ExpectBadInput({"plan", "--local", "--default-map", "--bs", "centre", "--robots", "5"}, "goals are needed");
   ExpectBadInput({"plan", "--local", "--nope"}, "unknown flag --nope");

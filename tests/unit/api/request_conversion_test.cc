@@ -226,5 +226,27 @@ TEST(RequestConversionTest, AllocateAndPlanDeploymentReadTheMissionOptionsAlike)
   EXPECT_THAT(ViolatedFields(status), ::testing::Not(Contains("speed_mps")));
 }
 
+TEST(RequestConversionTest, PathDetailIsReadByAllocateAndPlanDeployment) {
+  HeldGrids cache;
+  relayplan::v1::PlanDeploymentRequest plan = MinimalPlanRequest();
+  ASSERT_OK_AND_ASSIGN(PlanDeploymentCall unspecified, FromProto(plan, cache));
+  EXPECT_EQ(unspecified.path_detail, PathDetail::kFull);
+  plan.set_path_detail(relayplan::v1::PATH_DETAIL_FULL);
+  ASSERT_OK_AND_ASSIGN(PlanDeploymentCall full, FromProto(plan, cache));
+  EXPECT_EQ(full.path_detail, PathDetail::kFull);
+  plan.set_path_detail(relayplan::v1::PATH_DETAIL_CORNERS);
+  ASSERT_OK_AND_ASSIGN(PlanDeploymentCall corners, FromProto(plan, cache));
+  EXPECT_EQ(corners.path_detail, PathDetail::kCorners);
+  plan.set_path_detail(static_cast<relayplan::v1::PathDetail>(9));
+  const absl::Status bad = FromProto(plan, cache).status();
+  EXPECT_THAT(bad, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("PATH_DETAIL_CORNERS")));
+  EXPECT_THAT(ViolatedFields(bad), ::testing::ElementsAre("path_detail"));
+
+  relayplan::v1::AllocateRequest allocate;
+  allocate.set_path_detail(static_cast<relayplan::v1::PathDetail>(9));
+  EXPECT_THAT(ViolatedFields(FromProto(allocate, cache).status()),
+              ::testing::IsSupersetOf({"map", "tree", "order", "robots", "path_detail"}));
+}
+
 }  // namespace
 }  // namespace relayplan::api

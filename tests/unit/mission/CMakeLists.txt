@@ -10,3 +10,6 @@ relayplan_cc_test(NAME dispatch_policy_test
 relayplan_cc_test(NAME task_graph_test
   SRCS task_graph_test.cc
   DEPS relayplan::planner relayplan::mission)
+relayplan_cc_test(NAME path_detail_test
+  SRCS path_detail_test.cc
+  DEPS relayplan::planner relayplan::mission)
