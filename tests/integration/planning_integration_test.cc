@@ -737,7 +737,10 @@ TEST_F(PlanningTest, ConcurrentMixedLoadWithinTheMemoryBound) {
 }
 
 TEST(PlanningDrainTest, SigtermDuringLoadFinishesInFlightCallsAndExitsZero) {
-  ServerProcess server({"--drain_delay_s=0.3", "--drain_grace_s=20", "--max_concurrent_solves=8"},
+  // The drain delay is the window in which a call sent before the signal
+  // still reaches the server (it accepts calls until the delay ends): 2 s,
+  // so that a loaded machine does not decide the outcome.
+  ServerProcess server({"--drain_delay_s=2", "--drain_grace_s=20", "--max_concurrent_solves=8"},
                        /*metrics=*/false);
   ASSERT_TRUE(server.ok()) << server.log();
   auto channel = grpc::CreateChannel(server.address(), grpc::InsecureChannelCredentials());
@@ -783,9 +786,9 @@ TEST(PlanningDrainTest, SigtermDuringLoadFinishesInFlightCallsAndExitsZero) {
 
   int in_flight_ok = 0;
   for (const Outcome& outcome : outcomes) {
-    // A call started well before the signal was in flight or done: it must
-    // have completed.
-    if (outcome.start < signalled - std::chrono::milliseconds(50)) {
+    // A call sent before the signal was in flight or done: it must have
+    // completed.
+    if (outcome.start < signalled) {
       EXPECT_TRUE(outcome.status.ok()) << outcome.status.error_message();
       ++in_flight_ok;
     }
