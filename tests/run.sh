@@ -44,16 +44,19 @@ if [ "$tsan" -eq 1 ]; then
   # ignore_noninstrumented_modules: memcpy, memmove and the like called from
   # inside a Debian library (built without TSan) are ordered by that
   # library's own locks, which TSan cannot see; tests/tsan.supp has the rest.
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$top/tests/tsan.supp"
-  # Left out: suites that plan whole missions (planner, examples, viewer in
-  # chromium, relayctl, eval, lower bound, task graphs) and outrun their
-  # ctest timeouts under TSan's 5-15x slowdown on 2 cores (each timed out at
-  # 300 s; the release and ASan legs run them), and the two Python suites
-  # (python3-grpcio against a TSan server: AUTO picked another strategy by
-  # digest than by path, not yet explained; the gateway suite timed
-  # out). Override with
-  # RELAYPLAN_TSAN_EXCLUDE="" to run everything.
-  tsan_exclude="${RELAYPLAN_TSAN_EXCLUDE-^(relayctl_test|eval_runner_test|lower_bound_test|task_graph_test|planner_test|examples_test|plan_viewer_chromium_test|python_client_pytest|http_gateway_pytest)$}"
+  # suppress_equal_addresses=0: TSan's de-duplication by address searches a
+  # list of every racy address seen so far, once per racy access. The HTTP
+  # gateway parses a plan's response (~10^5 doubles) that the service wrote
+  # on another thread of the in-process channel (a suppressed hand-over,
+  # grpc::SerializationTraits in tests/tsan.supp): with the search, one
+  # 200-goal planDeployment over HTTP outran the tests' 120 s HTTP timeout;
+  # without it, 7.8 s. Reports are not lost (halt_on_error stops at the
+  # first one anyway).
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppress_equal_addresses=0:suppressions=$top/tests/tsan.supp"
+  # Every suite runs (the ones that plan whole missions do less under TSan:
+  # tests/testing/sanitizers.h, RELAYPLAN_UNDER_TSAN for the Python suites);
+  # RELAYPLAN_TSAN_EXCLUDE="regex" leaves suites out by name.
+  tsan_exclude="${RELAYPLAN_TSAN_EXCLUDE-}"
   if [ -n "$tsan_exclude" ]; then
     sanitized_suite build-tsan RELAYPLAN_TSAN -E "$tsan_exclude"
   else

@@ -20,6 +20,7 @@
 #include "gtest/gtest.h"
 #include "tests/testing/paths.h"
 #include "tests/testing/random_maps.h"
+#include "tests/testing/sanitizers.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan {
@@ -258,7 +259,10 @@ TEST(LowerBoundPropertyTest, NeverAbovePlannedMissionsOnTheDefaultAndSharedMaps)
       SCOPED_TRACE(absl::StrCat(name, ", ", robots, " robots"));
       PlanRequest request;
       request.base_station = name == "default" ? DefaultBaseStation("extreme").value() : NearestFreeToCentre(grid);
-      const std::vector<Point2> goals = RandomReachableGoals(grid, request.base_station, 150, 2);
+      // 150 goals; 50 under ThreadSanitizer (109 s of this suite's 115 s at
+      // load 8 with 150).
+      const std::vector<Point2> goals =
+          RandomReachableGoals(grid, request.base_station, testing::UnlessTsan(150, 50), 2);
       for (size_t i = 0; i < goals.size(); ++i) request.goals.push_back({absl::StrCat("g", i), goals[i]});
       for (int r = 0; r < robots; ++r) request.robots.push_back({absl::StrCat("r", r), request.base_station});
       request.mission.service_time_s = robots == 5 ? 0.0 : 3.0;

@@ -20,6 +20,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/paths.h"
+#include "tests/testing/sanitizers.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan {
@@ -359,7 +360,9 @@ TEST_F(TaskGraphValidatorTest, DelaysBreakTheTimeStampsButNotTheGraph) {
 // Every shared map × two teams × every strategy × both modes: the validator
 // accepts the graph and its schedule (PlanFromTree validates; checked here
 // again), the delay simulator finds no broken service, and PIPELINED is never
-// longer than PAPER on the same order.
+// longer than PAPER on the same order. Under ThreadSanitizer one team (15)
+// and every fourth strategy (S1, S5, C1, C5, C9): the same code paths, a
+// seventh of the work (all of it took 418 s under TSan at load 8-12).
 TEST(TaskGraphPropertyTest, SharedMapsStrategiesAndModes) {
   const std::string dir = testing::SharedMapsDir();
   for (const std::string relative : {"willow_garage/willow-2010-02-18-0.10.yaml", "uos_avz/avz.yaml",
@@ -370,6 +373,7 @@ TEST(TaskGraphPropertyTest, SharedMapsStrategiesAndModes) {
     const Point2 bs = NearestFreeToCentre(grid);
     FieldCache cache;
     for (int robots : {4, 15}) {
+      if (testing::kUnderTsan && robots == 4) continue;
       PlanRequest base;
       base.base_station = bs;
       const std::vector<Point2> positions = RandomReachableGoals(grid, bs, 40, 5);
@@ -378,7 +382,8 @@ TEST(TaskGraphPropertyTest, SharedMapsStrategiesAndModes) {
       base.strategy = Strategy::kS1ClusterDistance;
       ASSERT_OK_AND_ASSIGN(const PlanResult built, PlanDeployment(grid, base, cache, StopCondition(), LongTours()));
       const LineOfSightModel model = LineOfSightModel::Create(base.range_m).value();
-      for (Strategy strategy : AllStrategies()) {
+      for (size_t s = 0; s < AllStrategies().size(); s += testing::UnlessTsan(1, 4)) {
+        const Strategy strategy = AllStrategies()[s];
         SCOPED_TRACE(absl::StrCat(std::string(StrategyShortName(strategy)), " robots=", robots));
         double mission[2] = {0.0, 0.0};
         std::vector<int> orders[2];

@@ -15,6 +15,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/paths.h"
+#include "tests/testing/sanitizers.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan {
@@ -71,16 +72,20 @@ void CheckAllStrategies(const OccupancyGrid& grid, const PlanRequest& given, Fie
   ASSERT_OK(ValidatePlan(grid, model, result.tree, automatic.robots, automatic.mission, result.plan));
 }
 
+// Under ThreadSanitizer (tests/testing/sanitizers.h) the property tests plan
+// fewer goals and team sizes: the same strategies, AUTO on the pool's threads
+// and travel-table marches, a fraction of the work.
 TEST(PlannerPropertyTest, DefaultMapAllStrategiesAndTeamSizes) {
   const OccupancyGrid& grid = DefaultMap();
   FieldCache cache;
   for (const char* bs_name : {"centre", "extreme"}) {
     const Point2 bs = DefaultBaseStation(bs_name).value();
     for (int robots : {5, 10, 20, 50}) {
+      if (testing::kUnderTsan && (robots == 5 || robots == 20)) continue;
       SCOPED_TRACE(absl::StrCat(bs_name, " robots=", robots));
       PlanRequest request;
       request.base_station = bs;
-      request.goals = MakeGoals(RandomReachableGoals(grid, bs, 100, 3));
+      request.goals = MakeGoals(RandomReachableGoals(grid, bs, testing::UnlessTsan(100, 40), 3));
       request.robots = TeamAt(robots, bs);
       request.mission.service_time_s = robots == 10 ? 2.0 : 0.0;
       CheckAllStrategies(grid, request, cache);
@@ -94,22 +99,26 @@ TEST(PlannerPropertyTest, ScatteredStartsAndReplanning) {
   const Point2 bs = DefaultBaseStation("centre").value();
   PlanRequest request;
   request.base_station = bs;
-  request.goals = MakeGoals(RandomReachableGoals(grid, bs, 60, 11));
+  request.goals = MakeGoals(RandomReachableGoals(grid, bs, testing::UnlessTsan(60, 30), 11));
   const std::vector<Point2> starts = RandomReachableGoals(grid, bs, 12, 12);
   for (size_t i = 0; i < starts.size(); ++i) request.robots.push_back({absl::StrCat("r", i), starts[i]});
   CheckAllStrategies(grid, request, cache);
 }
 
+// Under ThreadSanitizer the two smaller maps and one team: with all four
+// maps and both teams this test alone took 796 s under TSan (load 10).
 TEST(PlannerPropertyTest, SharedMaps) {
   const std::string dir = testing::SharedMapsDir();
   for (const std::string relative : {"willow_garage/willow-2010-02-18-0.10.yaml", "uos_avz/avz.yaml",
                                      "nav2_warehouse/warehouse.yaml", "movingai/room-64-64-16.map"}) {
+    if (testing::kUnderTsan && (relative.starts_with("willow") || relative.starts_with("uos"))) continue;
     SCOPED_TRACE(relative);
     ASSERT_OK_AND_ASSIGN(OccupancyMessage message, LoadMapFile(dir + "/" + relative));
     ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(std::move(message)));
     const Point2 bs = NearestFreeToCentre(grid);
     FieldCache cache;
     for (int robots : {4, 15}) {
+      if (testing::kUnderTsan && robots == 4) continue;
       PlanRequest request;
       request.base_station = bs;
       request.goals = MakeGoals(RandomReachableGoals(grid, bs, 40, 5));
@@ -209,7 +218,7 @@ TEST(PlannerTest, LargerTeamIsNeverWorseUnderAuto) {
       SCOPED_TRACE(absl::StrCat(bs_name, " robots=", robots));
       PlanRequest request;
       request.base_station = bs;
-      request.goals = MakeGoals(RandomReachableGoals(grid, bs, 60, 2));
+      request.goals = MakeGoals(RandomReachableGoals(grid, bs, testing::UnlessTsan(60, 30), 2));
       request.robots = TeamAt(robots, bs);
       ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache, StopCondition(), options));
       ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
