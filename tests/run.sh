@@ -53,10 +53,13 @@ if [ "$tsan" -eq 1 ]; then
   # without it, 7.8 s. Reports are not lost (halt_on_error stops at the
   # first one anyway).
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppress_equal_addresses=0:suppressions=$top/tests/tsan.supp"
-  # Every suite runs (the ones that plan whole missions do less under TSan:
-  # tests/testing/sanitizers.h, RELAYPLAN_UNDER_TSAN for the Python suites);
-  # RELAYPLAN_TSAN_EXCLUDE="regex" leaves suites out by name.
-  tsan_exclude="${RELAYPLAN_TSAN_EXCLUDE-}"
+  # Every suite runs but examples_test (the ones that plan whole missions do
+  # less under TSan: tests/testing/sanitizers.h). examples_test runs the
+  # shipped examples as they are: their own 60 s deadlines are shorter than
+  # AUTO on their 200 goals against a TSan server (DEADLINE_EXCEEDED, not a
+  # race; the release and ASan legs run it). RELAYPLAN_TSAN_EXCLUDE="" runs
+  # it too, RELAYPLAN_TSAN_EXCLUDE="regex" leaves others out.
+  tsan_exclude="${RELAYPLAN_TSAN_EXCLUDE-^examples_test$}"
   if [ -n "$tsan_exclude" ]; then
     sanitized_suite build-tsan RELAYPLAN_TSAN -E "$tsan_exclude"
   else

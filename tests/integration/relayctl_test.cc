@@ -376,7 +376,9 @@ TEST_F(RelayctlTest, BadInputIsExitTwoWithOneLine) {
                   "--random-goals", "3"},
                  "--map");
   // A goal file whose goal sits on a BS that is a wall: the core refuses the BS.
-  ExpectBadInput({"relay-tree", "--local", "--default-map", "--bs", "0.1,0.1", "--goals",
+  // --quiet: a call slower than the progress delay (e.g. under TSan) would add
+  // a progress line.
+  ExpectBadInput({"relay-tree", "--local", "--quiet", "--default-map", "--bs", "0.1,0.1", "--goals",
                   Write("goals.csv", "id,x,y\na,22.9,32.9\n")},
                  "base_station");
 }

@@ -18,6 +18,7 @@
 #include "core/comm/line_of_sight_model.h"
 #include "core/grid/occupancy_grid.h"
 #include "tests/testing/paths.h"
+#include "tests/testing/sanitizers.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan::eval {
@@ -71,11 +72,19 @@ std::string InstanceKey(const Row& row) {
 
 // The tiny grid: the embedded map, both BS, 2 team sizes, 2 goal counts,
 // 2 seeds, every strategy and AUTO.
+// Under ThreadSanitizer one seed (the same paths, half the rows) and a tour
+// budget the solvers never reach: at TSan's speed the 1 s cap cut AUTO's
+// tours short (AUTO 2533 s vs S4's 2439 s), so only the effort limits may
+// decide, as they do in a normal build.
 EvalConfig TinyGrid() {
   EvalConfig config = PaperGrid();
   config.robots = {4, 8};
   config.goals = {12, 25};
   config.seeds = {1, 2};
+  if (relayplan::testing::kUnderTsan) {
+    config.seeds = {1};
+    config.tour_budget = std::chrono::seconds(60);
+  }
   return config;
 }
 
@@ -231,7 +240,12 @@ TEST(EvalRunnerTest, RefusesAnotherHeaderAndUnavailableModes) {
   config.maps[0].base_stations = {"middle"};
   EXPECT_THAT(RunEvaluation(config, TempPath("bad_bs.csv")),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("maps[0].base_stations[0]")));
+  // The first map's instances run before the second map is opened: one of
+  // them is enough (the whole tiny grid took 223 s under TSan).
   config = TinyGrid();
+  config.robots = {4};
+  config.goals = {12};
+  config.seeds = {1};
   config.maps.push_back(EvalMap{"missing", "no/such/map.yaml", 0.2, {}});
   EXPECT_THAT(RunEvaluation(config, TempPath("bad_map.csv")),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("maps[1].file")));
@@ -324,7 +338,7 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   std::vector<EvalProgress> reports;
   ASSERT_OK_AND_ASSIGN(const EvalSummary summary,
                        RunEvaluation(config, out, [&](const EvalProgress& p) { reports.push_back(p); }));
-  const size_t expected = 2 * 2 * 2 * 2 * 18;
+  const size_t expected = 2 * 2 * 2 * config.seeds.size() * 18;
   EXPECT_EQ(summary.progress.rows_done, static_cast<int64_t>(expected));
   EXPECT_EQ(summary.progress.rows_total, static_cast<int64_t>(expected));
   EXPECT_EQ(summary.progress.rows_skipped, 0);
@@ -379,7 +393,7 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   EvalConfig single = config;
   single.threads = 1;
   single.goals = {25};
-  single.seeds = {2};
+  single.seeds = {config.seeds.back()};
   const std::string single_out = TempPath("tiny_single.csv");
   ASSERT_OK(RunEvaluation(single, single_out).status());
   const std::vector<Row> single_rows = ReadRows(single_out);
