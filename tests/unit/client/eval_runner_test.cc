@@ -72,7 +72,8 @@ std::string InstanceKey(const Row& row) {
 
 // The tiny grid: the embedded map, both BS, 2 team sizes, 2 goal counts,
 // 2 seeds, every strategy and AUTO.
-// Under ThreadSanitizer one seed (the same paths, half the rows) and a tour
+// Under ThreadSanitizer one seed and 12 goals (the same paths, a quarter of
+// the rows) and a tour
 // budget the solvers never reach: at TSan's speed the 1 s cap cut AUTO's
 // tours short (AUTO 2533 s vs S4's 2439 s), so only the effort limits may
 // decide, as they do in a normal build.
@@ -83,6 +84,7 @@ EvalConfig TinyGrid() {
   config.seeds = {1, 2};
   if (relayplan::testing::kUnderTsan) {
     config.seeds = {1};
+    config.goals = {12};
     config.tour_budget = std::chrono::seconds(60);
   }
   return config;
@@ -246,6 +248,7 @@ TEST(EvalRunnerTest, RefusesAnotherHeaderAndUnavailableModes) {
   config.robots = {4};
   config.goals = {12};
   config.seeds = {1};
+  config.maps[0].base_stations = {"centre"};
   config.maps.push_back(EvalMap{"missing", "no/such/map.yaml", 0.2, {}});
   EXPECT_THAT(RunEvaluation(config, TempPath("bad_map.csv")),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("maps[1].file")));
@@ -338,7 +341,7 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   std::vector<EvalProgress> reports;
   ASSERT_OK_AND_ASSIGN(const EvalSummary summary,
                        RunEvaluation(config, out, [&](const EvalProgress& p) { reports.push_back(p); }));
-  const size_t expected = 2 * 2 * 2 * config.seeds.size() * 18;
+  const size_t expected = 2 * 2 * config.goals.size() * config.seeds.size() * 18;
   EXPECT_EQ(summary.progress.rows_done, static_cast<int64_t>(expected));
   EXPECT_EQ(summary.progress.rows_total, static_cast<int64_t>(expected));
   EXPECT_EQ(summary.progress.rows_skipped, 0);
@@ -392,7 +395,7 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   // One worker gives the same values as two.
   EvalConfig single = config;
   single.threads = 1;
-  single.goals = {25};
+  single.goals = {config.goals.back()};
   single.seeds = {config.seeds.back()};
   const std::string single_out = TempPath("tiny_single.csv");
   ASSERT_OK(RunEvaluation(single, single_out).status());

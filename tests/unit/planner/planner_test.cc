@@ -81,7 +81,8 @@ TEST(PlannerPropertyTest, DefaultMapAllStrategiesAndTeamSizes) {
   for (const char* bs_name : {"centre", "extreme"}) {
     const Point2 bs = DefaultBaseStation(bs_name).value();
     for (int robots : {5, 10, 20, 50}) {
-      if (testing::kUnderTsan && (robots == 5 || robots == 20)) continue;
+      // AUTO also plans every smaller team (1, 2, 5, 10, 20): 50 robots cost most.
+      if (testing::kUnderTsan && (robots == 20 || robots == 50)) continue;
       SCOPED_TRACE(absl::StrCat(bs_name, " robots=", robots));
       PlanRequest request;
       request.base_station = bs;
@@ -105,13 +106,14 @@ TEST(PlannerPropertyTest, ScatteredStartsAndReplanning) {
   CheckAllStrategies(grid, request, cache);
 }
 
-// Under ThreadSanitizer the two smaller maps and one team: with all four
-// maps and both teams this test alone took 796 s under TSan (load 10).
+// Under ThreadSanitizer the smallest map (room64) and one team: with all four
+// maps and both teams this test alone took 796 s under TSan (load 10), with
+// warehouse and room64 still 262 s.
 TEST(PlannerPropertyTest, SharedMaps) {
   const std::string dir = testing::SharedMapsDir();
   for (const std::string relative : {"willow_garage/willow-2010-02-18-0.10.yaml", "uos_avz/avz.yaml",
                                      "nav2_warehouse/warehouse.yaml", "movingai/room-64-64-16.map"}) {
-    if (testing::kUnderTsan && (relative.starts_with("willow") || relative.starts_with("uos"))) continue;
+    if (testing::kUnderTsan && !relative.starts_with("movingai")) continue;
     SCOPED_TRACE(relative);
     ASSERT_OK_AND_ASSIGN(OccupancyMessage message, LoadMapFile(dir + "/" + relative));
     ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(std::move(message)));
