@@ -251,7 +251,8 @@ TEST(LowerBoundPropertyTest, NeverAbovePlannedMissionsOnTheDefaultAndSharedMaps)
   std::vector<std::pair<std::string, OccupancyGrid>> grids;
   grids.emplace_back("default", DefaultMap());
   for (const char* map : {"/uos_avz/avz.yaml", "/movingai/room-64-64-16.map", "/nav2_warehouse/warehouse.yaml"}) {
-    if (testing::kUnderTsan && std::string_view(map).starts_with("/uos")) continue;  // the large one
+    // Under TSan room64 only (avz and warehouse were most of 104 s).
+    if (testing::kUnderTsan && !std::string_view(map).starts_with("/movingai")) continue;
     ASSERT_OK_AND_ASSIGN(OccupancyMessage message, LoadMapFile(dir + map));
     ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(std::move(message)));
     grids.emplace_back(map, std::move(grid));

@@ -360,15 +360,15 @@ TEST_F(TaskGraphValidatorTest, DelaysBreakTheTimeStampsButNotTheGraph) {
 // Every shared map × two teams × every strategy × both modes: the validator
 // accepts the graph and its schedule (PlanFromTree validates; checked here
 // again), the delay simulator finds no broken service, and PIPELINED is never
-// longer than PAPER on the same order. Under ThreadSanitizer the two smaller
-// maps, one team (15) and every fourth strategy (S1, S5, C1, C5, C9): the
+// longer than PAPER on the same order. Under ThreadSanitizer the smallest map
+// (room64), one team (15) and every fourth strategy (S1, S5, C1, C5, C9): the
 // same code paths (all of it took 418 s under TSan at load 8-12, most of it
 // planning the two large maps).
 TEST(TaskGraphPropertyTest, SharedMapsStrategiesAndModes) {
   const std::string dir = testing::SharedMapsDir();
   for (const std::string relative : {"willow_garage/willow-2010-02-18-0.10.yaml", "uos_avz/avz.yaml",
                                      "nav2_warehouse/warehouse.yaml", "movingai/room-64-64-16.map"}) {
-    if (testing::kUnderTsan && (relative.starts_with("willow") || relative.starts_with("uos"))) continue;
+    if (testing::kUnderTsan && !relative.starts_with("movingai")) continue;
     SCOPED_TRACE(relative);
     ASSERT_OK_AND_ASSIGN(OccupancyMessage message, LoadMapFile(dir + "/" + relative));
     ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(std::move(message)));
