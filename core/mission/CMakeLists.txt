@@ -5,7 +5,7 @@
 relayplan_cc_library(NAME plan
   HDRS plan.h
   SRCS plan.cc
-  DEPS relayplan::relay relayplan::common)
+  DEPS relayplan::relay relayplan::common absl::span)
 
 # relayplan::task_graph: a plan's task graph, its earliest-start schedule and
 # the schedule derived from it (task_graph.h); shared by the executor, the

@@ -362,6 +362,8 @@ TEST_F(RelayctlTest, BadInputIsExitTwoWithOneLine) {
                  "--bs");
   ExpectBadInput({"map", "info", "--map", absl::StrCat(dir_, "/missing.yaml")}, "no such file");
   ExpectBadInput(With({"plan", "--local", "--robots", "5", "--strategy", "S9"}, kScenario), "unknown strategy");
+  ExpectBadInput(With({"plan", "--local", "--robots", "5", "--path-detail", "some"}, kScenario),
+                 "--path-detail: unknown detail 'some' (use full or corners)");
   ExpectBadInput(With({"relay-tree", "--local", "--range-m", "-1"}, kScenario), "--range-m");
   ExpectBadInput({"plan", "--local", "--default-map", "--bs", "centre", "--robots", "5"}, "goals are needed");
   ExpectBadInput({"plan", "--local", "--nope"}, "unknown flag --nope");
@@ -374,7 +376,9 @@ TEST_F(RelayctlTest, BadInputIsExitTwoWithOneLine) {
                   "--random-goals", "3"},
                  "--map");
   // A goal file whose goal sits on a BS that is a wall: the core refuses the BS.
-  ExpectBadInput({"relay-tree", "--local", "--default-map", "--bs", "0.1,0.1", "--goals",
+  // --quiet: a call slower than the progress delay (e.g. under TSan) would add
+  // a progress line.
+  ExpectBadInput({"relay-tree", "--local", "--quiet", "--default-map", "--bs", "0.1,0.1", "--goals",
                   Write("goals.csv", "id,x,y\na,22.9,32.9\n")},
                  "base_station");
 }

@@ -19,6 +19,7 @@
 #include "core/comm/line_of_sight_model.h"
 #include "core/grid/occupancy_grid.h"
 #include "tests/testing/paths.h"
+#include "tests/testing/sanitizers.h"
 #include "tests/testing/status_matchers.h"
 
 namespace relayplan::eval {
@@ -74,6 +75,11 @@ std::string InstanceKey(const Row& row) {
 
 // The tiny grid: the embedded map, both BS, 2 team sizes, 2 goal counts,
 // 2 seeds, every strategy and AUTO.
+// Under ThreadSanitizer one seed and 12 goals (the same paths, a quarter of
+// the rows) and a tour
+// budget the solvers never reach: at TSan's speed the 1 s cap cut AUTO's
+// tours short (AUTO 2533 s vs S4's 2439 s), so only the effort limits may
+// decide, as they do in a normal build.
 EvalConfig TinyGrid() {
   EvalConfig config = PaperGrid();
   // Ladder sizes: AUTO with 10 robots also plans the first 5 (pipeline.h),
@@ -81,6 +87,11 @@ EvalConfig TinyGrid() {
   config.robots = {5, 10};
   config.goals = {12, 25};
   config.seeds = {1, 2};
+  if (relayplan::testing::kUnderTsan) {
+    config.seeds = {1};
+    config.goals = {12};
+    config.tour_budget = std::chrono::seconds(60);
+  }
   return config;
 }
 
@@ -242,7 +253,13 @@ TEST(EvalRunnerTest, RefusesAnotherHeaderAndUnavailableModes) {
   config.maps[0].base_stations = {"middle"};
   EXPECT_THAT(RunEvaluation(config, TempPath("bad_bs.csv")),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("maps[0].base_stations[0]")));
+  // The first map's instances run before the second map is opened: one of
+  // them is enough (the whole tiny grid took 223 s under TSan).
   config = TinyGrid();
+  config.robots = {4};
+  config.goals = {12};
+  config.seeds = {1};
+  config.maps[0].base_stations = {"centre"};
   config.maps.push_back(EvalMap{"missing", "no/such/map.yaml", 0.2, {}});
   EXPECT_THAT(RunEvaluation(config, TempPath("bad_map.csv")),
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("maps[1].file")));
@@ -338,7 +355,7 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   std::vector<EvalProgress> reports;
   ASSERT_OK_AND_ASSIGN(const EvalSummary summary,
                        RunEvaluation(config, out, [&](const EvalProgress& p) { reports.push_back(p); }));
-  const size_t expected = 2 * 2 * 2 * 2 * 19;
+  const size_t expected = 2 * 2 * config.goals.size() * config.seeds.size() * 19;
   EXPECT_EQ(summary.progress.rows_done, static_cast<int64_t>(expected));
   EXPECT_EQ(summary.progress.rows_total, static_cast<int64_t>(expected));
   EXPECT_EQ(summary.progress.rows_skipped, 0);
@@ -392,8 +409,8 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   // One worker gives the same values as two.
   EvalConfig single = config;
   single.threads = 1;
-  single.goals = {25};
-  single.seeds = {2};
+  single.goals = {config.goals.back()};
+  single.seeds = {config.seeds.back()};
   const std::string single_out = TempPath("tiny_single.csv");
   ASSERT_OK(RunEvaluation(single, single_out).status());
   const std::vector<Row> single_rows = ReadRows(single_out);

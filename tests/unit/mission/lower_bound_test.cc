@@ -5,6 +5,7 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "gtest/gtest.h"
 #include "tests/testing/paths.h"
 #include "tests/testing/random_maps.h"
+#include "tests/testing/sanitizers.h"
 #include "tests/testing/small_maps.h"
 #include "tests/testing/status_matchers.h"
 
@@ -242,6 +244,8 @@ TEST(LowerBoundPropertyTest, NeverAbovePlannedMissionsOnTheDefaultAndSharedMaps)
   std::vector<std::pair<std::string, OccupancyGrid>> grids;
   grids.emplace_back("default", DefaultMap());
   for (const char* map : {"/uos_avz/avz.yaml", "/movingai/room-64-64-16.map", "/nav2_warehouse/warehouse.yaml"}) {
+    // Under TSan room64 only (avz and warehouse were most of 104 s).
+    if (testing::kUnderTsan && !std::string_view(map).starts_with("/movingai")) continue;
     ASSERT_OK_AND_ASSIGN(OccupancyMessage message, LoadMapFile(dir + map));
     ASSERT_OK_AND_ASSIGN(OccupancyGrid grid, OccupancyGrid::Create(std::move(message)));
     grids.emplace_back(map, std::move(grid));
@@ -251,7 +255,10 @@ TEST(LowerBoundPropertyTest, NeverAbovePlannedMissionsOnTheDefaultAndSharedMaps)
       SCOPED_TRACE(absl::StrCat(name, ", ", robots, " robots"));
       PlanRequest request;
       request.base_station = name == "default" ? DefaultBaseStation("extreme").value() : NearestFreeToCentre(grid);
-      const std::vector<Point2> goals = RandomReachableGoals(grid, request.base_station, 150, 2);
+      // 150 goals; 50 under ThreadSanitizer (109 s of this suite's 115 s at
+      // load 8 with 150).
+      const std::vector<Point2> goals =
+          RandomReachableGoals(grid, request.base_station, testing::UnlessTsan(150, 50), 2);
       for (size_t i = 0; i < goals.size(); ++i) request.goals.push_back({absl::StrCat("g", i), goals[i]});
       for (int r = 0; r < robots; ++r) request.robots.push_back({absl::StrCat("r", r), request.base_station});
       request.mission.service_time_s = robots == 5 ? 0.0 : 3.0;
