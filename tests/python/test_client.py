@@ -49,7 +49,7 @@ def test_plan_auto_by_path_and_digest(server, office_map, office_goals):
         response = client.plan(office_map, BS, office_goals[:40], robots=10)  # a path; AUTO
         assert response.automatic
         assert relayplan.strategy_short_name(response.chosen_strategy) in {f"S{k}" for k in range(1, 9)} | {
-            f"C{k}" for k in range(1, 10)}
+            f"C{k}" for k in range(1, 10)} | {"LS"}
         assert len(response.runners_up) == 34  # 17 strategies in both modes and LS, less the chosen
         digest = client.last_handshake.digest
         by_digest = client.plan(digest, BS, office_goals[:40], robots=10)  # the server holds the grid now
@@ -84,6 +84,7 @@ def test_unknown_strategy_is_refused_before_sending():
     assert relayplan.strategy_value("auto") == 1
     assert relayplan.strategy_value("s1") == 2 and relayplan.strategy_value("C9") == 18
     assert relayplan.strategy_value("STRATEGY_C4_DISTANCE_LEVEL_LOWEST_CHAINS") == 13
+    assert relayplan.strategy_value("ls") == 19 and relayplan.strategy_short_name(19) == "LS"
 
 
 def test_deadline_exceeded(server, office_map, office_goals):

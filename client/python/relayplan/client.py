@@ -31,10 +31,11 @@ from relayplan.maps import grid_digest, load_map
 
 _SEQUENTIAL = {f"S{k}": 1 + k for k in range(1, 9)}
 _CONCURRENT = {f"C{k}": 9 + k for k in range(1, 10)}
+_LOCAL_SEARCH = {"LS": common_pb2.STRATEGY_LS_LOCAL_SEARCH}
 
 
 def strategy_value(strategy):
-    """The Strategy enum value of "auto", "S1".."S8", "C1".."C9", a full enum name, or an int."""
+    """The Strategy enum value of "auto", "S1".."S8", "C1".."C9", "LS", a full enum name, or an int."""
     if isinstance(strategy, int):
         return strategy
     text = str(strategy).strip()
@@ -45,17 +46,19 @@ def strategy_value(strategy):
         return _SEQUENTIAL[upper]
     if upper in _CONCURRENT:
         return _CONCURRENT[upper]
+    if upper in _LOCAL_SEARCH:
+        return _LOCAL_SEARCH[upper]
     try:
         return common_pb2.Strategy.Value(upper)
     except ValueError:
         raise errors.InvalidArgumentError(
-            code="INVALID_ARGUMENT", message=f"strategy: unknown '{text}' (auto, S1..S8, C1..C9)",
+            code="INVALID_ARGUMENT", message=f"strategy: unknown '{text}' (auto, S1..S8, C1..C9, LS)",
             violations=[errors.FieldViolation("strategy", f"unknown strategy '{text}'")]) from None
 
 
 def strategy_short_name(value):
-    """"C1", "S3", "AUTO" for a Strategy enum value."""
-    for table in (_SEQUENTIAL, _CONCURRENT):
+    """"C1", "S3", "LS", "AUTO" for a Strategy enum value."""
+    for table in (_SEQUENTIAL, _CONCURRENT, _LOCAL_SEARCH):
         for name, number in table.items():
             if number == value:
                 return name
