@@ -702,15 +702,14 @@ using GroupRows = std::map<std::tuple<int, std::string, std::string>, std::vecto
 
 // AUTO's row from rows already made, when they hold every plan AUTO would
 // compare (core/planner/pipeline.h): the 17 strategies of this team in this
-// mode (and in PAPER mode when this is PIPELINED), LS when AUTO runs it, and
-// AUTO's row for each smaller team on the 1-2-5 ladder that fits every
-// cluster; the smaller teams' plans are AUTO's only when this team's tree is
-// the paper's tree (no cluster removed), which the rows tell (stage
-// fewest_hop_clusters absent, no goal too far). nullopt otherwise (then AUTO
-// is planned). The row is the shortest plan's (ties: the order AUTO uses),
-// with this team's key, tree and lower-bound columns; execute_ms and
-// total_ms are the sums over the rows it compares (the work it stands for),
-// stages "derived=<rows>".
+// mode (and in PAPER mode when this is PIPELINED), LS likewise when AUTO runs
+// it, and AUTO's row for the largest smaller team on the 1-2-5 ladder (which
+// stands for every smaller ladder team, each on its own tree). nullopt
+// otherwise (then AUTO is planned). The row is the best plan's — the most
+// goals served, then the shortest mission, ties in the order AUTO uses —
+// with this team's key and hop bound; execute_ms and total_ms are the sums
+// over the rows it compares (the work it stands for), stages
+// "derived=<rows>".
 std::optional<std::vector<std::string>> DeriveAutoRow(const Instance& instance, ExecutionMode mode,
                                                       const EvalConfig& config, const GroupRows& rows) {
   const std::string mode_name(ExecutionModeName(mode));
@@ -722,9 +721,11 @@ std::optional<std::vector<std::string>> DeriveAutoRow(const Instance& instance, 
     }
     return &it->second;
   };
+  std::vector<std::string> strategies;
+  for (const Strategy s : AllStrategies()) strategies.emplace_back(StrategyShortName(s));
+  if (config.auto_local_search) strategies.emplace_back(StrategyShortName(Strategy::kLSLocalSearch));
   std::vector<const std::vector<std::string>*> compared;  // in AUTO's tie order
-  for (const Strategy s : AllStrategies()) {
-    const std::string name(StrategyShortName(s));
+  for (const std::string& name : strategies) {
     const std::vector<std::string>* row = find(instance.robots, name, mode_name);
     if (row == nullptr) return std::nullopt;
     compared.push_back(row);
@@ -735,34 +736,27 @@ std::optional<std::vector<std::string>> DeriveAutoRow(const Instance& instance, 
     }
   }
   const std::vector<std::string>& first = *compared.front();
-  const bool paper_tree = first[ColumnIndex("stages")].find("fewest_hop_clusters") == std::string::npos &&
-                          first[ColumnIndex("unserved_team_too_small")] == "0";
-  const int needed = std::stoi(first[ColumnIndex("max_cluster_relays")]) + 1;
-  std::vector<int> smaller;  // descending, as AUTO tries them
+  int smaller = 0;  // the largest ladder size below this team
   for (int64_t decade = 1; decade < instance.robots; decade *= 10) {
     for (const int64_t step : {1, 2, 5}) {
-      const int64_t size = step * decade;
-      if (size >= needed && size < instance.robots) smaller.push_back(static_cast<int>(size));
+      if (step * decade < instance.robots) smaller = static_cast<int>(step * decade);
     }
   }
-  std::reverse(smaller.begin(), smaller.end());
-  if (!smaller.empty() && !paper_tree) return std::nullopt;
-  for (const int size : smaller) {
-    const std::vector<std::string>* row = find(size, "AUTO", mode_name);
+  if (smaller > 0) {
+    const std::vector<std::string>* row = find(smaller, "AUTO", mode_name);
     if (row == nullptr) return std::nullopt;
     compared.push_back(row);
   }
-  if (config.auto_local_search) {
-    const std::vector<std::string>* row = find(instance.robots, "LS", mode_name);
-    if (row == nullptr) return std::nullopt;
-    compared.push_back(row);
-  }
+  const auto served = [](const std::vector<std::string>* row) { return std::stoi((*row)[ColumnIndex("goals_served")]); };
+  const auto mission = [](const std::vector<std::string>* row) {
+    return std::stod((*row)[ColumnIndex("mission_time_s")]);
+  };
   const std::vector<std::string>* best = nullptr;
   double execute_ms = 0.0;
   double total_ms = 0.0;
   for (const std::vector<std::string>* row : compared) {
-    if (best == nullptr ||
-        std::stod((*row)[ColumnIndex("mission_time_s")]) < std::stod((*best)[ColumnIndex("mission_time_s")])) {
+    if (best == nullptr || served(row) > served(best) ||
+        (served(row) == served(best) && mission(row) < mission(best))) {
       best = row;
     }
     execute_ms += std::stod((*row)[ColumnIndex("execute_ms")]);
@@ -771,9 +765,7 @@ std::optional<std::vector<std::string>> DeriveAutoRow(const Instance& instance, 
   std::vector<std::string> row = *best;
   const std::vector<std::string> key = KeyFields(instance, std::nullopt, mode);
   std::copy(key.begin(), key.end(), row.begin());
-  for (const char* column : {"lower_bound_s", "unserved_team_too_small", "clusters", "tree_relays",
-                             "max_cluster_relays", "goals_at_bs", "hop_bound_served", "relay_tree_ms",
-                             "cluster_costs_ms"}) {
+  for (const char* column : {"hop_bound_served", "relay_tree_ms", "cluster_costs_ms"}) {
     row[ColumnIndex(column)] = first[ColumnIndex(column)];
   }
   row[ColumnIndex("execute_ms")] = Number(execute_ms, 2);

@@ -81,6 +81,35 @@ std::vector<int> SmallerTeams(int usable, const RelayTree& tree) {
   return sizes;
 }
 
+// Whether two team trees have the same clusters (x_mc, chain, goals) and
+// unserved goals: then a plan for one is a plan for the other.
+bool SameClusters(const RelayTree& a, const RelayTree& b) {
+  const auto cell = [](const GridPosition& p) { return p.index; };
+  if (a.clusters.size() != b.clusters.size() || a.unserved.size() != b.unserved.size()) return false;
+  for (size_t c = 0; c < a.clusters.size(); ++c) {
+    const Cluster& x = a.clusters[c];
+    const Cluster& y = b.clusters[c];
+    if (x.at_base_station != y.at_base_station || cell(x.x_mc) != cell(y.x_mc) || x.goals != y.goals ||
+        x.chain.size() != y.chain.size()) {
+      return false;
+    }
+    for (size_t k = 0; k < x.chain.size(); ++k) {
+      if (cell(x.chain[k]) != cell(y.chain[k])) return false;
+    }
+  }
+  for (size_t u = 0; u < a.unserved.size(); ++u) {
+    if (a.unserved[u].goal != b.unserved[u].goal || a.unserved[u].reason != b.unserved[u].reason) return false;
+  }
+  return true;
+}
+
+// Goals in a cluster of `tree`: what any plan on it serves.
+size_t ClusteredGoals(const RelayTree& tree) {
+  size_t goals = 0;
+  for (const Cluster& cluster : tree.clusters) goals += cluster.goals.size();
+  return goals;
+}
+
 ClusterOrder EmptyOrder(const OccupancyGrid& grid, Strategy strategy) {
   ClusterOrder order;
   order.map_digest = grid.digest();
@@ -119,14 +148,15 @@ absl::StatusOr<TreeResult> Pipeline::ComputeRelayTree(const OccupancyGrid& grid,
   return result;
 }
 
-absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitAndCost(const OccupancyGrid& grid, const RelayTree& tree,
-                                                          const std::vector<Robot>& robots,
-                                                          std::vector<StageTiming>& timings,
-                                                          const StopCondition& stop) const {
+absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitTeamTree(const OccupancyGrid& grid, const RelayTree& tree,
+                                                           const std::vector<Robot>& robots, int team_cap,
+                                                           std::vector<StageTiming>& timings,
+                                                           const StopCondition& stop) const {
   Admitted admitted;
   admitted.admission = AdmitTeam(grid, tree, robots);
   admitted.placed = PlacedRobots(robots, admitted.admission);
-  admitted.team.usable_robots = admitted.admission.usable;
+  admitted.team.usable_robots =
+      team_cap > 0 ? std::min(team_cap, admitted.admission.usable) : admitted.admission.usable;
   PrunedTree pruned = PruneClustersForTeam(tree, admitted.team.usable_robots);
   admitted.team.tree = std::move(pruned.tree);
   admitted.team.removed_clusters = std::move(pruned.removed_clusters);
@@ -142,11 +172,25 @@ absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitAndCost(const OccupancyGrid& g
                                AddFewestHopClusters(grid, model, bs_distance, admitted.team.usable_robots,
                                                     admitted.team.tree, stop));
   }
-  if (admitted.team.tree.clusters.empty()) return admitted;
+  return admitted;
+}
+
+absl::Status Pipeline::CostTeamTree(const OccupancyGrid& grid, Admitted& admitted, std::vector<StageTiming>& timings,
+                                    const StopCondition& stop) const {
+  if (admitted.team.tree.clusters.empty()) return absl::OkStatus();
   StageTimer timer(kStageClusterCosts, [this] { return Counts(); }, &timings);
   RELAYPLAN_ASSIGN_OR_RETURN(admitted.table,
                              ComputeTravelTable(grid, admitted.team.tree, *cache_, TableOptions(), stop));
   RELAYPLAN_ASSIGN_OR_RETURN(admitted.team.costs, ClusterCostsFromTravelTable(admitted.team.tree, admitted.table));
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitAndCost(const OccupancyGrid& grid, const RelayTree& tree,
+                                                          const std::vector<Robot>& robots,
+                                                          std::vector<StageTiming>& timings,
+                                                          const StopCondition& stop) const {
+  RELAYPLAN_ASSIGN_OR_RETURN(Admitted admitted, AdmitTeamTree(grid, tree, robots, /*team_cap=*/0, timings, stop));
+  RELAYPLAN_RETURN_IF_ERROR(CostTeamTree(grid, admitted, timings, stop));
   return admitted;
 }
 
@@ -207,6 +251,14 @@ absl::StatusOr<AllocateResult> Pipeline::Allocate(const OccupancyGrid& grid, con
 absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, RelayTree tree, ClusterCosts costs,
                                                   const PlanRequest& request, const StopCondition& stop,
                                                   const TravelTable* table) const {
+  std::vector<int> smaller = SmallerTeams(AdmitTeam(grid, tree, request.robots).usable, tree);
+  return PlanOnTree(grid, std::move(tree), std::move(costs), request, stop, table, /*team_cap=*/0, smaller);
+}
+
+absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, RelayTree tree, ClusterCosts costs,
+                                                const PlanRequest& request, const StopCondition& stop,
+                                                const TravelTable* table, int team_cap,
+                                                const std::vector<int>& smaller_teams) const {
   RELAYPLAN_RETURN_IF_ERROR(ValidateTeamInput(request.robots, request.mission));
   if (options_.tour_budget <= std::chrono::nanoseconds::zero()) {
     return BadInput({"", -1, "timeout"}, "the tour budget must be positive");
@@ -216,13 +268,18 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   }
   const TeamAdmission admission = AdmitTeam(grid, tree, request.robots);
   const std::vector<Robot> placed = PlacedRobots(request.robots, admission);
+  // The team this call plans for: run_strategy's `team` for it (0: every
+  // usable robot).
+  const int usable = team_cap > 0 ? std::min(team_cap, admission.usable) : admission.usable;
+  const int whole_team = usable < admission.usable ? usable : 0;
 
   PlanResult result;
   result.tree = std::move(tree);
   result.costs = std::move(costs);
   result.strategy = request.strategy.value_or(Strategy::kS1ClusterDistance);
   result.automatic = !request.strategy.has_value();
-  if (result.tree.clusters.empty() || admission.usable == 0) {
+  result.robots_used = whole_team;
+  if (result.tree.clusters.empty() || usable == 0) {
     result.plan = EmptyPlan(grid, result.tree, request.robots, admission);
     result.plan.execution = request.mission.execution;
     result.execution = request.mission.execution;
@@ -240,12 +297,15 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   // team, validate. `timings` null inside AUTO (its stage is timed whole).
   // `team` > 0: only the first `team` usable robots take part (AUTO's
   // smaller teams).
-  auto run_strategy = [&](Strategy strategy, std::vector<StageTiming>* timings, bool both_modes, int team = 0) {
+  // `mode`: the request's unless given.
+  auto run_strategy = [&](Strategy strategy, std::vector<StageTiming>* timings, bool both_modes, int team,
+                          std::optional<ExecutionMode> mode = std::nullopt) {
     StrategyRun run;
     std::vector<StageTiming> ignored;
     std::vector<StageTiming>* into = timings != nullptr ? timings : &ignored;
     MissionOptions mission = request.mission;
     if (team > 0) mission.robots_used = team;
+    if (mode) mission.execution = *mode;
     OrderOptions options;
     options.strategy = strategy;
     options.robots = team > 0 ? team : admission.usable;
@@ -301,34 +361,50 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
     return run;
   };
 
-  // LS for `team` (0: the whole team) in the request's mode: S1..S8 executed,
+  // LS for `team` (0: every usable robot) in `mode`: S1..S8 executed (or
+  // taken from `done`, AUTO's runs of this team, which hold them in `mode`),
   // the shortest mission's order (ties: the earlier strategy) improved by
   // ImproveSequence with the executed mission time as the cost, then
   // executed and validated once more. Deterministic: the effort limit
   // (options_.local_search_evaluations) stops it, `stop` only as a cap.
-  auto local_search = [&](int team) {
+  auto local_search = [&](int team, ExecutionMode mode, absl::Span<const StrategyRun> done) {
     const std::vector<Strategy> starts = {Strategy::kS1ClusterDistance,    Strategy::kS2RequiredRelays,
                                           Strategy::kS3DistanceXRelays,    Strategy::kS4DistanceXPrimaries,
                                           Strategy::kS5DistanceXMeanCost,  Strategy::kS6DistanceXWorstCost,
                                           Strategy::kS7DistanceXPrimariesXMeanCost,
                                           Strategy::kS8DistanceXPrimariesXWorstCost};
-    std::vector<StrategyRun> start_runs(starts.size());
-    (void)ParallelFor(pool_.get(), static_cast<int>(starts.size()), options_.threads, [&](int k) -> absl::Status {
-      start_runs[k] = run_strategy(starts[k], nullptr, /*both_modes=*/false, team);
-      return absl::OkStatus();
-    });
-    int best = -1;
-    for (size_t k = 0; k < start_runs.size(); ++k) {
-      if (start_runs[k].status.code() == absl::StatusCode::kInternal) return std::move(start_runs[k]);
-      if (!start_runs[k].status.ok()) continue;
-      if (best < 0 || start_runs[k].plan.mission_time_s < start_runs[best].plan.mission_time_s) {
-        best = static_cast<int>(k);
+    std::vector<StrategyRun> own_runs;
+    std::vector<const StrategyRun*> start_runs(starts.size(), nullptr);
+    std::vector<const Plan*> start_plans(starts.size(), nullptr);
+    if (done.empty()) {
+      own_runs.resize(starts.size());
+      (void)ParallelFor(pool_.get(), static_cast<int>(starts.size()), options_.threads, [&](int k) -> absl::Status {
+        own_runs[k] = run_strategy(starts[k], nullptr, /*both_modes=*/false, team, mode);
+        return absl::OkStatus();
+      });
+      for (size_t k = 0; k < starts.size(); ++k) start_runs[k] = &own_runs[k];
+    } else {
+      const std::vector<Strategy>& all = AllStrategies();
+      for (size_t k = 0; k < starts.size(); ++k) {
+        start_runs[k] = &done[std::find(all.begin(), all.end(), starts[k]) - all.begin()];
       }
     }
-    if (best < 0) return std::move(start_runs.front());
+    for (size_t k = 0; k < starts.size(); ++k) {
+      const StrategyRun& run = *start_runs[k];
+      if (!run.status.ok()) continue;
+      start_plans[k] = run.plan.execution == mode ? &run.plan : run.paper_plan ? &*run.paper_plan : nullptr;
+    }
+    int best = -1;
+    for (size_t k = 0; k < starts.size(); ++k) {
+      if (start_runs[k]->status.code() == absl::StatusCode::kInternal) return *start_runs[k];
+      if (start_plans[k] == nullptr) continue;
+      if (best < 0 || start_plans[k]->mission_time_s < start_plans[best]->mission_time_s) best = static_cast<int>(k);
+    }
+    if (best < 0) return *start_runs.front();
     MissionOptions mission = request.mission;
     if (team > 0) mission.robots_used = team;
-    ClusterOrder order = start_runs[best].order;
+    mission.execution = mode;
+    ClusterOrder order = start_runs[best]->order;
     order.strategy = Strategy::kLSLocalSearch;
     order.proven_optimal = false;
     order.tour_cost = 0.0;
@@ -372,7 +448,7 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
     StrategyRun run;
     {
       StageTimer timer(kStageLocalSearch, [this] { return Counts(); }, &result.timings);
-      run = local_search(/*team=*/0);
+      run = local_search(whole_team, request.mission.execution, {});
     }
     RELAYPLAN_RETURN_IF_ERROR(run.status);
     result.order = std::move(run.order);
@@ -382,7 +458,7 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   }
 
   if (request.strategy) {
-    StrategyRun run = run_strategy(*request.strategy, &result.timings, /*both_modes=*/false);
+    StrategyRun run = run_strategy(*request.strategy, &result.timings, /*both_modes=*/false, whole_team);
     RELAYPLAN_RETURN_IF_ERROR(run.status);
     result.order = std::move(run.order);
     result.plan = std::move(run.plan);
@@ -393,29 +469,39 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   const std::vector<Strategy>& strategies = AllStrategies();
   const int strategy_count = static_cast<int>(strategies.size());
   const bool both_modes = request.mission.execution == ExecutionMode::kPipelined;
-  // The whole team first, then the smaller teams (SmallerTeams), each with
+  // The modes AUTO tries: the request's and, for PIPELINED, PAPER too (so a
+  // PIPELINED AUTO is never worse than a PAPER one).
+  std::vector<ExecutionMode> modes = {request.mission.execution};
+  if (both_modes) modes.push_back(ExecutionMode::kPaper);
+  // This call's team first, then `smaller_teams` (on this tree), each with
   // every strategy: runs[t * strategy_count + i].
-  std::vector<int> teams = {0};
-  for (const int size : SmallerTeams(admission.usable, result.tree)) teams.push_back(size);
+  std::vector<int> teams = {whole_team};
+  for (const int size : smaller_teams) {
+    if (size < usable) teams.push_back(size);
+  }
   std::vector<StrategyRun> runs(teams.size() * strategies.size());
-  // With options_.auto_local_search, LS per team (in the request's mode, as
-  // a request for LS would run it): ls_runs[t].
-  std::vector<StrategyRun> ls_runs(options_.auto_local_search ? teams.size() : 0);
+  // With options_.auto_local_search, LS per team and mode (as a request for
+  // LS in that mode would run it): ls_runs[t * modes.size() + m].
+  std::vector<StrategyRun> ls_runs(options_.auto_local_search ? teams.size() * modes.size() : 0);
   {
     StageTimer timer(kStageAuto, [this] { return Counts(); }, &result.timings);
     (void)ParallelFor(pool_.get(), static_cast<int>(runs.size()), options_.threads, [&](int k) -> absl::Status {
       runs[k] = run_strategy(strategies[k % strategy_count], nullptr, both_modes, teams[k / strategy_count]);
       return absl::OkStatus();
     });
-    for (size_t t = 0; t < ls_runs.size(); ++t) ls_runs[t] = local_search(teams[t]);
+    for (size_t l = 0; l < ls_runs.size(); ++l) {
+      const size_t t = l / modes.size();
+      ls_runs[l] = local_search(teams[t], modes[l % modes.size()],
+                                absl::MakeConstSpan(runs).subspan(t * strategies.size(), strategies.size()));
+    }
   }
-  // Candidates: each strategy's plan in the requested mode and, in PIPELINED
-  // mode, its PAPER plan too, for the whole team and then each smaller team;
-  // the shortest mission wins (ties: the whole team, the earlier strategy,
-  // then PIPELINED). A smaller team's plan is a plan of the whole team whose
-  // other robots stay at their start, so AUTO is never worse than AUTO with
-  // any of those smaller teams (whose own AUTO tries the same smaller sizes).
-  // LS's plans come last, so they win only when strictly shorter.
+  // Candidates, team by team: each strategy's plan in the requested mode
+  // and, in PIPELINED mode, its PAPER plan too, then LS's in each mode; the
+  // shortest mission wins (ties: the larger team, the earlier strategy, then
+  // PIPELINED, LS last). A smaller team's plan is a plan of the whole team
+  // whose other robots stay at their start, so AUTO is never worse than AUTO
+  // with any of those smaller teams (whose own AUTO tries the same smaller
+  // sizes).
   struct Candidate {
     StrategyRun* run;
     Strategy strategy;
@@ -423,18 +509,18 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
     Plan* plan;
   };
   std::vector<Candidate> candidates;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    if (runs[i].status.code() == absl::StatusCode::kInternal) return runs[i].status;
-    if (!runs[i].status.ok()) continue;
-    const Strategy strategy = strategies[i % strategy_count];
-    const int team = static_cast<int>(i) / strategy_count;
-    candidates.push_back({&runs[i], strategy, team, &runs[i].plan});
-    if (runs[i].paper_plan) candidates.push_back({&runs[i], strategy, team, &*runs[i].paper_plan});
-  }
-  for (size_t t = 0; t < ls_runs.size(); ++t) {
-    if (ls_runs[t].status.code() == absl::StatusCode::kInternal) return ls_runs[t].status;
-    if (ls_runs[t].status.ok()) {
-      candidates.push_back({&ls_runs[t], Strategy::kLSLocalSearch, static_cast<int>(t), &ls_runs[t].plan});
+  for (size_t t = 0; t < teams.size(); ++t) {
+    for (int i = 0; i < strategy_count; ++i) {
+      StrategyRun& run = runs[t * strategy_count + i];
+      if (run.status.code() == absl::StatusCode::kInternal) return run.status;
+      if (!run.status.ok()) continue;
+      candidates.push_back({&run, strategies[i], static_cast<int>(t), &run.plan});
+      if (run.paper_plan) candidates.push_back({&run, strategies[i], static_cast<int>(t), &*run.paper_plan});
+    }
+    for (size_t m = 0; m < ls_runs.size() / teams.size(); ++m) {
+      StrategyRun& run = ls_runs[t * modes.size() + m];
+      if (run.status.code() == absl::StatusCode::kInternal) return run.status;
+      if (run.status.ok()) candidates.push_back({&run, Strategy::kLSLocalSearch, static_cast<int>(t), &run.plan});
     }
   }
   int best = -1;
@@ -451,7 +537,7 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
   result.strategy = chosen.strategy;
   result.execution = chosen.plan->execution;
   result.robots_used = teams[chosen.team];
-  // Runners-up: the whole team's other (strategy, mode) pairs.
+  // Runners-up: this team's other (strategy, mode) pairs.
   for (size_t k = 0; k < candidates.size(); ++k) {
     if (candidates[k].team != 0) continue;
     if (candidates[k].strategy == chosen.strategy && candidates[k].plan->execution == result.execution) continue;
@@ -470,11 +556,12 @@ absl::StatusOr<PlanResult> Pipeline::PlanFromTree(const OccupancyGrid& grid, Rel
     outcome.error = std::string(runs[i].status.message());
     result.runners_up.push_back(std::move(outcome));
   }
-  if (!ls_runs.empty() && !ls_runs.front().status.ok()) {
+  for (size_t m = 0; m < ls_runs.size() / teams.size(); ++m) {
+    if (ls_runs[m].status.ok()) continue;
     StrategyOutcome outcome;
     outcome.strategy = Strategy::kLSLocalSearch;
-    outcome.execution = request.mission.execution;
-    outcome.error = std::string(ls_runs.front().status.message());
+    outcome.execution = modes[m];
+    outcome.error = std::string(ls_runs[m].status.message());
     result.runners_up.push_back(std::move(outcome));
   }
   std::stable_sort(result.runners_up.begin(), result.runners_up.end(),
@@ -498,15 +585,78 @@ absl::StatusOr<PlanResult> Pipeline::PlanDeployment(const OccupancyGrid& grid, c
     RELAYPLAN_ASSIGN_OR_RETURN(
         tree, BuildRelayTree(grid, RelayTreeRequest{request.base_station, request.goals}, model, *cache_, stop));
   }
-  RELAYPLAN_ASSIGN_OR_RETURN(Admitted admitted, AdmitAndCost(grid, tree, request.robots, timings, stop));
-  const bool has_table = !admitted.team.tree.clusters.empty();
-  RELAYPLAN_ASSIGN_OR_RETURN(PlanResult result,
-                             PlanFromTree(grid, std::move(admitted.team.tree), std::move(admitted.team.costs), request,
-                                          stop, has_table ? &admitted.table : nullptr));
-  result.removed_clusters = std::move(admitted.team.removed_clusters);
-  timings.insert(timings.end(), result.timings.begin(), result.timings.end());
-  result.timings = std::move(timings);
-  return result;
+  RELAYPLAN_ASSIGN_OR_RETURN(Admitted admitted,
+                             AdmitTeamTree(grid, tree, request.robots, /*team_cap=*/0, timings, stop));
+  // AUTO's teams (SmallerTeams): the whole team and each smaller ladder size,
+  // each on the tree a request with that many robots would plan on. Sizes
+  // with the same tree are planned together on its travel table (a group);
+  // a group whose tree serves fewer goals than the best plan so far cannot
+  // win and is skipped before its table is made.
+  struct Group {
+    Admitted admitted;
+    std::vector<int> smaller;  // further sizes on this group's tree
+  };
+  std::vector<Group> groups;
+  groups.push_back({std::move(admitted), {}});
+  // The smaller teams' own trees, tables and plans: reported within "auto".
+  std::vector<StageTiming> smaller_timings;
+  if (!request.strategy.has_value()) {
+    const int usable = groups.front().admitted.team.usable_robots;
+    for (const int size : SmallerTeams(usable, RelayTree{})) {
+      RELAYPLAN_ASSIGN_OR_RETURN(Admitted smaller,
+                                 AdmitTeamTree(grid, tree, request.robots, size, smaller_timings, stop));
+      if (SameClusters(smaller.team.tree, groups.back().admitted.team.tree)) {
+        groups.back().smaller.push_back(size);
+      } else {
+        groups.push_back({std::move(smaller), {}});
+      }
+    }
+  }
+  std::optional<PlanResult> best;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    Group& group = groups[g];
+    if (best && ClusteredGoals(group.admitted.team.tree) < best->plan.services.size()) continue;
+    std::vector<StageTiming> group_timings;
+    RELAYPLAN_RETURN_IF_ERROR(CostTeamTree(grid, group.admitted, group_timings, stop));
+    const bool has_table = !group.admitted.team.tree.clusters.empty();
+    absl::StatusOr<PlanResult> planned =
+        PlanOnTree(grid, std::move(group.admitted.team.tree), std::move(group.admitted.team.costs), request, stop,
+                   has_table ? &group.admitted.table : nullptr, g == 0 ? 0 : group.admitted.team.usable_robots,
+                   group.smaller);
+    if (!planned.ok()) {
+      // A smaller team's group that ran out of time leaves the best so far.
+      if (best && (absl::IsDeadlineExceeded(planned.status()) || absl::IsCancelled(planned.status()))) break;
+      return planned.status();
+    }
+    planned->removed_clusters = std::move(group.admitted.team.removed_clusters);
+    std::vector<StageTiming>& into = g == 0 ? timings : smaller_timings;
+    into.insert(into.end(), group_timings.begin(), group_timings.end());
+    into.insert(into.end(), planned->timings.begin(), planned->timings.end());
+    if (!best) {
+      best = *std::move(planned);
+      continue;
+    }
+    const size_t served = planned->plan.services.size();
+    if (served > best->plan.services.size() ||
+        (served == best->plan.services.size() && planned->plan.mission_time_s < best->plan.mission_time_s)) {
+      // The whole team's runners-up stay: they are what the caller could run
+      // with every robot.
+      planned->runners_up = std::move(best->runners_up);
+      best = *std::move(planned);
+    }
+  }
+  if (!smaller_timings.empty()) {
+    auto auto_stage = std::find_if(timings.begin(), timings.end(),
+                                   [](const StageTiming& t) { return t.stage == kStageAuto; });
+    if (auto_stage == timings.end()) auto_stage = timings.insert(timings.end(), StageTiming{kStageAuto});
+    for (const StageTiming& t : smaller_timings) {
+      auto_stage->milliseconds += t.milliseconds;
+      auto_stage->cache_hits += t.cache_hits;
+      auto_stage->cache_misses += t.cache_misses;
+    }
+  }
+  best->timings = std::move(timings);
+  return *std::move(best);
 }
 
 }  // namespace relayplan

@@ -17,16 +17,28 @@
 //                     ValidatePlan.
 //   PlanDeployment    ComputeRelayTree, then admission, pruning and costs,
 //                     then one strategy (order, execute, validate) or AUTO:
-//                     all 17 strategies on the pool's threads within the
-//                     budget, the shortest valid mission kept (ties: the
-//                     earlier strategy in S1…C9 order), the others listed as
-//                     runners-up; never worse than any strategy it completed.
+//                     all 17 strategies (and LS, auto_local_search) on the
+//                     pool's threads within the budget, in the request's mode
+//                     and, for PIPELINED, in PAPER mode too; the shortest
+//                     valid mission kept (ties: the earlier strategy in S1…C9
+//                     order, then PIPELINED, LS last), the others listed as
+//                     runners-up; never worse than any strategy it completed,
+//                     and a PIPELINED AUTO never worse than a PAPER one.
 //                     AUTO also plans with the first M usable robots for each
-//                     M of 1, 2, 5, 10, 20, 50, … below the team that still
-//                     fits every cluster (the others stay at their start), so
-//                     a team is never worse than any such smaller team under
-//                     AUTO (for other M it is not checked: that would take a
-//                     run per size).
+//                     M of the ladder 1, 2, 5, 10, 20, 50, … below the team
+//                     (the others stay at their start), each on the tree a
+//                     request with M robots plans on (its own pruning and
+//                     fewest-hop clusters; sizes with the same tree share its
+//                     travel table), and keeps the plan that serves the most
+//                     goals, then the shortest (ties: the larger team). So
+//                     AUTO with N robots is never worse than AUTO with any
+//                     ladder size M < N: it serves at least as many goals and,
+//                     with as many, is not slower (AUTO(M)'s candidates are a
+//                     subset of AUTO(N)'s). For an M off the ladder this is
+//                     not checked: it would take a run per size (5-15x AUTO's
+//                     time at 200-500 goals). A smaller team's tree that
+//                     serves fewer goals than the best plan so far is skipped
+//                     before its travel table is made.
 //
 // Outcomes, not errors: robots outside the map, on a blocked cell or not
 // connected to the BS are excluded with their reason and the rest planned
@@ -106,8 +118,10 @@ struct PipelineOptions {
   // (core/order/sequence_search.h), the start's included; >= 1.
   int local_search_evaluations = kDefaultSequenceSearchEvaluations;
   // AUTO also runs LS (for the whole team and each smaller team, in the
-  // request's mode, with local_search_evaluations), so AUTO is never worse
-  // than LS. Costs 8 + local_search_evaluations executions per team size.
+  // request's mode and, for PIPELINED, in PAPER mode too, with
+  // local_search_evaluations), so AUTO is never worse than LS. Costs
+  // local_search_evaluations executions per team size and mode (its start,
+  // the best of S1…S8, is taken from AUTO's own runs).
   bool auto_local_search = true;
 };
 
@@ -144,6 +158,22 @@ class Pipeline {
 
  private:
   struct Admitted;
+  // Admission, then the tree pruned for the first `team_cap` usable robots
+  // (0: all of them) with its fewest-hop clusters; no travel table.
+  [[nodiscard]] absl::StatusOr<Admitted> AdmitTeamTree(const OccupancyGrid& grid, const RelayTree& tree,
+                                                       const std::vector<Robot>& robots, int team_cap,
+                                                       std::vector<StageTiming>& timings,
+                                                       const StopCondition& stop) const;
+  // The travel table and cluster costs of admitted.team.tree.
+  [[nodiscard]] absl::Status CostTeamTree(const OccupancyGrid& grid, Admitted& admitted,
+                                          std::vector<StageTiming>& timings, const StopCondition& stop) const;
+  // PlanFromTree for the first `team_cap` usable robots (0: all); AUTO also
+  // plans each size of `smaller_teams` (descending, each < the team) on the
+  // same tree.
+  [[nodiscard]] absl::StatusOr<PlanResult> PlanOnTree(const OccupancyGrid& grid, RelayTree tree, ClusterCosts costs,
+                                                      const PlanRequest& request, const StopCondition& stop,
+                                                      const TravelTable* table, int team_cap,
+                                                      const std::vector<int>& smaller_teams) const;
   [[nodiscard]] absl::StatusOr<Admitted> AdmitAndCost(const OccupancyGrid& grid, const RelayTree& tree,
                                                       const std::vector<Robot>& robots,
                                                       std::vector<StageTiming>& timings,

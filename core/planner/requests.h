@@ -101,7 +101,9 @@ struct PlanResult {
   bool automatic = false;
   // AUTO: 0 when the whole team's plan won; otherwise the smaller team
   // (1, 2, 5, 10, 20, 50, … robots, the first usable ones) whose plan won,
-  // the other robots staying at their start.
+  // the other robots staying at their start; `tree`, `removed_clusters`,
+  // `costs` and `order` are then that team's (its own pruning and fewest-hop
+  // clusters), `runners_up` the whole team's.
   int robots_used = 0;
   // AUTO: the other (strategy, mode) pairs, best first (failed ones last).
   // With mission.execution PIPELINED, AUTO tries every strategy in both modes

@@ -196,7 +196,7 @@ TEST_F(PlanningTest, AutoPicksTheBestAndListsRunnersUp) {
   EXPECT_TRUE(response.automatic());
   EXPECT_NE(response.chosen_strategy(), pb::STRATEGY_AUTO);
   EXPECT_EQ(response.plan().strategy(), response.chosen_strategy());
-  EXPECT_EQ(response.runners_up_size(), 34);  // 17 strategies in both modes and LS, less the chosen pair
+  EXPECT_EQ(response.runners_up_size(), 35);  // 17 strategies and LS in both modes, less the chosen pair
   for (const pb::StrategyOutcome& outcome : response.runners_up()) {
     if (outcome.ok()) {
       EXPECT_GE(outcome.mission_time_s(), response.plan().mission_time_s());

@@ -354,7 +354,7 @@ TEST_F(RelayctlTest, LocalPlanWithPictures) {
   v1::PlanDeploymentResponse response;
   ASSERT_TRUE(api::FromJson(json.out, response).ok());
   EXPECT_TRUE(response.automatic());
-  EXPECT_EQ(response.runners_up_size(), 34);  // 17 strategies in both modes and LS, less the chosen pair
+  EXPECT_EQ(response.runners_up_size(), 35);  // 17 strategies and LS in both modes, less the chosen pair
 }
 
 TEST_F(RelayctlTest, BadInputIsExitTwoWithOneLine) {

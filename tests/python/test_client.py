@@ -50,7 +50,7 @@ def test_plan_auto_by_path_and_digest(server, office_map, office_goals):
         assert response.automatic
         assert relayplan.strategy_short_name(response.chosen_strategy) in {f"S{k}" for k in range(1, 9)} | {
             f"C{k}" for k in range(1, 10)} | {"LS"}
-        assert len(response.runners_up) == 34  # 17 strategies in both modes and LS, less the chosen
+        assert len(response.runners_up) == 35  # 17 strategies and LS in both modes, less the chosen
         digest = client.last_handshake.digest
         by_digest = client.plan(digest, BS, office_goals[:40], robots=10)  # the server holds the grid now
         assert by_digest.plan == response.plan

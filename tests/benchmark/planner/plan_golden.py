@@ -13,8 +13,9 @@ The golden file beside this script (plan_golden.txt) was made with main 8a61420,
 executor's speed-ups of issue 11 (its mission times are also those of f767934, before the relays_used
 rename changed the plans' JSON), regenerated on branch evalx for the LS strategy: AUTO lists LS among
 its runners-up and picks it in PIPELINED mode (seed 1/2/3: 1800.31 -> 1790.31, 1774.31 -> 1769.74,
-1796.80 -> 1795.01 s); every other line is unchanged. Regenerate it only for a change that is meant to
-change plans.
+1796.80 -> 1795.01 s); every other line is unchanged. Regenerated once more when AUTO in PIPELINED
+mode began to run LS in PAPER mode too: three runner-up lines added (LS/PAPER, equal to PAPER AUTO's LS
+runner-up), every other line unchanged. Regenerate it only for a change that is meant to change plans.
 """
 import argparse
 import hashlib

@@ -422,14 +422,15 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
 
 // With LS among the strategies, AUTO's rows come from the instance's other
 // rows (DeriveAutoRow) and give the mission time a planned AUTO gives: 17
-// strategies and LS, and for 20 robots also AUTO of 10 (a ladder size that
-// fits every cluster of that tree; 5 does not).
+// strategies, LS and AUTO of the next smaller ladder size (10 for 20, 5 for
+// 10). AUTO of 5 needs AUTO of 2, which is not in the grid: it is planned.
 TEST(EvalRunnerTest, DerivedAutoRowsMatchPlannedOnes) {
   EvalConfig config = TinyGrid();
   config.maps.front().base_stations = {"centre"};
   config.robots = {5, 10, 20};
   config.goals = {12};
   config.seeds = {1};
+  config.executions = {ExecutionMode::kPaper, ExecutionMode::kPipelined};
   ASSERT_OK_AND_ASSIGN(config.strategies, ParseStrategyList("all,LS,AUTO", "strategies"));
   const std::string derived_path = TempPath("derived.csv");
   ASSERT_OK(RunEvaluation(config, derived_path).status());
@@ -448,10 +449,15 @@ TEST(EvalRunnerTest, DerivedAutoRowsMatchPlannedOnes) {
     EXPECT_EQ(row.at("lower_bound_s"), other->at("lower_bound_s"));
     if (row.at("strategy") != "AUTO") continue;
     ++autos;
-    EXPECT_EQ(row.at("stages"), row.at("robots") == "20" ? "derived=19" : "derived=18") << InstanceKey(row);
+    if (row.at("robots") == "5") {
+      EXPECT_THAT(row.at("stages"), HasSubstr("auto=")) << InstanceKey(row);
+    } else {
+      // PIPELINED compares each strategy and LS in both modes.
+      EXPECT_EQ(row.at("stages"), row.at("execution") == "paper" ? "derived=19" : "derived=37") << InstanceKey(row);
+    }
     EXPECT_THAT(other->at("stages"), HasSubstr("auto="));
   }
-  EXPECT_EQ(autos, 3);
+  EXPECT_EQ(autos, 6);
 }
 
 TEST(EvalRunnerTest, ARealMapFileWithTheBsInItsLargestComponent) {

@@ -291,7 +291,7 @@ TEST(PipelineTest, AutoOnTheOwnCacheMatchesEveryStrategyAndReportsTimings) {
   request.strategy.reset();
   ASSERT_OK_AND_ASSIGN(const PlanResult automatic, pipeline.PlanDeployment(grid, request));
   EXPECT_TRUE(automatic.automatic);
-  EXPECT_EQ(automatic.runners_up.size(), 2 * AllStrategies().size());  // both modes, + LS, - the chosen
+  EXPECT_EQ(automatic.runners_up.size(), 2 * AllStrategies().size() + 1);  // both modes, + LS in both, - the chosen
   EXPECT_THAT(Stages(automatic.timings), ElementsAre("relay_tree", "cluster_costs", "auto"));
   for (const StrategyOutcome& outcome : automatic.runners_up) {
     EXPECT_TRUE(outcome.ok) << outcome.error;

@@ -64,7 +64,7 @@ void CheckAllStrategies(const OccupancyGrid& grid, const PlanRequest& given, Fie
   EXPECT_TRUE(result.automatic);
   EXPECT_LE(result.plan.mission_time_s, best + 1e-9);
   // PIPELINED AUTO tries every strategy in both modes.
-  EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size());  // + LS, - the chosen
+  EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size() + 1);  // both modes, + LS in both, - the chosen
   ASSERT_OK(ValidatePlan(grid, model, result.tree, automatic.robots, automatic.mission, result.plan));
 }
 
@@ -220,7 +220,7 @@ TEST(PlannerTest, LargerTeamIsNeverWorseUnderAuto) {
       request.robots = Team(robots, bs);
       ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache, StopCondition(), options));
       ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
-      EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size());  // + LS, - the chosen
+      EXPECT_EQ(result.runners_up.size(), 2 * AllStrategies().size() + 1);  // both modes, + LS in both, - the chosen
       if (result.robots_used > 0) {
         ++smaller_team_won;
         ASSERT_TRUE(autos.contains(result.robots_used));
@@ -243,6 +243,42 @@ TEST(PlannerTest, LargerTeamIsNeverWorseUnderAuto) {
     }
   }
   std::printf("AUTO chose a smaller team in %d of 6 requests\n", smaller_team_won);
+}
+
+// A smaller team's own tree can be the better plan with the same goals: at
+// the extreme BS with 100 goals (seed 1) 20 robots fit the paper's 11-robot
+// cluster, while with 10 robots it is replaced by fewest-hop clusters, a
+// cheaper tree serving the same goals. AUTO with 20 robots plans the first 10
+// on that tree too and keeps it: exactly AUTO(10)'s plan, the other robots
+// idle at their start. (Before, AUTO with 20 robots was 3974 s against 3785 s.)
+TEST(PlannerTest, AutoKeepsASmallerTeamsOwnTreeWhenItIsBetter) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  PipelineOptions options;
+  options.tour_budget = std::chrono::seconds(30);
+  PlanRequest request;
+  request.base_station = DefaultBaseStation("extreme").value();
+  request.goals = MakeGoals(RandomReachableGoals(grid, request.base_station, 100, 1));
+  request.mission.execution = ExecutionMode::kPaper;
+  request.robots = Team(10, request.base_station);
+  ASSERT_OK_AND_ASSIGN(const PlanResult ten, PlanDeployment(grid, request, cache, StopCondition(), options));
+  request.robots = Team(20, request.base_station);
+  ASSERT_OK_AND_ASSIGN(const PlanResult twenty, PlanDeployment(grid, request, cache, StopCondition(), options));
+  EXPECT_EQ(ten.robots_used, 0);
+  EXPECT_FALSE(ten.removed_clusters.empty());
+  EXPECT_EQ(twenty.robots_used, 10);
+  EXPECT_EQ(twenty.removed_clusters, ten.removed_clusters);
+  EXPECT_EQ(twenty.tree.clusters.size(), ten.tree.clusters.size());
+  EXPECT_EQ(twenty.plan.services.size(), request.goals.size());
+  EXPECT_EQ(twenty.plan.services.size(), ten.plan.services.size());
+  EXPECT_EQ(twenty.plan.mission_time_s, ten.plan.mission_time_s);
+  EXPECT_EQ(twenty.strategy, ten.strategy);
+  for (const Task& task : twenty.plan.tasks) EXPECT_LT(task.robot, 10);
+  // The runners-up are the whole team's: 17 strategies and LS, the winner's
+  // pair (on the smaller tree) aside.
+  EXPECT_EQ(twenty.runners_up.size(), AllStrategies().size());
+  const LineOfSightModel model = LineOfSightModel::Create(request.range_m).value();
+  EXPECT_OK(ValidatePlan(grid, model, twenty.tree, request.robots, request.mission, twenty.plan));
 }
 
 }  // namespace
