@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -123,17 +124,24 @@ std::string KeyOf(const std::vector<std::string>& fields) {
   return absl::StrJoin(fields.begin(), fields.begin() + kKeyColumns, "\x1f");
 }
 
-// The keys of the rows already in `path`; creates the file with the header
-// when it does not exist, and cuts off an incomplete last line.
-absl::StatusOr<std::set<std::string>> PrepareOutput(const std::string& path) {
+// The rows already in an output file: their keys (KeyOf), and the rows
+// themselves (every column as text) in file order.
+struct ExistingRows {
   std::set<std::string> keys;
+  std::vector<std::vector<std::string>> rows;
+};
+
+// The rows already in `path`; creates the file with the header when it does
+// not exist, and cuts off an incomplete last line.
+absl::StatusOr<ExistingRows> PrepareOutput(const std::string& path) {
+  ExistingRows existing;
   std::error_code error;
   if (!std::filesystem::exists(path, error) || std::filesystem::file_size(path, error) == 0) {
     std::ofstream out(path, std::ios::trunc);
     if (!out) return absl::InvalidArgumentError(absl::StrCat("out: cannot write '", path, "'"));
     out << CsvHeader() << '\n';
     if (!out.flush()) return absl::InvalidArgumentError(absl::StrCat("out: cannot write '", path, "'"));
-    return keys;
+    return existing;
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) return absl::InvalidArgumentError(absl::StrCat("out: cannot read '", path, "'"));
@@ -162,9 +170,10 @@ absl::StatusOr<std::set<std::string>> PrepareOutput(const std::string& path) {
     if (!fields.ok() || fields->size() != CsvColumns().size()) {
       return absl::FailedPreconditionError(absl::StrCat("out: '", path, "' line ", i + 1, " is not a row"));
     }
-    keys.insert(KeyOf(*fields));
+    existing.keys.insert(KeyOf(*fields));
+    existing.rows.push_back(*std::move(fields));
   }
-  return keys;
+  return existing;
 }
 
 // --- runs --------------------------------------------------------------------
@@ -696,8 +705,8 @@ std::string ProgressText(const EvalProgress& progress) {
   return text;
 }
 
-// The rows of one (map, BS, goals, seed) group made so far by this run:
-// (robots, strategy, execution) -> row.
+// The rows of one (map, BS, goals, seed) group made so far by this run or
+// already in the output file: (robots, strategy, execution) -> row.
 using GroupRows = std::map<std::tuple<int, std::string, std::string>, std::vector<std::string>>;
 
 // AUTO's row from rows already made, when they hold every plan AUTO would
@@ -800,7 +809,30 @@ absl::StatusOr<EvalSummary> RunEvaluation(const EvalConfig& config, const std::s
     strategies.emplace_back(Strategy::kLSLocalSearch);
     strategies.emplace_back(std::nullopt);
   }
-  RELAYPLAN_ASSIGN_OR_RETURN(const std::set<std::string> done, PrepareOutput(out_path));
+  RELAYPLAN_ASSIGN_OR_RETURN(ExistingRows existing, PrepareOutput(out_path));
+  const std::set<std::string>& done = existing.keys;
+  // A group's key: (map, BS, goals, seed) of a row's key fields.
+  const auto group_key = [](const std::vector<std::string>& key) {
+    return absl::StrJoin({key[ColumnIndex("map")], key[ColumnIndex("bs")], key[ColumnIndex("goals")],
+                          key[ColumnIndex("seed")]},
+                         "\x1f");
+  };
+  // The file's rows per group: a restart starts each group's GroupRows with
+  // them, so its AUTO rows are derived (DeriveAutoRow) as in a run that was
+  // never stopped, not planned again.
+  const std::map<std::string, GroupRows> file_groups = [&] {
+    std::map<std::string, GroupRows> by_group;
+    for (std::vector<std::string>& fields : existing.rows) {
+      int robots = 0;
+      if (!absl::SimpleAtoi(fields[ColumnIndex("robots")], &robots)) continue;
+      GroupRows& rows = by_group[group_key(fields)];
+      const std::tuple<int, std::string, std::string> key{robots, fields[ColumnIndex("strategy")],
+                                                          fields[ColumnIndex("execution")]};
+      rows[key] = std::move(fields);
+    }
+    return by_group;
+  }();
+  existing.rows.clear();
   std::vector<std::unique_ptr<LoadedEvalMap>> maps;
   for (size_t i = 0; i < config.maps.size(); ++i) {
     RELAYPLAN_ASSIGN_OR_RETURN(std::unique_ptr<LoadedEvalMap> map,
@@ -870,6 +902,9 @@ absl::StatusOr<EvalSummary> RunEvaluation(const EvalConfig& config, const std::s
   auto worker = [&] {
     for (size_t g = next++; g < groups.size(); g = next++) {
      GroupRows group_rows;
+     const auto in_file =
+         file_groups.find(group_key(KeyFields(instances[groups[g].front()], std::nullopt, ExecutionMode::kPaper)));
+     if (in_file != file_groups.end()) group_rows = in_file->second;
      for (const size_t i : groups[g]) {
       const Instance& instance = instances[i];
       if (stop.ShouldStop()) return;

@@ -54,7 +54,12 @@
 //   error                the failure's message (empty when OK)
 //
 // Restart. Rows already in the output file (same key) are skipped; an
-// incomplete last line (a killed run) is cut off first. A file whose header
+// incomplete last line (a killed run) is cut off first. The file's rows
+// count as made by this run for deriving AUTO rows (derive_auto): a grid
+// resumed after a kill, or one whose strategy rows an earlier config wrote,
+// gets the AUTO rows a run never stopped gets (the same row when the file
+// holds the same compared rows; the wall-time columns are those of whichever
+// run made the compared rows). A file whose header
 // differs from kCsvHeader is refused (FailedPrecondition), never appended to;
 // the one exception is LegacyCsvHeader (rows are appended under it as they
 // are: the column holds the same values under its old name).

@@ -420,17 +420,24 @@ TEST(EvalRunnerTest, TinyGridValidatesEveryPlanAndAutoIsTheBest) {
   }
 }
 
-// With LS among the strategies, AUTO's rows come from the instance's other
-// rows (DeriveAutoRow) and give the mission time a planned AUTO gives: 17
-// strategies and LS, and for 20 robots also AUTO of 10 (a ladder size that
-// fits every cluster of that tree; 5 does not).
-TEST(EvalRunnerTest, DerivedAutoRowsMatchPlannedOnes) {
+// One group (centre, 12 goals, seed 1) with teams 5, 10 and 20, S1…C9, LS
+// and AUTO: every AUTO row can be derived (20 robots also compares AUTO(10)).
+EvalConfig LadderGrid() {
   EvalConfig config = TinyGrid();
   config.maps.front().base_stations = {"centre"};
   config.robots = {5, 10, 20};
   config.goals = {12};
   config.seeds = {1};
-  ASSERT_OK_AND_ASSIGN(config.strategies, ParseStrategyList("all,LS,AUTO", "strategies"));
+  config.strategies = *ParseStrategyList("all,LS,AUTO", "strategies");
+  return config;
+}
+
+// With LS among the strategies, AUTO's rows come from the instance's other
+// rows (DeriveAutoRow) and give the mission time a planned AUTO gives: 17
+// strategies and LS, and for 20 robots also AUTO of 10 (a ladder size that
+// fits every cluster of that tree; 5 does not).
+TEST(EvalRunnerTest, DerivedAutoRowsMatchPlannedOnes) {
+  EvalConfig config = LadderGrid();
   const std::string derived_path = TempPath("derived.csv");
   ASSERT_OK(RunEvaluation(config, derived_path).status());
   config.derive_auto = false;
@@ -452,6 +459,65 @@ TEST(EvalRunnerTest, DerivedAutoRowsMatchPlannedOnes) {
     EXPECT_THAT(other->at("stages"), HasSubstr("auto="));
   }
   EXPECT_EQ(autos, 3);
+}
+
+// A restart derives AUTO rows from the rows already in the file, as a run
+// never stopped derives them from the rows it made: (a) a grid run in two
+// parts, the strategies first, then a config that adds AUTO; (b) a run killed
+// while writing the last AUTO row (20 robots, which also compares the file's
+// AUTO row of 10 robots).
+TEST(EvalRunnerTest, ARestartDerivesAutoRowsFromTheRowsInTheFile) {
+  EvalConfig config = LadderGrid();
+  const std::string whole_path = TempPath("restart_whole.csv");
+  ASSERT_OK(RunEvaluation(config, whole_path).status());
+  const std::vector<Row> whole = ReadRows(whole_path);
+  ASSERT_EQ(whole.size(), 3u * 19u);
+  std::map<std::string, Row> whole_autos;  // robots -> AUTO row
+  for (const Row& row : whole) {
+    if (row.at("strategy") == "AUTO") whole_autos[row.at("robots")] = row;
+  }
+  ASSERT_EQ(whole_autos.size(), 3u);
+  for (const auto& [robots, row] : whole_autos) EXPECT_THAT(row.at("stages"), HasSubstr("derived=")) << robots;
+
+  // (a) Two parts.
+  EvalConfig strategies_only = config;
+  ASSERT_OK_AND_ASSIGN(strategies_only.strategies, ParseStrategyList("all,LS", "strategies"));
+  const std::string parts_path = TempPath("restart_parts.csv");
+  ASSERT_OK(RunEvaluation(strategies_only, parts_path).status());
+  ASSERT_OK_AND_ASSIGN(const EvalSummary second, RunEvaluation(config, parts_path));
+  EXPECT_EQ(second.progress.rows_done, 3);
+  EXPECT_EQ(second.progress.rows_skipped, 3 * 18);
+  const std::vector<Row> parts = ReadRows(parts_path);
+  CheckGrid(parts, 3u * 19u);
+  int autos = 0;
+  for (const Row& row : parts) {
+    if (row.at("strategy") != "AUTO") continue;
+    ++autos;
+    const Row& expected = whole_autos[row.at("robots")];
+    // Every column but the wall times (another run's plans were timed),
+    // stages "derived=<n>" included.
+    for (const std::string& column : CsvColumns()) {
+      if (column.ends_with("_ms")) continue;
+      EXPECT_EQ(row.at(column), expected.at(column)) << row.at("robots") << " robots, " << column;
+    }
+  }
+  EXPECT_EQ(autos, 3);
+
+  // (b) Killed while writing AUTO(20), the last row (one group: one worker,
+  // smaller teams first, AUTO last).
+  const std::string text = ReadText(whole_path);
+  std::vector<std::string> lines = absl::StrSplit(text, '\n', absl::SkipEmpty());
+  ASSERT_THAT(lines.back(), HasSubstr(",20,12,1,AUTO,paper,"));
+  const std::string killed_path = TempPath("restart_killed.csv");
+  {
+    std::ofstream file(killed_path, std::ios::trunc | std::ios::binary);
+    const std::vector<std::string> kept(lines.begin(), lines.end() - 1);
+    file << absl::StrJoin(kept, "\n") << "\n" << lines.back().substr(0, 30);
+  }
+  ASSERT_OK_AND_ASSIGN(const EvalSummary resumed, RunEvaluation(config, killed_path));
+  EXPECT_EQ(resumed.progress.rows_done, 1);
+  // The same compared rows: the same row, wall-time sums included.
+  EXPECT_EQ(ReadText(killed_path), text);
 }
 
 TEST(EvalRunnerTest, ARealMapFileWithTheBsInItsLargestComponent) {
