@@ -2,7 +2,8 @@
 """Figures and tables of the evaluation runner's CSV (relayctl eval).
 
 Usage (from the repository top):
-  /usr/bin/python3 tests/eval/plot.py RESULTS.csv [MORE.csv ...] --out tests/eval/figures
+  /usr/bin/python3 tests/eval/plot.py RESULTS.csv [MORE.csv ...] --out tests/eval/figures \
+      [--auto-timing PLANNED_AUTO.csv]
 
 Writes, for every map in the CSV files:
   fig5_<map>_<execution>.png  mean mission time per strategy like the paper's
@@ -11,8 +12,17 @@ Writes, for every map in the CSV files:
   served_<map>.png            share of goals served per team size (the paper
                               reports 50 % / 90 % with 5 robots)
 and summary.md: Table 2 (computation times), strategy ranks, concurrent vs
-sequential, AUTO's gain over C1 and S1, mission / lower bound, relays per goal,
-PIPELINED over PAPER when both modes are present.
+sequential, LS against the best of the 17, AUTO's gain over C1, S1 and LS,
+mission / lower bound, relays per goal, PIPELINED over PAPER when both modes
+are present.
+
+LS (the local search strategy) is drawn and tabled where the CSV has LS rows;
+files without them (older runs) give the figures and tables they gave before.
+An AUTO row whose stages column reads "derived=<n>" was not planned: the
+runner made it from the n rows of the plans AUTO compares (client/eval_runner.h),
+so its execute_ms / total_ms are sums over those rows; Table 2 says which kind
+of AUTO row each AUTO column reads. --auto-timing adds a column of planned
+AUTO calls measured apart (their mission times are not read).
 
 Needs Debian's python3-matplotlib (docker/install-deps.sh test). Rows whose
 status is not OK or whose plan failed validation are counted and left out.
@@ -32,6 +42,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 STRATEGIES = [f"S{i}" for i in range(1, 9)] + [f"C{i}" for i in range(1, 10)]
 SEQUENTIAL = STRATEGIES[:8]
 CONCURRENT = STRATEGIES[8:]
+LS = "LS"
 BS_ORDER = {"extreme": 0, "centre": 1}
 # The paper's Table 2 (seconds) and its served shares with 5 robots.
 PAPER_RELAY = {100: 1.72, 200: 2.67, 500: 5.67}
@@ -60,8 +71,27 @@ def read_rows(paths):
     return rows, bad
 
 
+def auto_timing_rows(paths):
+    """The planned AUTO rows of `paths` (derived ones carry no AUTO timing)."""
+    rows, _ = read_rows(paths) if paths else ([], 0)
+    return [r for r in rows if r["strategy"] == "AUTO" and derived_count(r) is None]
+
+
 def mean(values):
     return statistics.fmean(values) if values else float("nan")
+
+
+def derived_count(row):
+    """n of an AUTO row made by the runner from n other rows (stages "derived=<n>"), else None."""
+    stages = row.get("stages", "")
+    if not stages.startswith("derived="):
+        return None
+    return int(stages[len("derived="):].split(";")[0])
+
+
+def plotted_strategies(rows):
+    """The Fig. 5 x axis: the 17, LS when the rows have it, AUTO."""
+    return STRATEGIES + ([LS] if any(r["strategy"] == LS for r in rows) else []) + ["AUTO"]
 
 
 def cell_means(rows):
@@ -86,13 +116,14 @@ def plot_fig5(rows, means, out_dir):
         seeds = len({r["seed"] for r in sub})
         fig, axes = plt.subplots(len(bss), len(goals), figsize=(4.2 * len(goals), 3.0 * len(bss)), squeeze=False,
                                  sharex=True)
-        x = list(range(len(STRATEGIES) + 1))
+        names = plotted_strategies(sub)
+        x = list(range(len(names)))
         for i, bs in enumerate(bss):
             for j, g in enumerate(goals):
                 ax = axes[i][j]
                 for n in robots:
                     cell = means.get((map_name, execution, bs, n, g), {})
-                    y = [cell.get(s, float("nan")) / 3600.0 for s in STRATEGIES + ["AUTO"]]
+                    y = [cell.get(s, float("nan")) / 3600.0 for s in names]
                     served = mean([r["goals_served_pct"] for r in sub
                                    if r["bs"] == bs and r["goals"] == g and r["robots"] == n])
                     full = served >= 99.999
@@ -108,7 +139,7 @@ def plot_fig5(rows, means, out_dir):
                     ax.set_ylabel("mission time (h)", fontsize=8)
                 ax.legend(fontsize=6, loc="upper left")
                 ax.set_xticks(x)
-                ax.set_xticklabels(STRATEGIES + ["AUTO"], rotation=90, fontsize=7)
+                ax.set_xticklabels(names, rotation=90, fontsize=7)
         fig.suptitle(f"{map_name}: mean mission time over {seeds} seeds, {execution} execution "
                      f"(dotted: not every goal served)", fontsize=10)
         fig.tight_layout()
@@ -158,19 +189,117 @@ def plot_served(rows, out_dir):
     return written
 
 
-def ranks(means, map_name, execution, min_robots):
-    """Mean rank (1 = best) of each strategy over the (bs, robots, goals) cells."""
+def ranks(means, map_name, execution, min_robots, names=STRATEGIES):
+    """Mean rank (1 = best) of each strategy of `names` over the (bs, robots, goals) cells."""
     total = collections.defaultdict(list)
     for (m, e, bs, n, g), cell in means.items():
         if m != map_name or e != execution or n < min_robots:
             continue
-        ordered = sorted((cell[s], s) for s in STRATEGIES if s in cell)
+        ordered = sorted((cell[s], s) for s in names if s in cell)
         for rank, (_, s) in enumerate(ordered, 1):
             total[s].append(rank)
     return sorted(((mean(v), s) for s, v in total.items()))
 
 
-def summary(rows, means, bad):
+def ls_table(by_instance, robots):
+    """LS against the best of the 17 per instance, one line per team size (markdown lines)."""
+    out = ["LS against the best of the 17 on each instance (gain > 0: LS is shorter than every one of the 17; "
+           "means over BS, goals and seeds; AUTO, which also runs LS, for comparison):\n",
+           "| robots | LS gain over the best of the 17 | instances where LS is shorter | "
+           "LS gain over the best sequential | AUTO gain over the best of the 17 |",
+           "|---|---|---|---|---|"]
+    for n in robots:
+        ls_gain, seq_gain, auto_gain, shorter = [], [], [], 0
+        for (bs, n_robots, g, seed), runs in sorted(by_instance.items()):
+            if n_robots != n or LS not in runs or not all(s in runs for s in STRATEGIES):
+                continue
+            best = min(runs[s]["mission_time_s"] for s in STRATEGIES)
+            best_seq = min(runs[s]["mission_time_s"] for s in SEQUENTIAL)
+            ls = runs[LS]["mission_time_s"]
+            if best <= 0 or best_seq <= 0:
+                continue
+            ls_gain.append(100.0 * (best - ls) / best)
+            seq_gain.append(100.0 * (best_seq - ls) / best_seq)
+            shorter += ls < best
+            if "AUTO" in runs:
+                auto_gain.append(100.0 * (best - runs["AUTO"]["mission_time_s"]) / best)
+        if ls_gain:
+            auto = f"{mean(auto_gain):+.1f} %" if auto_gain else ""
+            out.append(f"| {n} | {mean(ls_gain):+.1f} % | {shorter} of {len(ls_gain)} | {mean(seq_gain):+.1f} % | "
+                       f"{auto} |")
+    out.append("")
+    return out
+
+
+def table2(map_name, sub, goals, robots, timing=()):
+    """Table 2 (computation times) of one map and execution mode (markdown lines).
+
+    The AUTO columns say which AUTO rows they read: planned rows are a measured
+    PlanDeployment call; derived rows (stages "derived=<n>") are sums over the
+    rows of the n plans AUTO compares, not a measured AUTO run. `timing`:
+    planned AUTO rows measured apart from `sub` (plot.py --auto-timing).
+    """
+    largest = robots[-1]
+
+    def seconds(r):
+        return (r["cluster_costs_ms"] + r["execute_ms"]) / 1000.0
+
+    autos = [r for r in sub if r["strategy"] == "AUTO" and r["robots"] == largest]
+    planned = any(derived_count(r) is None for r in autos)
+    counts = sorted({derived_count(r) for r in autos if derived_count(r) is not None})
+    timing = [r for r in timing if r["robots"] == largest]
+    # The columns after the allocations: (title, rows, which of them of the largest team they average).
+    extra = []
+    if any(r["strategy"] == LS for r in sub):
+        extra.append((f"LS, {largest} robots", sub, lambda r: r["strategy"] == LS))
+    if planned:
+        extra.append((f"AUTO, {largest} robots, planned", sub,
+                      lambda r: r["strategy"] == "AUTO" and derived_count(r) is None))
+    if counts:
+        extra.append((f"AUTO, {largest} robots, derived: sum of the plans AUTO compares¹", sub,
+                      lambda r: r["strategy"] == "AUTO" and derived_count(r) is not None))
+    if timing:
+        extra.append((f"AUTO, {largest} robots, planned, measured apart²", timing, lambda r: True))
+    header = ("| goals | relay tree | " + " | ".join(f"allocation, {n} robots" for n in robots) + " |"
+              + "".join(f" {title} |" for title, _, _ in extra))
+    out = ["Table 2, computation times (seconds; relay tree and allocation are means over seeds and the rows "
+           "of S1…C9, LS and AUTO apart; allocation = cluster costs + order + execution of one strategy; the "
+           "field cache is shared by the whole run, so fields are mostly warm; paper in brackets):\n",
+           header, "|---|---|" + "---|" * (header.count("|") - 3)]
+    for g in goals:
+        relay = mean([r["relay_tree_ms"] / 1000.0 for r in sub if r["goals"] == g and r["strategy"] in STRATEGIES])
+        line = f"| {g} | {relay:.3f}" + (f" ({PAPER_RELAY[g]})" if map_name == "office" and g in PAPER_RELAY
+                                         else "") + " |"
+        for n in robots:
+            alloc = mean([seconds(r) for r in sub if r["goals"] == g and r["robots"] == n
+                          and r["strategy"] in STRATEGIES])
+            paper = ""
+            if map_name == "office" and g in PAPER_ALLOCATION and n in (5, 10, 20, 50):
+                paper = f" ({PAPER_ALLOCATION[g][(5, 10, 20, 50).index(n)]})"
+            line += f" {alloc:.3f}{paper} |"
+        for _, source, keep in extra:
+            sel = [seconds(r) for r in source if r["goals"] == g and r["robots"] == largest and keep(r)]
+            line += f" {mean(sel):.3f} |" if sel else " |"
+        out.append(line)
+    if counts:
+        n_text = str(counts[0]) if len(counts) == 1 else f"{counts[0]}–{counts[-1]}"
+        out.append(f"\n¹ Not a measured AUTO run, and not what an AUTO call costs. These AUTO rows were derived by "
+                   f"the runner (stages \"derived=<n>\", n = {n_text} here) from the rows of the n plans AUTO "
+                   f"compares (which ones: DeriveAutoRow in client/eval_runner.cc): the figure is one strategy's "
+                   f"cluster costs plus the sum of the n plans' order + execution times, each measured in its own "
+                   f"call of the grid (a smaller team's AUTO row counts with its own sum). A planned AUTO call "
+                   f"(relayctl eval --replan-auto) shares the relay tree and the cluster costs"
+                   + (" and takes another time (²)." if timing else " and takes another time."))
+    if timing:
+        seeds = sorted({r["seed"] for r in timing})
+        out.append(f"\n² Planned AUTO calls (relayctl eval --replan-auto) measured apart from this grid "
+                   f"(plot.py --auto-timing), {len(timing)} calls, seeds {', '.join(map(str, seeds))}: "
+                   f"cluster costs + AUTO's execution, mean over seeds.")
+    out.append("")
+    return out
+
+
+def summary(rows, means, bad, timing=()):
     out = []
     out.append(f"Rows used: {len(rows)} (left out, not OK or not valid: {bad}).\n")
     for map_name in sorted({r["map"] for r in rows}):
@@ -241,12 +370,19 @@ def summary(rows, means, bad):
                 position = {s: i + 1 for i, (_, s) in enumerate(ordered)}
                 if "C1" in position:
                     out.append(f"\nC1 is {position['C1']} of {len(ordered)}.")
+                with_ls = ranks(means, map_name, execution, min_robots, STRATEGIES + [LS])
+                ls_rank = [(i + 1, v) for i, (v, s) in enumerate(with_ls) if s == LS]
+                if ls_rank:
+                    out.append(f"\nRanked with the 17 (the row above is without it), LS is {ls_rank[0][0]} of "
+                               f"{len(with_ls)} (mean rank {ls_rank[0][1]:.1f}).")
                 out.append("")
 
+            has_ls = any(r["strategy"] == LS for r in sub)
             out.append("Best concurrent against best sequential (means over seeds; gain > 0: concurrent "
-                       "is faster):\n")
-            out.append("| BS | robots | goals | best sequential | best concurrent | gain |")
-            out.append("|---|---|---|---|---|---|")
+                       "is faster" + ("; LS's gain is over the better of the two" if has_ls else "") + "):\n")
+            out.append("| BS | robots | goals | best sequential | best concurrent | gain |"
+                       + (" LS | LS gain |" if has_ls else ""))
+            out.append("|---|---|---|---|---|---|" + ("---|---|" if has_ls else ""))
             for bs in bss:
                 for n in robots:
                     for g in goals:
@@ -255,8 +391,13 @@ def summary(rows, means, bad):
                             continue
                         seq = min((cell[s], s) for s in SEQUENTIAL if s in cell)
                         con = min((cell[s], s) for s in CONCURRENT if s in cell)
-                        out.append(f"| {bs} | {n} | {g} | {seq[1]} {seq[0]:.0f} s | {con[1]} {con[0]:.0f} s | "
-                                   f"{100.0 * (seq[0] - con[0]) / seq[0]:+.1f} % |")
+                        line = (f"| {bs} | {n} | {g} | {seq[1]} {seq[0]:.0f} s | {con[1]} {con[0]:.0f} s | "
+                                f"{100.0 * (seq[0] - con[0]) / seq[0]:+.1f} % |")
+                        if has_ls:
+                            best = min(seq[0], con[0])
+                            line += (f" {cell[LS]:.0f} s | {100.0 * (best - cell[LS]) / best:+.1f} % |" if LS in cell
+                                     else " | |")
+                        out.append(line)
             out.append("")
 
             out.append("LC against MC on the same cluster graph (mean over the cells with 10 robots and more of "
@@ -283,11 +424,11 @@ def summary(rows, means, bad):
                 chosen[a["chosen"]] += 1
                 if a["lower_bound_s"] > 0:
                     ratio.append(a["mission_time_s"] / a["lower_bound_s"])
-                for s in ("C1", "S1"):
+                for s in ("C1", "S1", LS):
                     if s in runs and runs[s]["mission_time_s"] > 0:
                         gains[s].append(100.0 * (runs[s]["mission_time_s"] - a["mission_time_s"])
                                         / runs[s]["mission_time_s"])
-            for s in ("C1", "S1"):
+            for s in ("C1", "S1", LS):
                 if gains[s]:
                     out.append(f"AUTO's mean gain over {s}: {mean(gains[s]):.1f} % "
                                f"(median {statistics.median(gains[s]):.1f} %, {len(gains[s])} instances).")
@@ -298,28 +439,14 @@ def summary(rows, means, bad):
                 out.append("AUTO's picks: " + ", ".join(f"{s} {c}" for s, c in chosen.most_common()) + ".")
             out.append("")
 
-            out.append("Table 2, computation times (seconds, mean over seeds and the 17 strategies; the field "
-                       "cache is shared by the whole run, so fields are mostly warm; paper in brackets):\n")
-            out.append("| goals | relay tree | " + " | ".join(f"allocation, {n} robots" for n in robots)
-                       + " | AUTO, " + str(robots[-1]) + " robots |")
-            out.append("|---|---|" + "---|" * (len(robots) + 1))
-            for g in goals:
-                relay = mean([r["relay_tree_ms"] / 1000.0 for r in sub if r["goals"] == g])
-                line = f"| {g} | {relay:.3f}" + (f" ({PAPER_RELAY[g]})" if map_name == "office" and g in PAPER_RELAY
-                                                 else "") + " |"
-                for k, n in enumerate(robots):
-                    alloc = mean([(r["cluster_costs_ms"] + r["execute_ms"]) / 1000.0 for r in sub
-                                  if r["goals"] == g and r["robots"] == n and r["strategy"] != "AUTO"])
-                    paper = ""
-                    if map_name == "office" and g in PAPER_ALLOCATION and n in (5, 10, 20, 50):
-                        paper = f" ({PAPER_ALLOCATION[g][(5, 10, 20, 50).index(n)]})"
-                    line += f" {alloc:.3f}{paper} |"
-                auto = mean([(r["cluster_costs_ms"] + r["execute_ms"]) / 1000.0 for r in sub
-                             if r["goals"] == g and r["robots"] == robots[-1] and r["strategy"] == "AUTO"])
-                out.append(line + f" {auto:.3f} |")
-            out.append("")
+            if has_ls:
+                out.extend(ls_table(by_instance, robots))
+
+            out.extend(table2(map_name, sub, goals, robots,
+                              [r for r in timing if r["map"] == map_name and r["execution"] == execution]))
 
     executions = sorted({r["execution"] for r in rows})
+
     if "paper" in executions and "pipelined" in executions:
         keyed = {(r["map"], r["bs"], r["robots"], r["goals"], r["seed"], r["strategy"], r["execution"]): r
                  for r in rows}
@@ -329,11 +456,12 @@ def summary(rows, means, bad):
                 continue
             other = keyed.get((m, bs, n, g, seed, s, "pipelined"))
             if other and r["mission_time_s"] > 0:
-                gains[(m, s == "AUTO")].append(100.0 * (r["mission_time_s"] - other["mission_time_s"])
-                                               / r["mission_time_s"])
+                kind = s if s in ("AUTO", LS) else "single strategies (S1…C9)"
+                gains[(m, kind)].append(100.0 * (r["mission_time_s"] - other["mission_time_s"]) / r["mission_time_s"])
         out.append("## PIPELINED over PAPER\n")
-        for (m, is_auto), v in sorted(gains.items()):
-            out.append(f"{m}, {'AUTO' if is_auto else 'single strategies'}: mean gain {mean(v):.1f} % "
+        kinds = ["single strategies (S1…C9)", LS, "AUTO"]
+        for (m, kind), v in sorted(gains.items(), key=lambda item: (item[0][0], kinds.index(item[0][1]))):
+            out.append(f"{m}, {kind}: mean gain {mean(v):.1f} % "
                        f"(median {statistics.median(v):.1f} %, {len(v)} pairs).")
         out.append("")
     return "\n".join(out) + "\n"
@@ -343,6 +471,9 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("csv", nargs="+", help="CSV files written by relayctl eval")
     parser.add_argument("--out", required=True, help="folder for the PNG files and summary.md")
+    parser.add_argument("--auto-timing", action="append", default=[], metavar="CSV",
+                        help="CSV of planned AUTO rows (relayctl eval --strategies auto --replan-auto) whose "
+                             "times fill a measured AUTO column of Table 2; nothing else is read from it")
     args = parser.parse_args()
     rows, bad = read_rows(args.csv)
     if not rows:
@@ -353,7 +484,7 @@ def main():
     written = plot_fig5(rows, means, args.out) + plot_served(rows, args.out)
     path = os.path.join(args.out, "summary.md")
     with open(path, "w") as f:
-        f.write(summary(rows, means, bad))
+        f.write(summary(rows, means, bad, auto_timing_rows(args.auto_timing)))
     written.append(path)
     for p in written:
         print(p)

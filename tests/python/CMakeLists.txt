@@ -31,3 +31,11 @@ relayplan_pytest(NAME python_client_pytest FILES test_client.py test_maps.py)
 relayplan_pytest(NAME http_gateway_pytest FILES test_http.py)
 relayplan_pytest(NAME plan_viewer_chromium_test FILES test_viewer.py)
 relayplan_pytest(NAME examples_test FILES test_examples.py)
+
+# tests/eval/plot.py on hand-made CSV files (matplotlib and pytest from Debian;
+# needs neither the package nor a server).
+add_test(NAME eval_plot_pytest
+  COMMAND ${RELAYPLAN_PYTHON} -m pytest -p no:cacheprovider -q ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_plot.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(eval_plot_pytest PROPERTIES TIMEOUT 300
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;RELAYPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
