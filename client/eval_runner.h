@@ -146,9 +146,10 @@ struct EvalConfig {
   // --no-auto-ls for false): whether the AUTO rows also run LS.
   bool auto_local_search = true;
   // AUTO rows derived from the rows of the same (map, BS, goals, seed) made
-  // by this run when they hold every plan AUTO compares (the 17 strategies
-  // in the modes AUTO tries, LS when auto_local_search, AUTO of the smaller
-  // ladder teams; see RunEvaluation), instead of planning AUTO again: the
+  // by this run (or already in the file) when they hold every plan AUTO
+  // compares (the 17 strategies and LS, when auto_local_search, in the
+  // modes AUTO tries, and AUTO of the next smaller ladder team; see
+  // RunEvaluation), instead of planning AUTO again: the
   // same mission time and plan columns, execute_ms / total_ms the sums of
   // the rows compared, stages "derived=<rows>". YAML derive_auto, CLI
   // --replan-auto for false.
