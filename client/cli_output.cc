@@ -164,6 +164,10 @@ std::string Summarise(const v1::PlanDeploymentResponse& response) {
       ++shown;
     }
     text += "\n";
+    if (response.robots_used() > 0) {
+      absl::StrAppendFormat(&text, "  auto: the first %d robots' plan won (the others stay at their start)\n",
+                            response.robots_used());
+    }
   }
   int relays = 0;
   for (const v1::Cluster& cluster : response.tree().clusters()) relays += cluster.relays_required();

@@ -263,6 +263,7 @@ class DeploymentPlannerService final : public relayplan::v1::DeploymentPlanner::
                     response.set_chosen_strategy(api::ToProto(result.strategy));
                     response.set_chosen_execution(api::ToProto(result.execution));
                     response.set_automatic(result.automatic);
+                    response.set_robots_used(result.robots_used);
                     for (const StrategyOutcome& outcome : result.runners_up)
                       *response.add_runners_up() = api::ToProto(outcome);
                     return api::WithFieldViolation(

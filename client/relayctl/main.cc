@@ -41,7 +41,8 @@ usage: relayctl COMMAND [FLAGS]   (relayctl COMMAND --help for details)
               [--json] [--svg FILE] [--png FILE] [--html FILE]
   plan        (map flags) --bs ... (goals) (robots) [--strategy S1..C9|auto] [--range-m R]
               [--speed-mps V] [--service-time-s T] [--execution pipelined|paper]
-              [--path-detail full|corners] [--json] [--svg FILE] [--png FILE] [--html FILE]
+              [--path-detail full|corners] [--auto-team-sizes ladder|every]
+              [--json] [--svg FILE] [--png FILE] [--html FILE]
               (--html: the plan viewer, one self-contained page with a time slider)
   simulate    (map flags) --plan PLAN.json [--delay D] [--seed K] [--json]   delays vs the task graph
   health      [--server HOST:PORT] [--service NAME]

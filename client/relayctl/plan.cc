@@ -36,6 +36,8 @@ absl::Status RunPlan(const CliFlags& flags) {
   request.set_strategy(strategy);
   request.set_comm_range_m(range);
   SetExecutionFields(execution, request);
+  RELAYPLAN_ASSIGN_OR_RETURN(const v1::AutoTeamSizes team_sizes, AutoTeamSizesFromFlags(flags));
+  request.set_auto_team_sizes(team_sizes);
   const std::optional<std::string> vda5050_out = flags.String("vda5050-out");
   if (vda5050_out.has_value()) {
     request.mutable_vda5050()->set_include_orders(true);
@@ -53,14 +55,15 @@ absl::Status RunPlan(const CliFlags& flags) {
 Command PlanCommand() {
   return {{"plan"},
           Union({kMapFlags, kRemoteFlags, kGoalFlags, kRobotFlags},
-                {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "path-detail", "svg", "png",
-                 "html", "vda5050-out", "vda5050-map-id"}),
+                {"bs", "strategy", "range-m", "speed-mps", "service-time-s", "execution", "path-detail", "auto-team-sizes",
+                 "svg", "png", "html", "vda5050-out", "vda5050-map-id"}),
           "relayctl plan (map flags) --bs ... (goals) (robots) [--strategy S1..S8|C1..C9|LS|auto] [--range-m R]\n"
           "  [--speed-mps V] [--service-time-s T] [--execution pipelined|paper] [--path-detail full|corners]\n"
-          "  [--json] [--svg FILE] [--png FILE] [--html FILE] [--vda5050-out DIR [--vda5050-map-id ID]]\n"
-          "  [--local | --server HOST:PORT]\n"
+          "  [--auto-team-sizes ladder|every] [--json] [--svg FILE] [--png FILE] [--html FILE]\n"
+          "  [--vda5050-out DIR [--vda5050-map-id ID]] [--local | --server HOST:PORT]\n"
           "  the whole pipeline (Algorithm 1) in one call; the default strategy is auto, the default execution\n"
-          "  pipelined (auto then tries every strategy in both modes; paper: only in the paper's mode)\n",
+          "  pipelined (auto then tries every strategy in both modes; paper: only in the paper's mode); auto also\n"
+          "  plans the first M robots for M = 1, 2, 5, 10, 20, ... below the team (every: each M below it)\n",
           RunPlan};
 }
 

@@ -60,6 +60,14 @@ absl::StatusOr<v1::PathDetail> PathDetailFromFlags(const CliFlags& flags) {
       absl::StrCat("--path-detail: unknown detail '", *text, "' (use full or corners)"));
 }
 
+absl::StatusOr<v1::AutoTeamSizes> AutoTeamSizesFromFlags(const CliFlags& flags) {
+  const std::optional<std::string> text = flags.String("auto-team-sizes");
+  if (!text.has_value() || *text == "ladder") return v1::AUTO_TEAM_SIZES_LADDER;
+  if (*text == "every") return v1::AUTO_TEAM_SIZES_EVERY;
+  return absl::InvalidArgumentError(
+      absl::StrCat("--auto-team-sizes: unknown sizes '", *text, "' (use ladder or every)"));
+}
+
 absl::StatusOr<ExecutionFields> ExecutionFieldsFromFlags(const CliFlags& flags) {
   ExecutionFields fields;
   RELAYPLAN_ASSIGN_OR_RETURN(fields.speed_mps, OptionalNonNegative(flags, "speed-mps", /*strictly_positive=*/true));

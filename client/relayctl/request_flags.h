@@ -46,6 +46,10 @@ void SetTimeout(std::optional<std::chrono::milliseconds> timeout, google::protob
 // paths, or only their corners (the response's path_detail).
 [[nodiscard]] absl::StatusOr<relayplan::v1::PathDetail> PathDetailFromFlags(const CliFlags& flags);
 
+// --auto-team-sizes ladder|every (default ladder): the smaller teams AUTO
+// also plans (PlanDeploymentRequest.auto_team_sizes).
+[[nodiscard]] absl::StatusOr<relayplan::v1::AutoTeamSizes> AutoTeamSizesFromFlags(const CliFlags& flags);
+
 // --speed-mps V, --service-time-s T, --execution and --path-detail (allocate
 // and plan); 0 means the server's default.
 struct ExecutionFields {

@@ -602,7 +602,13 @@ absl::StatusOr<PlanResult> Pipeline::PlanDeployment(const OccupancyGrid& grid, c
   std::vector<StageTiming> smaller_timings;
   if (!request.strategy.has_value()) {
     const int usable = groups.front().admitted.team.usable_robots;
-    for (const int size : SmallerTeams(usable, RelayTree{})) {
+    std::vector<int> sizes;
+    if (request.auto_team_sizes == AutoTeamSizes::kEvery) {
+      for (int size = usable - 1; size >= 1; --size) sizes.push_back(size);
+    } else {
+      sizes = SmallerTeams(usable, RelayTree{});
+    }
+    for (const int size : sizes) {
       RELAYPLAN_ASSIGN_OR_RETURN(Admitted smaller,
                                  AdmitTeamTree(grid, tree, request.robots, size, smaller_timings, stop));
       if (SameClusters(smaller.team.tree, groups.back().admitted.team.tree)) {

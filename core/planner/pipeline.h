@@ -34,9 +34,10 @@
 //                     AUTO with N robots is never worse than AUTO with any
 //                     ladder size M < N: it serves at least as many goals and,
 //                     with as many, is not slower (AUTO(M)'s candidates are a
-//                     subset of AUTO(N)'s). For an M off the ladder this is
-//                     not checked: it would take a run per size (5-15x AUTO's
-//                     time at 200-500 goals). A smaller team's tree that
+//                     subset of AUTO(N)'s). With request.auto_team_sizes
+//                     kEvery every M < N is planned so (the guarantee for any
+//                     M, at about one AUTO per size: 5-15x at 200-500 goals).
+//                     A smaller team's tree that
 //                     serves fewer goals than the best plan so far is skipped
 //                     before its travel table is made.
 //

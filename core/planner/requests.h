@@ -45,6 +45,12 @@ struct AllocateRequest {
   MissionOptions mission;
 };
 
+// The smaller teams AUTO plans besides the whole team (pipeline.h).
+enum class AutoTeamSizes {
+  kLadder,  // 1, 2, 5, 10, 20, 50, … below the team
+  kEvery,   // every size below the team
+};
+
 struct PlanRequest {
   Point2 base_station;
   std::vector<Goal> goals;
@@ -53,6 +59,8 @@ struct PlanRequest {
   std::optional<Strategy> strategy;
   double range_m = 10.0;
   MissionOptions mission;
+  // AUTO only.
+  AutoTeamSizes auto_team_sizes = AutoTeamSizes::kLadder;
 };
 
 // What one strategy produced inside AUTO.

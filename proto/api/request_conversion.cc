@@ -154,6 +154,19 @@ PathDetail PathDetailFromProto(const Request& request, ViolationCollector& viola
   }
 }
 
+AutoTeamSizes AutoTeamSizesFromProto(const relayplan::v1::PlanDeploymentRequest& request,
+                                     ViolationCollector& violations) {
+  switch (request.auto_team_sizes()) {
+    case relayplan::v1::AUTO_TEAM_SIZES_UNSPECIFIED:
+    case relayplan::v1::AUTO_TEAM_SIZES_LADDER: return AutoTeamSizes::kLadder;
+    case relayplan::v1::AUTO_TEAM_SIZES_EVERY: return AutoTeamSizes::kEvery;
+    default:
+      violations.Add("auto_team_sizes",
+                     "must be AUTO_TEAM_SIZES_LADDER, AUTO_TEAM_SIZES_EVERY or unspecified (LADDER)");
+      return AutoTeamSizes::kLadder;
+  }
+}
+
 // The limits of an OrderClusters or Allocate request: robots, the tree's
 // goals, the grid's cells.
 template <typename Request>
@@ -367,6 +380,7 @@ absl::StatusOr<PlanDeploymentCall> FromProto(const relayplan::v1::PlanDeployment
   call.request.range_m =
       NonNegativeOrDefault(request.comm_range_m(), kDefaultCommRangeM, "comm_range_m", "metres", violations);
   call.request.mission = MissionOptionsFromProto(request, violations);
+  call.request.auto_team_sizes = AutoTeamSizesFromProto(request, violations);
   call.path_detail = PathDetailFromProto(request, violations);
   ReadBudget(request, call, violations);
   CheckVda5050Options(request.vda5050(), violations);

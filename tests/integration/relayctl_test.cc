@@ -355,6 +355,26 @@ TEST_F(RelayctlTest, LocalPlanWithPictures) {
   ASSERT_TRUE(api::FromJson(json.out, response).ok());
   EXPECT_TRUE(response.automatic());
   EXPECT_EQ(response.runners_up_size(), 35);  // 17 strategies and LS in both modes, less the chosen pair
+  EXPECT_EQ(response.robots_used(), 0);
+}
+
+// At the extreme BS with these 100 goals, 10 robots plan on their own
+// (fewest-hop) tree faster than 20 robots on the paper's: AUTO with 20 says
+// its first 10 robots' plan won, on the wire and in the summary.
+TEST_F(RelayctlTest, AutoSaysWhenASmallerTeamsPlanWon) {
+  const std::vector<std::string> scenario = {"--default-map", "--bs",        "extreme", "--random-goals", "100",
+                                             "--seed",        "1",           "--execution", "paper"};
+  const RunResult text = Relayctl(With({"plan", "--local", "--quiet", "--robots", "20"}, scenario));
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("plan: strategy LS, mission time 3785.1 s"));
+  EXPECT_THAT(text.out, HasSubstr("\n  auto: the first 10 robots' plan won (the others stay at their start)\n"));
+  const RunResult json = Relayctl(With({"plan", "--local", "--quiet", "--robots", "20", "--json"}, scenario));
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  v1::PlanDeploymentResponse response;
+  ASSERT_TRUE(api::FromJson(json.out, response).ok());
+  EXPECT_EQ(response.robots_used(), 10);
+  ASSERT_GT(response.plan().tasks_size(), 0);
+  for (const v1::Task& task : response.plan().tasks()) EXPECT_LT(task.robot_index(), 10);
 }
 
 TEST_F(RelayctlTest, BadInputIsExitTwoWithOneLine) {
@@ -364,6 +384,8 @@ TEST_F(RelayctlTest, BadInputIsExitTwoWithOneLine) {
   ExpectBadInput(With({"plan", "--local", "--robots", "5", "--strategy", "S9"}, kScenario), "unknown strategy");
   ExpectBadInput(With({"plan", "--local", "--robots", "5", "--path-detail", "some"}, kScenario),
                  "--path-detail: unknown detail 'some' (use full or corners)");
+  ExpectBadInput(With({"plan", "--local", "--robots", "5", "--auto-team-sizes", "all"}, kScenario),
+                 "--auto-team-sizes: unknown sizes 'all' (use ladder or every)");
   ExpectBadInput(With({"relay-tree", "--local", "--range-m", "-1"}, kScenario), "--range-m");
   ExpectBadInput({"plan", "--local", "--default-map", "--bs", "centre", "--robots", "5"}, "goals are needed");
   ExpectBadInput({"plan", "--local", "--nope"}, "unknown flag --nope");

@@ -284,5 +284,22 @@ TEST(RequestConversionTest, PathDetailIsReadByAllocateAndPlanDeployment) {
               ::testing::IsSupersetOf({"map", "tree", "order", "robots", "path_detail"}));
 }
 
+TEST(RequestConversionTest, AutoTeamSizesIsReadByPlanDeployment) {
+  HeldGrids cache;
+  relayplan::v1::PlanDeploymentRequest plan = MinimalPlanRequest();
+  ASSERT_OK_AND_ASSIGN(const PlanDeploymentCall unspecified, FromProto(plan, cache));
+  EXPECT_EQ(unspecified.request.auto_team_sizes, AutoTeamSizes::kLadder);
+  plan.set_auto_team_sizes(relayplan::v1::AUTO_TEAM_SIZES_LADDER);
+  ASSERT_OK_AND_ASSIGN(const PlanDeploymentCall ladder, FromProto(plan, cache));
+  EXPECT_EQ(ladder.request.auto_team_sizes, AutoTeamSizes::kLadder);
+  plan.set_auto_team_sizes(relayplan::v1::AUTO_TEAM_SIZES_EVERY);
+  ASSERT_OK_AND_ASSIGN(const PlanDeploymentCall every, FromProto(plan, cache));
+  EXPECT_EQ(every.request.auto_team_sizes, AutoTeamSizes::kEvery);
+  plan.set_auto_team_sizes(static_cast<relayplan::v1::AutoTeamSizes>(5));
+  const absl::Status bad = FromProto(plan, cache).status();
+  EXPECT_THAT(bad, StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("AUTO_TEAM_SIZES_EVERY")));
+  EXPECT_THAT(ViolatedFields(bad), ::testing::ElementsAre("auto_team_sizes"));
+}
+
 }  // namespace
 }  // namespace relayplan::api

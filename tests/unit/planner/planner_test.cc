@@ -281,5 +281,51 @@ TEST(PlannerTest, AutoKeepsASmallerTeamsOwnTreeWhenItIsBetter) {
   EXPECT_OK(ValidatePlan(grid, model, twenty.tree, request.robots, request.mission, twenty.plan));
 }
 
+// AutoTeamSizes::kEvery: AUTO with N robots also plans every M < N on M's
+// own tree, so it is never worse than AUTO with any smaller team (the most
+// goals served, then the shortest), and never worse than the ladder's AUTO.
+TEST(PlannerTest, EveryTeamSizeMakesALargerTeamNeverWorseThanAnySmallerOne) {
+  const OccupancyGrid& grid = DefaultMap();
+  FieldCache cache;
+  PipelineOptions options;
+  options.tour_budget = std::chrono::seconds(30);
+  options.local_search_evaluations = 8;
+  const LineOfSightModel model = LineOfSightModel::Create(10.0).value();
+  PlanRequest request;
+  request.base_station = DefaultBaseStation("extreme").value();
+  request.goals = MakeGoals(RandomReachableGoals(grid, request.base_station, testing::UnlessTsan(30, 12), 3));
+  request.auto_team_sizes = AutoTeamSizes::kEvery;
+  const int largest = testing::UnlessTsan(7, 4);
+  std::map<int, PlanResult> every;
+  for (int robots = 1; robots <= largest; ++robots) {
+    SCOPED_TRACE(absl::StrCat("robots=", robots));
+    request.robots = Team(robots, request.base_station);
+    ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache, StopCondition(), options));
+    ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
+    if (result.robots_used > 0) {
+      ASSERT_TRUE(every.contains(result.robots_used));
+      EXPECT_EQ(result.plan.mission_time_s, every[result.robots_used].plan.mission_time_s);
+      EXPECT_EQ(result.plan.services.size(), every[result.robots_used].plan.services.size());
+    }
+    for (const auto& [smaller, small] : every) {
+      SCOPED_TRACE(absl::StrCat("against ", smaller, " robots"));
+      EXPECT_GE(result.plan.services.size(), small.plan.services.size());
+      if (result.plan.services.size() == small.plan.services.size()) {
+        EXPECT_LE(result.plan.mission_time_s, small.plan.mission_time_s);
+      }
+    }
+    PlanRequest ladder = request;
+    ladder.auto_team_sizes = AutoTeamSizes::kLadder;
+    ASSERT_OK_AND_ASSIGN(const PlanResult on_ladder, PlanDeployment(grid, ladder, cache, StopCondition(), options));
+    EXPECT_GE(result.plan.services.size(), on_ladder.plan.services.size());
+    if (result.plan.services.size() == on_ladder.plan.services.size()) {
+      EXPECT_LE(result.plan.mission_time_s, on_ladder.plan.mission_time_s);
+    }
+    every[robots] = std::move(result);
+  }
+  // More robots serve more goals here (the hop bound grows with the team).
+  EXPECT_GT(every[largest].plan.services.size(), every[1].plan.services.size());
+}
+
 }  // namespace
 }  // namespace relayplan
