@@ -473,95 +473,117 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
   // PIPELINED AUTO is never worse than a PAPER one).
   std::vector<ExecutionMode> modes = {request.mission.execution};
   if (both_modes) modes.push_back(ExecutionMode::kPaper);
-  // This call's team first, then `smaller_teams` (on this tree), each with
-  // every strategy: runs[t * strategy_count + i].
+  // This call's team first, then `smaller_teams` (on this tree).
   std::vector<int> teams = {whole_team};
   for (const int size : smaller_teams) {
     if (size < usable) teams.push_back(size);
   }
-  std::vector<StrategyRun> runs(teams.size() * strategies.size());
-  // With options_.auto_local_search, LS per team and mode (as a request for
-  // LS in that mode would run it): ls_runs[t * modes.size() + m].
-  std::vector<StrategyRun> ls_runs(options_.auto_local_search ? teams.size() * modes.size() : 0);
+  // Team by team (so that only one team's plans are held at a time): every
+  // strategy on the pool, then, with options_.auto_local_search, LS in each
+  // mode (as a request for LS in that mode would run it; the modes side by
+  // side on the pool). Candidates, in
+  // this order: each strategy's plan in the requested mode and, in PIPELINED
+  // mode, its PAPER plan too, then LS's in each mode; the shortest mission
+  // wins (ties: the larger team, the earlier strategy, then PIPELINED, LS
+  // last). A smaller team's plan is a plan of the whole team whose other
+  // robots stay at their start, so AUTO is never worse than AUTO with any of
+  // those smaller teams (whose own AUTO tries the same smaller sizes).
+  struct Chosen {
+    StrategyRun run;
+    bool paper_plan = false;  // run.paper_plan is the chosen plan
+    Strategy strategy = Strategy::kS1ClusterDistance;
+    int team = -1;  // index into teams; -1: none yet
+  };
+  Chosen chosen;
+  std::vector<StrategyOutcome> whole_team_outcomes;  // teams[0]'s plans, in candidate order
+  absl::Status first_failure;
   {
     StageTimer timer(kStageAuto, [this] { return Counts(); }, &result.timings);
-    (void)ParallelFor(pool_.get(), static_cast<int>(runs.size()), options_.threads, [&](int k) -> absl::Status {
-      runs[k] = run_strategy(strategies[k % strategy_count], nullptr, both_modes, teams[k / strategy_count]);
-      return absl::OkStatus();
-    });
-    for (size_t l = 0; l < ls_runs.size(); ++l) {
-      const size_t t = l / modes.size();
-      ls_runs[l] = local_search(teams[t], modes[l % modes.size()],
-                                absl::MakeConstSpan(runs).subspan(t * strategies.size(), strategies.size()));
+    for (size_t t = 0; t < teams.size(); ++t) {
+      std::vector<StrategyRun> runs(strategies.size());
+      (void)ParallelFor(pool_.get(), strategy_count, options_.threads, [&](int i) -> absl::Status {
+        runs[i] = run_strategy(strategies[i], nullptr, both_modes, teams[t]);
+        return absl::OkStatus();
+      });
+      std::vector<StrategyRun> ls_runs(options_.auto_local_search ? modes.size() : 0);
+      (void)ParallelFor(pool_.get(), static_cast<int>(ls_runs.size()), options_.threads, [&](int m) -> absl::Status {
+        ls_runs[m] = local_search(teams[t], modes[m], runs);
+        return absl::OkStatus();
+      });
+      struct Candidate {
+        StrategyRun* run;
+        Strategy strategy;
+        bool paper_plan;
+        const Plan* plan;
+      };
+      std::vector<Candidate> candidates;
+      for (int i = 0; i < strategy_count; ++i) {
+        StrategyRun& run = runs[i];
+        if (run.status.code() == absl::StatusCode::kInternal) return run.status;
+        if (!run.status.ok()) {
+          if (t == 0) {
+            StrategyOutcome outcome;
+            outcome.strategy = strategies[i];
+            outcome.execution = request.mission.execution;
+            outcome.error = std::string(run.status.message());
+            whole_team_outcomes.push_back(std::move(outcome));
+            if (first_failure.ok()) first_failure = run.status;
+          }
+          continue;
+        }
+        candidates.push_back({&run, strategies[i], false, &run.plan});
+        if (run.paper_plan) candidates.push_back({&run, strategies[i], true, &*run.paper_plan});
+      }
+      for (size_t m = 0; m < ls_runs.size(); ++m) {
+        StrategyRun& run = ls_runs[m];
+        if (run.status.code() == absl::StatusCode::kInternal) return run.status;
+        if (run.status.ok()) {
+          candidates.push_back({&run, Strategy::kLSLocalSearch, false, &run.plan});
+        } else if (t == 0) {
+          StrategyOutcome outcome;
+          outcome.strategy = Strategy::kLSLocalSearch;
+          outcome.execution = modes[m];
+          outcome.error = std::string(run.status.message());
+          whole_team_outcomes.push_back(std::move(outcome));
+        }
+      }
+      int best = -1;
+      for (size_t k = 0; k < candidates.size(); ++k) {
+        if (t == 0) {
+          StrategyOutcome outcome;
+          outcome.strategy = candidates[k].strategy;
+          outcome.execution = candidates[k].plan->execution;
+          outcome.ok = true;
+          outcome.mission_time_s = candidates[k].plan->mission_time_s;
+          whole_team_outcomes.push_back(std::move(outcome));
+        }
+        if (best < 0 || candidates[k].plan->mission_time_s < candidates[best].plan->mission_time_s) {
+          best = static_cast<int>(k);
+        }
+      }
+      if (best < 0) continue;
+      const Candidate& found = candidates[best];
+      const Plan& current = chosen.paper_plan ? *chosen.run.paper_plan : chosen.run.plan;
+      if (chosen.team < 0 || found.plan->mission_time_s < current.mission_time_s) {
+        chosen.run = std::move(*found.run);
+        chosen.paper_plan = found.paper_plan;
+        chosen.strategy = found.strategy;
+        chosen.team = static_cast<int>(t);
+      }
+      if (stop.ShouldStop()) break;
     }
   }
-  // Candidates, team by team: each strategy's plan in the requested mode
-  // and, in PIPELINED mode, its PAPER plan too, then LS's in each mode; the
-  // shortest mission wins (ties: the larger team, the earlier strategy, then
-  // PIPELINED, LS last). A smaller team's plan is a plan of the whole team
-  // whose other robots stay at their start, so AUTO is never worse than AUTO
-  // with any of those smaller teams (whose own AUTO tries the same smaller
-  // sizes).
-  struct Candidate {
-    StrategyRun* run;
-    Strategy strategy;
-    int team;  // index into teams
-    Plan* plan;
-  };
-  std::vector<Candidate> candidates;
-  for (size_t t = 0; t < teams.size(); ++t) {
-    for (int i = 0; i < strategy_count; ++i) {
-      StrategyRun& run = runs[t * strategy_count + i];
-      if (run.status.code() == absl::StatusCode::kInternal) return run.status;
-      if (!run.status.ok()) continue;
-      candidates.push_back({&run, strategies[i], static_cast<int>(t), &run.plan});
-      if (run.paper_plan) candidates.push_back({&run, strategies[i], static_cast<int>(t), &*run.paper_plan});
-    }
-    for (size_t m = 0; m < ls_runs.size() / teams.size(); ++m) {
-      StrategyRun& run = ls_runs[t * modes.size() + m];
-      if (run.status.code() == absl::StatusCode::kInternal) return run.status;
-      if (run.status.ok()) candidates.push_back({&run, Strategy::kLSLocalSearch, static_cast<int>(t), &run.plan});
-    }
-  }
-  int best = -1;
-  for (size_t k = 0; k < candidates.size(); ++k) {
-    if (best < 0 || candidates[k].plan->mission_time_s < candidates[best].plan->mission_time_s) {
-      best = static_cast<int>(k);
-    }
-  }
-  if (best < 0) {
+  if (chosen.team < 0) {
     if (stop.ShouldStop()) return stop.Status();
-    return runs.front().status;
+    return first_failure.ok() ? absl::InternalError("AUTO: no strategy ran") : first_failure;
   }
-  const Candidate& chosen = candidates[best];
+  Plan& plan = chosen.paper_plan ? *chosen.run.paper_plan : chosen.run.plan;
   result.strategy = chosen.strategy;
-  result.execution = chosen.plan->execution;
+  result.execution = plan.execution;
   result.robots_used = teams[chosen.team];
-  // Runners-up: this team's other (strategy, mode) pairs.
-  for (size_t k = 0; k < candidates.size(); ++k) {
-    if (candidates[k].team != 0) continue;
-    if (candidates[k].strategy == chosen.strategy && candidates[k].plan->execution == result.execution) continue;
-    StrategyOutcome outcome;
-    outcome.strategy = candidates[k].strategy;
-    outcome.execution = candidates[k].plan->execution;
-    outcome.ok = true;
-    outcome.mission_time_s = candidates[k].plan->mission_time_s;
-    result.runners_up.push_back(std::move(outcome));
-  }
-  for (int i = 0; i < strategy_count; ++i) {
-    if (runs[i].status.ok()) continue;
-    StrategyOutcome outcome;
-    outcome.strategy = strategies[i];
-    outcome.execution = request.mission.execution;
-    outcome.error = std::string(runs[i].status.message());
-    result.runners_up.push_back(std::move(outcome));
-  }
-  for (size_t m = 0; m < ls_runs.size() / teams.size(); ++m) {
-    if (ls_runs[m].status.ok()) continue;
-    StrategyOutcome outcome;
-    outcome.strategy = Strategy::kLSLocalSearch;
-    outcome.execution = modes[m];
-    outcome.error = std::string(ls_runs[m].status.message());
+  // Runners-up: this team's other (strategy, mode) pairs, failures last.
+  for (StrategyOutcome& outcome : whole_team_outcomes) {
+    if (outcome.ok && outcome.strategy == result.strategy && outcome.execution == result.execution) continue;
     result.runners_up.push_back(std::move(outcome));
   }
   std::stable_sort(result.runners_up.begin(), result.runners_up.end(),
@@ -569,8 +591,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
                      if (a.ok != b.ok) return a.ok;
                      return a.ok && a.mission_time_s < b.mission_time_s;
                    });
-  result.order = std::move(chosen.run->order);
-  result.plan = std::move(*chosen.plan);
+  result.order = std::move(chosen.run.order);
+  result.plan = std::move(plan);
   return result;
 }
 
