@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
+#include <string_view>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
@@ -45,27 +48,39 @@ absl::StatusOr<double> OptionalNonNegative(const CliFlags& flags, const std::str
   return **value;
 }
 
+namespace {
+
+// --`name` as one of `choices` (the first is the default when the flag is
+// absent); otherwise InvalidArgument "--name: unknown <what> '<text>' (use
+// a or b)".
+template <typename Value>
+absl::StatusOr<Value> ChoiceFromFlags(const CliFlags& flags, std::string_view name, std::string_view what,
+                                      std::initializer_list<std::pair<std::string_view, Value>> choices) {
+  const std::optional<std::string> text = flags.String(std::string(name));
+  if (!text.has_value()) return choices.begin()->second;
+  std::string names;
+  for (const auto& [choice, value] : choices) {
+    if (*text == choice) return value;
+    absl::StrAppend(&names, names.empty() ? "" : " or ", std::string(choice));
+  }
+  return absl::InvalidArgumentError(absl::StrCat("--", std::string(name), ": unknown ", std::string(what), " '", *text, "' (use ", names, ")"));
+}
+
+}  // namespace
+
 absl::StatusOr<v1::ExecutionMode> ExecutionFromFlags(const CliFlags& flags) {
-  const std::optional<std::string> text = flags.String("execution");
-  if (!text.has_value() || *text == "pipelined") return v1::EXECUTION_MODE_PIPELINED;
-  if (*text == "paper") return v1::EXECUTION_MODE_PAPER;
-  return absl::InvalidArgumentError(absl::StrCat("--execution: unknown mode '", *text, "' (use paper or pipelined)"));
+  return ChoiceFromFlags<v1::ExecutionMode>(
+      flags, "execution", "mode", {{"pipelined", v1::EXECUTION_MODE_PIPELINED}, {"paper", v1::EXECUTION_MODE_PAPER}});
 }
 
 absl::StatusOr<v1::PathDetail> PathDetailFromFlags(const CliFlags& flags) {
-  const std::optional<std::string> text = flags.String("path-detail");
-  if (!text.has_value() || *text == "full") return v1::PATH_DETAIL_FULL;
-  if (*text == "corners") return v1::PATH_DETAIL_CORNERS;
-  return absl::InvalidArgumentError(
-      absl::StrCat("--path-detail: unknown detail '", *text, "' (use full or corners)"));
+  return ChoiceFromFlags<v1::PathDetail>(flags, "path-detail", "detail",
+                                         {{"full", v1::PATH_DETAIL_FULL}, {"corners", v1::PATH_DETAIL_CORNERS}});
 }
 
 absl::StatusOr<v1::AutoTeamSizes> AutoTeamSizesFromFlags(const CliFlags& flags) {
-  const std::optional<std::string> text = flags.String("auto-team-sizes");
-  if (!text.has_value() || *text == "ladder") return v1::AUTO_TEAM_SIZES_LADDER;
-  if (*text == "every") return v1::AUTO_TEAM_SIZES_EVERY;
-  return absl::InvalidArgumentError(
-      absl::StrCat("--auto-team-sizes: unknown sizes '", *text, "' (use ladder or every)"));
+  return ChoiceFromFlags<v1::AutoTeamSizes>(
+      flags, "auto-team-sizes", "sizes", {{"ladder", v1::AUTO_TEAM_SIZES_LADDER}, {"every", v1::AUTO_TEAM_SIZES_EVERY}});
 }
 
 absl::StatusOr<ExecutionFields> ExecutionFieldsFromFlags(const CliFlags& flags) {
