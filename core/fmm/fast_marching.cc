@@ -238,21 +238,33 @@ void FastMarcher::GrowWindow(int row_lo, int row_hi, int col_lo, int col_hi) {
   const int64_t width = new_col_end - new_col_begin;
   decltype(values_) values(static_cast<size_t>((new_row_end - new_row_begin) * width));
   const uint8_t* blocked = domain_->padded_blocked().data();
-  for (int r = new_row_begin; r < new_row_end; ++r) {
-    const uint8_t* in = blocked + r * pw + new_col_begin;
-    float* out = values.data() + (r - new_row_begin) * width;
-    for (int64_t x = 0; x < width; ++x) out[x] = in[x] ? kImpassableValue : kInfiniteDistance;
-  }
-  // The old interior's values (its edge ring held markers, not values).
+  // Each new cell is written once: the old interior's values (its edge ring
+  // held markers, not values) are copied, every other cell starts from the
+  // grid (impassable or not reached).
+  const auto fill = [&](int r, int c_begin, int c_end) {
+    const uint8_t* in = blocked + r * pw + c_begin;
+    float* out = values.data() + (r - new_row_begin) * width + (c_begin - new_col_begin);
+    for (int64_t x = 0; x < c_end - c_begin; ++x) out[x] = in[x] ? kImpassableValue : kInfiniteDistance;
+  };
+  int r0 = new_row_end;  // the old interior: rows [r0, r1) x columns [c0, c1)
+  int r1 = new_row_end;
+  int c0 = new_col_begin;
+  int c1 = new_col_begin;
   if (!values_.empty()) {
-    const int r0 = row_begin_ + (row_begin_ > 0);
-    const int r1 = row_end_ - (row_end_ < padded_height_);
-    const int c0 = col_begin_ + (col_begin_ > 0);
-    const int c1 = col_end_ - (col_end_ < padded_width_);
-    for (int r = r0; r < r1; ++r) {
-      const float* in = values_.data() + (r - row_begin_) * window_width_ + (c0 - col_begin_);
-      std::copy(in, in + (c1 - c0), values.data() + (r - new_row_begin) * width + (c0 - new_col_begin));
-    }
+    r0 = row_begin_ + (row_begin_ > 0);
+    r1 = row_end_ - (row_end_ < padded_height_);
+    c0 = col_begin_ + (col_begin_ > 0);
+    c1 = col_end_ - (col_end_ < padded_width_);
+  }
+  for (int r = new_row_begin; r < r0; ++r) fill(r, new_col_begin, new_col_end);
+  for (int r = r0; r < r1; ++r) {
+    fill(r, new_col_begin, c0);
+    const float* in = values_.data() + (r - row_begin_) * window_width_ + (c0 - col_begin_);
+    std::copy(in, in + (c1 - c0), values.data() + (r - new_row_begin) * width + (c0 - new_col_begin));
+    fill(r, c1, new_col_end);
+  }
+  for (int r = std::max(r0, r1); r < new_row_end; ++r) fill(r, new_col_begin, new_col_end);
+  if (!values_.empty()) {
     // Queued cells move to their new local index.
     for (std::vector<int32_t>& bucket : buckets_) {
       for (int32_t& entry : bucket) {
