@@ -31,6 +31,11 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kStopCheckInterval = 64;
+// The bound of a mission's own field cache (Execute, used on large maps):
+// in the large scenario's plans a bound of 128 MiB cost no more CPU than
+// 512 MiB (the goals' fields are used soon after their march: the next pick
+// and its path, the other simulation's same pick).
+constexpr int64_t kMissionFieldCacheBytes = int64_t{128} << 20;
 
 // Travel costs and paths between cells (metres), from the travel table
 // (travel_table.h) and the uniform-speed fields of the cache.
@@ -1123,9 +1128,27 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
   // with one they may run side by side, each on its own Travel (a Travel
   // is not thread-safe; its answers do not depend on what it holds).
   const bool side_by_side = pipelined && pool != nullptr && pool->workers() > 0;
+  // The simulations' fields (robots' and goals', marched only as far as a
+  // pick or a path needs) come from the caller's cache, where a warm request
+  // finds them, unless the goals' fields could not all stay there: then from
+  // a cache of this call with a smaller bound, so that the mission neither
+  // fills the caller's cache with fields no later request reuses nor adds
+  // its bound to the process's peak (the large scenario: 5000 goals on
+  // 2000 x 2000 cells, ~0.3 GiB less, the same plan; travel_table.h keeps
+  // anchors' fields the same way). The plan does not depend on which cache
+  // (a partial field's frozen values equal a complete one's).
+  std::optional<FieldCache> own_cache;
+  FieldCache* fields = &cache;
+  const int64_t field_bytes = int64_t{grid.width() + 2} * (grid.height() + 2) * static_cast<int64_t>(sizeof(float));
+  const int64_t shared_bound = cache.stats().max_bytes;
+  if (shared_bound > kMissionFieldCacheBytes &&
+      static_cast<int64_t>(tree.goal_cells.size()) * field_bytes > shared_bound / 2) {
+    own_cache.emplace(FieldCacheOptions{kMissionFieldCacheBytes});
+    fields = &*own_cache;
+  }
   std::optional<Travel> travels[2];
-  travels[0].emplace(grid, cache, stop, *table);
-  if (side_by_side) travels[1].emplace(grid, cache, stop, *table);
+  travels[0].emplace(grid, *fields, stop, *table);
+  if (side_by_side) travels[1].emplace(grid, *fields, stop, *table);
   MissionCandidates candidates[2];
   RELAYPLAN_RETURN_IF_ERROR(
       ParallelFor(side_by_side ? pool : nullptr, pipelined ? 2 : 1, /*threads=*/2, [&](int k) -> absl::Status {

@@ -13,6 +13,7 @@
 #include "core/mission/lower_bound.h"
 #include "core/mission/plan_validator.h"
 #include "core/planner/planner.h"
+#include "core/travel/travel_table.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/small_maps.h"
@@ -228,6 +229,41 @@ TEST(MissionTest, SimulationsSideBySideGiveTheSamePlan) {
     ExpectSamePlan(*both_alone.paper, *both_pool.paper);
     ExpectSamePlan(*both_alone.pipelined, alone);
     EXPECT_EQ(both_alone.paper->lower_bound_s, alone.lower_bound_s);
+  }
+}
+
+// When the goals' fields could not all stay in the caller's cache (goals x
+// one field's bytes above half its bound), the simulations march in a cache
+// of their own: the caller's gets none of their fields, and the plan is the same to the
+// bit as with a cache that keeps every field.
+TEST(MissionTest, OwnFieldCacheOnLargeMapsGivesTheSamePlan) {
+  const OccupancyGrid& grid = DefaultMap();
+  PlanRequest request;
+  request.base_station = DefaultBaseStation("centre").value();
+  const std::vector<Point2> goals = RandomReachableGoals(grid, request.base_station, 300, 5);
+  for (size_t i = 0; i < goals.size(); ++i) request.goals.push_back({absl::StrCat("g", i), goals[i]});
+  request.robots = Team(20, request.base_station);
+  request.strategy = Strategy::kC1RelayLevelLowestChains;
+  FieldCache roomy(FieldCacheOptions{int64_t{8} << 30});
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, roomy));
+  // 300 fields of (229 + 2) x (328 + 2) floats are ~87 MiB: more than half of
+  // 129 MiB, which is above the mission's own bound (128 MiB).
+  FieldCache tight(FieldCacheOptions{int64_t{129} << 20});
+  ThreadPool pool(1);
+  for (ThreadPool* helpers : {static_cast<ThreadPool*>(nullptr), &pool}) {
+    const int64_t roomy_misses = roomy.stats().misses;
+    ASSERT_OK_AND_ASSIGN(const Plan kept, ExecuteMission(grid, result.tree, request.robots, result.order,
+                                                         result.costs.distance, request.mission, roomy,
+                                                         StopCondition(), nullptr, helpers));
+    ASSERT_OK_AND_ASSIGN(const Plan own, ExecuteMission(grid, result.tree, request.robots, result.order,
+                                                        result.costs.distance, request.mission, tight,
+                                                        StopCondition(), nullptr, helpers));
+    // Only the travel table's anchors' fields (ExecuteMission builds the
+    // table from the caller's cache when it gets none).
+    EXPECT_EQ(tight.stats().misses, static_cast<int64_t>(TravelTable::AnchorsOf(result.tree).size()));
+    EXPECT_EQ(roomy.stats().misses, roomy_misses);  // warm: every field it needs is kept
+    ExpectSamePlan(kept, own);
+    ExpectSamePlan(result.plan, own);
   }
 }
 
