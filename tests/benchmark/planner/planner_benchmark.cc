@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "benchmark/benchmark.h"
 #include "core/fmm/field_cache.h"
+#include "core/grid/map_loader.h"
 #include "core/grid/scenarios.h"
 #include "core/planner/planner.h"
 #include "core/relay/relay_tree_builder.h"
@@ -239,8 +241,9 @@ void BM_TravelTableLarge(benchmark::State& state) {
 BENCHMARK(BM_TravelTableLarge)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The large scenario on a grid (a crop of the large grid, or all of it).
-void LargeScenario(benchmark::State& state, const OccupancyGrid& grid, int goals, int robots) {
-  const Point2 bs = NearestFreeToCentre(grid);
+// Counters: plan CPU seconds `cpu_s` and, for growth across maps, the plan
+// CPU per cell of the grid and per free cell reachable from the BS.
+void LargeScenario(benchmark::State& state, const OccupancyGrid& grid, int goals, int robots, const Point2& bs) {
   PlanRequest request;
   request.base_station = bs;
   const std::vector<Point2> positions = RandomReachableGoals(grid, bs, goals, 1);
@@ -257,6 +260,11 @@ void LargeScenario(benchmark::State& state, const OccupancyGrid& grid, int goals
   }
   Report(state, result);
   state.counters["cpu_s"] = cpu_s;
+  const auto reachable = static_cast<double>(ReachableFreeCells(grid, bs).size());
+  state.counters["cells"] = static_cast<double>(grid.cell_count());
+  state.counters["reachable_cells"] = reachable;
+  state.counters["cpu_us_per_cell"] = cpu_s * 1e6 / static_cast<double>(grid.cell_count());
+  state.counters["cpu_us_per_reachable_cell"] = cpu_s * 1e6 / reachable;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   state.counters["peak_rss_mib"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
@@ -271,7 +279,7 @@ void LargeScenario(benchmark::State& state, const OccupancyGrid& grid, int goals
 void BM_LargeScenario(benchmark::State& state) {
   static const OccupancyGrid grid = MakeLargeScenarioGrid(1);
   LargeScenario(state, grid, Smoke() ? 50 : static_cast<int>(state.range(0)),
-                Smoke() ? 20 : static_cast<int>(state.range(1)));
+                Smoke() ? 20 : static_cast<int>(state.range(1)), NearestFreeToCentre(grid));
 }
 BENCHMARK(BM_LargeScenario)
     ->Args({1000, 50})
@@ -286,12 +294,59 @@ BENCHMARK(BM_LargeScenario)
 void BM_LargeScenarioCrop(benchmark::State& state) {
   const int side = Smoke() ? 300 : static_cast<int>(state.range(0));
   const OccupancyGrid crop = benchmarking::LargeScenarioCrop(side);
-  LargeScenario(state, crop, Smoke() ? 50 : 1000, Smoke() ? 20 : 50);
+  LargeScenario(state, crop, Smoke() ? 50 : 1000, Smoke() ? 20 : 50, NearestFreeToCentre(crop));
 }
 BENCHMARK(BM_LargeScenarioCrop)
     ->Arg(500)
     ->Arg(1000)
     ->Arg(1414)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+// The held-out kinds of maps (issue 16), planned as BM_LargeScenario/1000/50
+// (1000 goals, 50 robots, C1; BS at the free cell nearest the centre of the
+// largest free component): the real 5 cm SLAM map uos_avz
+// (../shared/maps, RELAYPLAN_SOURCE_DIR as in relay_benchmark) and an
+// office floor plan of 4.8 M cells: the embedded office map with each cell
+// made 8 x 8 cells of 5 cm (1832 x 2624 cells, a 92 x 131 m floor, walls
+// and doors 8 cells thick). Compare cpu_us_per_cell with the large scenario's.
+OccupancyGrid ScaledOfficeMap(int factor) {
+  const OccupancyGrid& office = DefaultMap();
+  OccupancyMessage message;
+  message.width = office.width() * factor;
+  message.height = office.height() * factor;
+  message.resolution = 0.05;
+  message.data.resize(static_cast<size_t>(message.width) * message.height);
+  for (int y = 0; y < message.height; ++y) {
+    for (int x = 0; x < message.width; ++x) {
+      const bool blocked = office.IsBlocked(office.Index(x / factor, y / factor));
+      message.data[static_cast<size_t>(y) * message.width + x] = blocked ? 100 : 0;
+    }
+  }
+  return OccupancyGrid::Create(std::move(message)).value();
+}
+
+void BM_HeldOutMap(benchmark::State& state, const std::string& kind) {
+  std::optional<OccupancyGrid> grid;
+  if (kind == "office") {
+    grid.emplace(ScaledOfficeMap(Smoke() ? 1 : 8));
+  } else {
+    const char* source = std::getenv("RELAYPLAN_SOURCE_DIR");
+    auto message = LoadMapFile(std::string(source ? source : ".") + "/../shared/maps/" + kind);
+    if (!message.ok()) {
+      state.SkipWithError(std::string(message.status().message()).c_str());
+      return;
+    }
+    grid.emplace(OccupancyGrid::Create(*std::move(message)).value());
+  }
+  LargeScenario(state, *grid, Smoke() ? 50 : 1000, Smoke() ? 20 : 50, NearestFreeToCentreOfLargestComponent(*grid));
+}
+BENCHMARK_CAPTURE(BM_HeldOutMap, avz, std::string("uos_avz/avz.yaml"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_HeldOutMap, office_5cm, std::string("office"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);
