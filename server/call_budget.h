@@ -8,6 +8,7 @@
 #define RELAYPLAN_SERVER_CALL_BUDGET_H_
 
 #include <chrono>
+#include <functional>
 #include <optional>
 
 #include "core/common/stop_condition.h"
@@ -31,7 +32,15 @@ namespace relayplan::server {
 [[nodiscard]] bool CancelledByCaller(bool call_cancelled, std::chrono::system_clock::time_point grpc_deadline,
                                      std::chrono::system_clock::time_point system_now);
 
-// Stops at the effective deadline or when the caller cancels the call.
+// A cancellation check that calls `is_cancelled` at most once per `interval`
+// (over all threads that use it; the first call always asks) and answers
+// false in between, and that stays true once `is_cancelled` said so (a gRPC
+// cancellation is final). Thread-safe if `is_cancelled` is.
+[[nodiscard]] std::function<bool()> PollAtMostEvery(std::chrono::nanoseconds interval,
+                                                    std::function<bool()> is_cancelled);
+
+// Stops at the effective deadline or when the caller cancels the call (asked
+// of gRPC at most every 2 ms: PollAtMostEvery).
 [[nodiscard]] StopCondition MakeStopCondition(grpc::ServerContext& context,
                                               std::optional<std::chrono::nanoseconds> timeout);
 

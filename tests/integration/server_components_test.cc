@@ -2,6 +2,8 @@
 // budget, the map cache as the request conversion's resolver, status
 // conversion, the JSON escaper.
 #include <atomic>
+#include <chrono>
+#include <functional>
 #include <random>
 #include <thread>
 #include <vector>
@@ -122,6 +124,36 @@ TEST(CallBudgetTest, CancellationAtOrAfterTheGrpcDeadlineIsTheDeadline) {
   EXPECT_FALSE(CancelledByCaller(true, system - milliseconds(1), system));
   EXPECT_FALSE(CancelledByCaller(false, system + milliseconds(5), system));
   EXPECT_TRUE(CancelledByCaller(true, std::chrono::system_clock::time_point::max(), system));
+}
+
+// A call's StopCondition asks gRPC (a completion-queue poll) at most once
+// per interval and remembers a cancellation.
+TEST(CallBudgetTest, CancellationIsAskedAtMostOncePerIntervalAndRemembered) {
+  bool cancelled = false;
+  int asked = 0;
+  const std::function<bool()> hourly = PollAtMostEvery(std::chrono::hours(1), [&] {
+    ++asked;
+    return cancelled;
+  });
+  EXPECT_FALSE(hourly());
+  cancelled = true;
+  EXPECT_FALSE(hourly());  // not asked again within the hour
+  EXPECT_EQ(asked, 1);
+
+  cancelled = false;
+  asked = 0;
+  const std::function<bool()> always = PollAtMostEvery(std::chrono::nanoseconds(0), [&] {
+    ++asked;
+    return cancelled;
+  });
+  EXPECT_FALSE(always());
+  EXPECT_FALSE(always());
+  EXPECT_EQ(asked, 2);
+  cancelled = true;
+  EXPECT_TRUE(always());
+  cancelled = false;
+  EXPECT_TRUE(always());  // final: not asked again
+  EXPECT_EQ(asked, 3);
 }
 
 TEST(MapCacheTest, ResolvesTheMapsOfRequests) {
