@@ -78,33 +78,57 @@ absl::StatusOr<std::shared_ptr<const HopTree>> SharedHopTree(const OccupancyGrid
                                                              const CommunicationModel& model, CellIndex base_station,
                                                              absl::Span<const float> base_station_distance,
                                                              int max_hops, const StopCondition& stop, int64_t effort) {
-  using Entry = std::pair<std::string, absl::StatusOr<std::shared_ptr<const HopTree>>>;
+  struct Entry {
+    std::string key;  // the search's key but for max_hops
+    int max_hops = 0;
+    absl::StatusOr<std::shared_ptr<const HopTree>> value;
+  };
   static std::mutex mutex;
   static auto* memo = new std::list<Entry>();  // most recent first
   uint64_t range_bits = 0;
   const double range = model.range_m();
   std::memcpy(&range_bits, &range, sizeof(range_bits));
   const std::string key = absl::StrCat(grid.digest(), "/", static_cast<int>(grid.blocking_rule()), "/", base_station,
-                                       "/", range_bits, "/", max_hops, "/", effort);
+                                       "/", range_bits, "/", effort);
+  std::shared_ptr<const HopTree> deeper;  // a finished search to more hops
   {
     std::lock_guard<std::mutex> lock(mutex);
     for (auto it = memo->begin(); it != memo->end(); ++it) {
-      if (it->first != key) continue;
-      memo->splice(memo->begin(), *memo, it);
-      return memo->front().second;
+      if (it->key != key) continue;
+      if (it->max_hops == max_hops) {
+        memo->splice(memo->begin(), *memo, it);
+        return memo->front().value;
+      }
+      if (it->max_hops > max_hops && it->value.ok() && deeper == nullptr) deeper = *it->value;
     }
   }
-  absl::StatusOr<HopTree> searched =
-      ComputeHopTree(grid, model, base_station, base_station_distance, max_hops, stop, effort);
-  absl::StatusOr<std::shared_ptr<const HopTree>> value =
-      searched.ok() ? absl::StatusOr<std::shared_ptr<const HopTree>>(std::make_shared<const HopTree>(*std::move(searched)))
-                    : absl::StatusOr<std::shared_ptr<const HopTree>>(searched.status());
+  absl::StatusOr<std::shared_ptr<const HopTree>> value;
+  if (deeper != nullptr) {
+    // Layers 1 .. max_hops of a deeper search are this search's (each layer
+    // is made from the one before alone), and it stayed within `effort`.
+    auto truncated = std::make_shared<HopTree>(*deeper);
+    for (size_t c = 0; c < truncated->hops.size(); ++c) {
+      if (truncated->hops[c] > max_hops) {
+        truncated->hops[c] = -1;
+        truncated->parent[c] = -1;
+      }
+    }
+    value = std::shared_ptr<const HopTree>(std::move(truncated));
+  } else {
+    absl::StatusOr<HopTree> searched =
+        ComputeHopTree(grid, model, base_station, base_station_distance, max_hops, stop, effort);
+    if (searched.ok()) {
+      value = std::shared_ptr<const HopTree>(std::make_shared<const HopTree>(*std::move(searched)));
+    } else {
+      value = searched.status();
+    }
+  }
   // hops and parent: 8 bytes per cell.
   const auto bytes = [](const Entry& e) -> int64_t {
-    return e.second.ok() ? static_cast<int64_t>((*e.second)->hops.size()) * 8 : 0;
+    return e.value.ok() ? static_cast<int64_t>((*e.value)->hops.size()) * 8 : 0;
   };
   constexpr int64_t kMaxBytes = int64_t{64} << 20;
-  Entry entry(key, value);
+  Entry entry{key, max_hops, value};
   if (!value.ok() && !absl::IsResourceExhausted(value.status())) return value;
   if (bytes(entry) > kMaxBytes) return value;
   std::lock_guard<std::mutex> lock(mutex);

@@ -90,8 +90,11 @@ inline constexpr int64_t kDefaultHopSearchEffort = int64_t{400} << 20;
 // used evicted first. The
 // search is a function of that key (the BS field is too), so a hit is the
 // same tree; it saves the search for every strategy and request on one map,
-// BS and team size (the eval runner asks 18 times per instance). Errors from
-// `stop` are not kept. Thread-safe.
+// BS and team size (the eval runner asks 18 times per instance). A search
+// with fewer hops than a finished one of the same key is that one cut at
+// max_hops (the same tree: each layer is made from the one before alone), so
+// AUTO's smaller teams search once. Errors from `stop` are not kept.
+// Thread-safe.
 inline constexpr int kHopTreeMemoEntries = 8;
 [[nodiscard]] absl::StatusOr<std::shared_ptr<const HopTree>> SharedHopTree(
     const OccupancyGrid& grid, const CommunicationModel& model, CellIndex base_station,
