@@ -5,6 +5,7 @@
 #include <cmath>
 #include <deque>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <unordered_map>
 #include <utility>
@@ -20,6 +21,9 @@ namespace relayplan {
 namespace {
 
 constexpr int kStopCheckInterval = 32;
+// Grids from this many cells on build the clearance field on a helper
+// thread (BuildRelayTree); below, a thread start is not worth it.
+constexpr int64_t kClearanceHelperCells = int64_t{1} << 20;
 
 // A cell holding goals that still need an x_mc.
 struct GoalCell {
@@ -527,6 +531,20 @@ absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayT
                                          const StopCondition& stop) {
   RELAYPLAN_RETURN_IF_ERROR(ValidateRelayTreeRequest(grid, request, model));
   const CellIndex bs = grid.Index(*grid.WorldToCell(request.base_station));
+  // On a large grid the Voronoi paths' clearance field (its domain, the
+  // obstacle distance, and its march: ~40 % of the relay tree on the
+  // 2000 x 2000 grid) is completed on a helper thread while this one builds
+  // the BS field and the coverage; the paths then only descend it, or wait
+  // for it in the field's lock. The tree is the same: a partial field's
+  // frozen values, and so its descents, equal the complete one's. A failure
+  // there (the stop) comes back from this thread's own paths. Joined on
+  // return.
+  std::jthread clearance;
+  if (grid.cell_count() >= kClearanceHelperCells) {
+    clearance = std::jthread([&cache, &grid, bs, &stop] {
+      (void)cache.GetCompleteField(grid, bs, SpeedKind::kClearance, stop);
+    });
+  }
   RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> bs_field,
                              cache.GetCompleteField(grid, bs, SpeedKind::kUniform, stop));
   RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<float> bs_distance, bs_field->Values(stop));

@@ -94,7 +94,9 @@ struct RelayTreeRequest {
 // Builds the relay tree. Fields come from `cache` (computed once per map and
 // BS). Status codes: InvalidArgument as ValidateRelayTreeRequest;
 // DeadlineExceeded / Cancelled when `stop` fires; Internal for a broken
-// invariant (a descent that fails).
+// invariant (a descent that fails). On grids of 2^20 cells or more the
+// clearance field is marched, complete, on one helper thread of the call
+// (the same tree as on one thread).
 [[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayTreeRequest& request,
                                                        const CommunicationModel& model, FieldCache& cache,
                                                        const StopCondition& stop = StopCondition());

@@ -555,6 +555,38 @@ TEST(RelayTreePropertyTest, StoredRunBudgetDoesNotChangeTheTree) {
   }
 }
 
+// On a grid of 2^20 cells or more BuildRelayTree completes the clearance
+// field on a helper thread; the tree equals the one built on this thread
+// from fields marched only as far as each path needs (a fresh cache).
+TEST(RelayTreePropertyTest, ClearanceFieldOnAHelperThreadGivesTheSameTree) {
+  const OccupancyGrid grid = MakeLargeScenarioGrid(1);
+  ASSERT_GE(grid.cell_count(), int64_t{1} << 20);
+  const LineOfSightModel model = Model(10.0);
+  const Point2 bs = NearestFreeToCentre(grid);
+  const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 150, 4))};
+  FieldCache helped;
+  ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, helped));
+  FieldCache alone;
+  const CellIndex bs_cell = grid.Index(*grid.WorldToCell(bs));
+  ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field, alone.GetCompleteField(grid, bs_cell, SpeedKind::kUniform));
+  ASSERT_OK_AND_ASSIGN(const std::vector<float> distance, field->Values());
+  RelayTreeFields fields;
+  fields.base_station_distance = distance;
+  fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(alone, grid, bs_cell, from));
+    return std::move(path.cells);
+  };
+  ASSERT_OK_AND_ASSIGN(const RelayTree tree, BuildRelayTreeFromFields(grid, request, model, fields));
+  ASSERT_GT(tree.clusters.size(), 2u);
+  ASSERT_EQ(tree.clusters.size(), expected.clusters.size());
+  for (size_t k = 0; k < tree.clusters.size(); ++k) {
+    EXPECT_EQ(tree.clusters[k].x_mc, expected.clusters[k].x_mc) << "cluster " << k;
+    EXPECT_EQ(tree.clusters[k].chain, expected.clusters[k].chain) << "cluster " << k;
+    EXPECT_EQ(tree.clusters[k].goals, expected.clusters[k].goals) << "cluster " << k;
+  }
+  EXPECT_EQ(tree.unserved.size(), expected.unserved.size());
+}
+
 TEST(RelayTreePropertyTest, DefaultMapBothBaseStations) {
   const OccupancyGrid& grid = DefaultMap();
   const LineOfSightModel model = Model(10.0);
