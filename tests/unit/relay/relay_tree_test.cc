@@ -525,6 +525,22 @@ TEST(RelayTreePropertyTest, GreedyMatchesTheReferenceOnRandomMaps) {
   EXPECT_GE(compared, 40);
 }
 
+// The fields BuildRelayTree reads, from `cache`: the BS's complete uniform
+// field (its values in *distance, which must outlive the fields) and Voronoi
+// paths marched as far as each needs.
+RelayTreeFields FieldsFromCache(FieldCache& cache, const OccupancyGrid& grid, const Point2& bs,
+                                std::vector<float>* distance) {
+  const CellIndex bs_cell = grid.Index(*grid.WorldToCell(bs));
+  *distance = cache.GetCompleteField(grid, bs_cell, SpeedKind::kUniform).value()->Values().value();
+  RelayTreeFields fields;
+  fields.base_station_distance = *distance;
+  fields.voronoi_path = [&cache, &grid, bs_cell](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs_cell, from));
+    return std::move(path.cells);
+  };
+  return fields;
+}
+
 // Areas swept again (a run budget of 0, or one that runs out part way) give
 // the same tree as stored ones.
 TEST(RelayTreePropertyTest, StoredRunBudgetDoesNotChangeTheTree) {
@@ -534,15 +550,8 @@ TEST(RelayTreePropertyTest, StoredRunBudgetDoesNotChangeTheTree) {
   const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 300, 2))};
   FieldCache cache;
   ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, cache));
-  const CellIndex bs_cell = grid.Index(*grid.WorldToCell(bs));
-  ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field, cache.GetCompleteField(grid, bs_cell, SpeedKind::kUniform));
-  ASSERT_OK_AND_ASSIGN(const std::vector<float> distance, field->Values());
-  RelayTreeFields fields;
-  fields.base_station_distance = distance;
-  fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
-    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs_cell, from));
-    return std::move(path.cells);
-  };
+  std::vector<float> distance;
+  RelayTreeFields fields = FieldsFromCache(cache, grid, bs, &distance);
   for (const int64_t budget : {int64_t{0}, int64_t{3000}, int64_t{60000}}) {
     fields.stored_run_budget = budget;
     ASSERT_OK_AND_ASSIGN(const RelayTree tree, BuildRelayTreeFromFields(grid, request, model, fields));
@@ -567,16 +576,9 @@ TEST(RelayTreePropertyTest, ClearanceFieldOnAHelperThreadGivesTheSameTree) {
   FieldCache helped;
   ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, helped));
   FieldCache alone;
-  const CellIndex bs_cell = grid.Index(*grid.WorldToCell(bs));
-  ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field, alone.GetCompleteField(grid, bs_cell, SpeedKind::kUniform));
-  ASSERT_OK_AND_ASSIGN(const std::vector<float> distance, field->Values());
-  RelayTreeFields fields;
-  fields.base_station_distance = distance;
-  fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
-    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(alone, grid, bs_cell, from));
-    return std::move(path.cells);
-  };
-  ASSERT_OK_AND_ASSIGN(const RelayTree tree, BuildRelayTreeFromFields(grid, request, model, fields));
+  std::vector<float> distance;
+  ASSERT_OK_AND_ASSIGN(const RelayTree tree,
+                       BuildRelayTreeFromFields(grid, request, model, FieldsFromCache(alone, grid, bs, &distance)));
   ASSERT_GT(tree.clusters.size(), 2u);
   ASSERT_EQ(tree.clusters.size(), expected.clusters.size());
   for (size_t k = 0; k < tree.clusters.size(); ++k) {
