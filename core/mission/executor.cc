@@ -31,10 +31,15 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kStopCheckInterval = 64;
-// The bound of a mission's own field cache (Execute, used on large maps):
-// in the large scenario's plans a bound of 128 MiB cost no more CPU than
-// 512 MiB (the goals' fields are used soon after their march: the next pick
-// and its path, the other simulation's same pick).
+// A mission's own field cache (Execute): used when the goals' complete
+// fields would take more than kOwnFieldCacheFactor x the caller's bound, and
+// bounded at min(kMissionFieldCacheBytes, the caller's bound / 4). In the
+// large scenario (2000 x 2000 cells, 1000-5000 goals: 31-78 x) the goals'
+// partial fields filled the caller's 512 MiB and no later request reused
+// them, and 128 MiB cost no more CPU than 512; on uos_avz (1000 goals:
+// 3.7 x) they stay in the caller's cache, where a warm request finds them
+// (its execute stage 51 ms against 189-242 ms with an own cache).
+constexpr int64_t kOwnFieldCacheFactor = 16;
 constexpr int64_t kMissionFieldCacheBytes = int64_t{128} << 20;
 
 // Travel costs and paths between cells (metres), from the travel table
@@ -1130,20 +1135,18 @@ absl::StatusOr<MissionPlans> Execute(const OccupancyGrid& grid, const RelayTree&
   const bool side_by_side = pipelined && pool != nullptr && pool->workers() > 0;
   // The simulations' fields (robots' and goals', marched only as far as a
   // pick or a path needs) come from the caller's cache, where a warm request
-  // finds them, unless the goals' fields could not all stay there: then from
-  // a cache of this call with a smaller bound, so that the mission neither
-  // fills the caller's cache with fields no later request reuses nor adds
-  // its bound to the process's peak (the large scenario: 5000 goals on
-  // 2000 x 2000 cells, ~0.3 GiB less, the same plan; travel_table.h keeps
-  // anchors' fields the same way). The plan does not depend on which cache
-  // (a partial field's frozen values equal a complete one's).
+  // finds them, unless the goals' fields are far too many for it (see
+  // kOwnFieldCacheFactor): then from a smaller cache of this call, so that
+  // the mission neither fills the caller's cache with fields no later
+  // request reuses nor adds its bound to the process's peak (the large
+  // scenario: ~0.3 GiB less, the same plan). The plan does not depend on
+  // which cache (a partial field's frozen values equal a complete one's).
   std::optional<FieldCache> own_cache;
   FieldCache* fields = &cache;
   const int64_t field_bytes = int64_t{grid.width() + 2} * (grid.height() + 2) * static_cast<int64_t>(sizeof(float));
   const int64_t shared_bound = cache.stats().max_bytes;
-  if (shared_bound > kMissionFieldCacheBytes &&
-      static_cast<int64_t>(tree.goal_cells.size()) * field_bytes > shared_bound / 2) {
-    own_cache.emplace(FieldCacheOptions{kMissionFieldCacheBytes});
+  if (static_cast<int64_t>(tree.goal_cells.size()) * field_bytes > kOwnFieldCacheFactor * shared_bound) {
+    own_cache.emplace(FieldCacheOptions{std::min(kMissionFieldCacheBytes, shared_bound / 4)});
     fields = &*own_cache;
   }
   std::optional<Travel> travels[2];

@@ -13,7 +13,6 @@
 #include "core/mission/lower_bound.h"
 #include "core/mission/plan_validator.h"
 #include "core/planner/planner.h"
-#include "core/travel/travel_table.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/small_maps.h"
@@ -232,10 +231,11 @@ TEST(MissionTest, SimulationsSideBySideGiveTheSamePlan) {
   }
 }
 
-// When the goals' fields could not all stay in the caller's cache (goals x
-// one field's bytes above half its bound), the simulations march in a cache
-// of their own: the caller's gets none of their fields, and the plan is the same to the
-// bit as with a cache that keeps every field.
+// When the goals' complete fields would take more than 16 x the caller's
+// cache bound, the simulations march in a cache of their own (a quarter of
+// that bound, at most 128 MiB; here 1 MiB, so fields are evicted and marched
+// again): the caller's gets none of their fields, and the plan is the same
+// to the bit as with a cache that keeps every field.
 TEST(MissionTest, OwnFieldCacheOnLargeMapsGivesTheSamePlan) {
   const OccupancyGrid& grid = DefaultMap();
   PlanRequest request;
@@ -246,9 +246,9 @@ TEST(MissionTest, OwnFieldCacheOnLargeMapsGivesTheSamePlan) {
   request.strategy = Strategy::kC1RelayLevelLowestChains;
   FieldCache roomy(FieldCacheOptions{int64_t{8} << 30});
   ASSERT_OK_AND_ASSIGN(PlanResult result, PlanAndValidate(grid, request, roomy));
-  // 300 fields of (229 + 2) x (328 + 2) floats are ~87 MiB: more than half of
-  // 129 MiB, which is above the mission's own bound (128 MiB).
-  FieldCache tight(FieldCacheOptions{int64_t{129} << 20});
+  // 300 fields of (229 + 2) x (328 + 2) floats are ~87 MiB: more than 16 x
+  // 4 MiB.
+  FieldCache tight(FieldCacheOptions{int64_t{4} << 20});
   ThreadPool pool(1);
   for (ThreadPool* helpers : {static_cast<ThreadPool*>(nullptr), &pool}) {
     const int64_t roomy_misses = roomy.stats().misses;
@@ -258,9 +258,9 @@ TEST(MissionTest, OwnFieldCacheOnLargeMapsGivesTheSamePlan) {
     ASSERT_OK_AND_ASSIGN(const Plan own, ExecuteMission(grid, result.tree, request.robots, result.order,
                                                         result.costs.distance, request.mission, tight,
                                                         StopCondition(), nullptr, helpers));
-    // Only the travel table's anchors' fields (ExecuteMission builds the
-    // table from the caller's cache when it gets none).
-    EXPECT_EQ(tight.stats().misses, static_cast<int64_t>(TravelTable::AnchorsOf(result.tree).size()));
+    // No field at all: the travel table ExecuteMission builds (it gets none)
+    // marches privately too, its anchors' fields being above half the bound.
+    EXPECT_EQ(tight.stats().misses, 0);
     EXPECT_EQ(roomy.stats().misses, roomy_misses);  // warm: every field it needs is kept
     ExpectSamePlan(kept, own);
     ExpectSamePlan(result.plan, own);
