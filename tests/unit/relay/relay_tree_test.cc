@@ -525,6 +525,22 @@ TEST(RelayTreePropertyTest, GreedyMatchesTheReferenceOnRandomMaps) {
   EXPECT_GE(compared, 40);
 }
 
+// The fields BuildRelayTree reads, from `cache`: the BS's complete uniform
+// field (its values in *distance, which must outlive the fields) and Voronoi
+// paths marched as far as each needs.
+RelayTreeFields FieldsFromCache(FieldCache& cache, const OccupancyGrid& grid, const Point2& bs,
+                                std::vector<float>* distance) {
+  const CellIndex bs_cell = grid.Index(*grid.WorldToCell(bs));
+  *distance = cache.GetCompleteField(grid, bs_cell, SpeedKind::kUniform).value()->Values().value();
+  RelayTreeFields fields;
+  fields.base_station_distance = *distance;
+  fields.voronoi_path = [&cache, &grid, bs_cell](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
+    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs_cell, from));
+    return std::move(path.cells);
+  };
+  return fields;
+}
+
 // Areas swept again (a run budget of 0, or one that runs out part way) give
 // the same tree as stored ones.
 TEST(RelayTreePropertyTest, StoredRunBudgetDoesNotChangeTheTree) {
@@ -534,15 +550,8 @@ TEST(RelayTreePropertyTest, StoredRunBudgetDoesNotChangeTheTree) {
   const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 300, 2))};
   FieldCache cache;
   ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, cache));
-  const CellIndex bs_cell = grid.Index(*grid.WorldToCell(bs));
-  ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field, cache.GetCompleteField(grid, bs_cell, SpeedKind::kUniform));
-  ASSERT_OK_AND_ASSIGN(const std::vector<float> distance, field->Values());
-  RelayTreeFields fields;
-  fields.base_station_distance = distance;
-  fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
-    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs_cell, from));
-    return std::move(path.cells);
-  };
+  std::vector<float> distance;
+  RelayTreeFields fields = FieldsFromCache(cache, grid, bs, &distance);
   for (const int64_t budget : {int64_t{0}, int64_t{3000}, int64_t{60000}}) {
     fields.stored_run_budget = budget;
     ASSERT_OK_AND_ASSIGN(const RelayTree tree, BuildRelayTreeFromFields(grid, request, model, fields));
@@ -553,6 +562,31 @@ TEST(RelayTreePropertyTest, StoredRunBudgetDoesNotChangeTheTree) {
       EXPECT_EQ(tree.clusters[k].goals, expected.clusters[k].goals) << budget << " cluster " << k;
     }
   }
+}
+
+// On a grid of 2^20 cells or more BuildRelayTree completes the clearance
+// field on a helper thread; the tree equals the one built on this thread
+// from fields marched only as far as each path needs (a fresh cache).
+TEST(RelayTreePropertyTest, ClearanceFieldOnAHelperThreadGivesTheSameTree) {
+  const OccupancyGrid grid = MakeLargeScenarioGrid(1);
+  ASSERT_GE(grid.cell_count(), int64_t{1} << 20);
+  const LineOfSightModel model = Model(10.0);
+  const Point2 bs = NearestFreeToCentre(grid);
+  const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 150, 4))};
+  FieldCache helped;
+  ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, helped));
+  FieldCache alone;
+  std::vector<float> distance;
+  ASSERT_OK_AND_ASSIGN(const RelayTree tree,
+                       BuildRelayTreeFromFields(grid, request, model, FieldsFromCache(alone, grid, bs, &distance)));
+  ASSERT_GT(tree.clusters.size(), 2u);
+  ASSERT_EQ(tree.clusters.size(), expected.clusters.size());
+  for (size_t k = 0; k < tree.clusters.size(); ++k) {
+    EXPECT_EQ(tree.clusters[k].x_mc, expected.clusters[k].x_mc) << "cluster " << k;
+    EXPECT_EQ(tree.clusters[k].chain, expected.clusters[k].chain) << "cluster " << k;
+    EXPECT_EQ(tree.clusters[k].goals, expected.clusters[k].goals) << "cluster " << k;
+  }
+  EXPECT_EQ(tree.unserved.size(), expected.unserved.size());
 }
 
 TEST(RelayTreePropertyTest, DefaultMapBothBaseStations) {
