@@ -143,7 +143,7 @@ absl::StatusOr<TreeResult> Pipeline::ComputeRelayTree(const OccupancyGrid& grid,
   {
     StageTimer timer(kStageRelayTree, [this] { return Counts(); }, &result.timings);
     RELAYPLAN_ASSIGN_OR_RETURN(result.tree, BuildRelayTree(grid, RelayTreeRequest{request.base_station, request.goals},
-                                                           model, *cache_, stop));
+                                                           model, *cache_, stop, pool_.get()));
   }
   return result;
 }
@@ -605,7 +605,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanDeployment(const OccupancyGrid& grid, c
   {
     StageTimer timer(kStageRelayTree, [this] { return Counts(); }, &timings);
     RELAYPLAN_ASSIGN_OR_RETURN(
-        tree, BuildRelayTree(grid, RelayTreeRequest{request.base_station, request.goals}, model, *cache_, stop));
+        tree, BuildRelayTree(grid, RelayTreeRequest{request.base_station, request.goals}, model, *cache_, stop,
+                             pool_.get()));
   }
   RELAYPLAN_ASSIGN_OR_RETURN(Admitted admitted,
                              AdmitTeamTree(grid, tree, request.robots, /*team_cap=*/0, timings, stop));

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <deque>
 #include <string>
-#include <thread>
+#include <atomic>
 #include <tuple>
 #include <unordered_map>
 #include <utility>
@@ -14,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/common/bad_input.h"
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/fmm/field_cache.h"
 
@@ -21,8 +22,8 @@ namespace relayplan {
 namespace {
 
 constexpr int kStopCheckInterval = 32;
-// Grids from this many cells on build the clearance field on a helper
-// thread (BuildRelayTree); below, a thread start is not worth it.
+// Grids from this many cells on build the clearance field on a helper of
+// the pool (BuildRelayTree); below, the hand-off is not worth it.
 constexpr int64_t kClearanceHelperCells = int64_t{1} << 20;
 
 // A cell holding goals that still need an x_mc.
@@ -528,33 +529,43 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
 
 absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayTreeRequest& request,
                                          const CommunicationModel& model, FieldCache& cache,
-                                         const StopCondition& stop) {
+                                         const StopCondition& stop, ThreadPool* pool) {
   RELAYPLAN_RETURN_IF_ERROR(ValidateRelayTreeRequest(grid, request, model));
   const CellIndex bs = grid.Index(*grid.WorldToCell(request.base_station));
+  auto build = [&]() -> absl::StatusOr<RelayTree> {
+    RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> bs_field,
+                               cache.GetCompleteField(grid, bs, SpeedKind::kUniform, stop));
+    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<float> bs_distance, bs_field->Values(stop));
+    RelayTreeFields fields;
+    fields.base_station_distance = bs_distance;
+    fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
+      RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs, from, stop));
+      return std::move(path.cells);
+    };
+    return BuildRelayTreeFromFields(grid, request, model, fields, stop);
+  };
+  if (grid.cell_count() < kClearanceHelperCells || pool == nullptr || pool->workers() == 0) return build();
   // On a large grid the Voronoi paths' clearance field (its domain, the
   // obstacle distance, and its march: ~40 % of the relay tree on the
-  // 2000 x 2000 grid) is completed on a helper thread while this one builds
-  // the BS field and the coverage; the paths then only descend it, or wait
-  // for it in the field's lock. The tree is the same: a partial field's
-  // frozen values, and so its descents, equal the complete one's. A failure
-  // there (the stop) comes back from this thread's own paths. Joined on
-  // return.
-  std::jthread clearance;
-  if (grid.cell_count() >= kClearanceHelperCells) {
-    clearance = std::jthread([&cache, &grid, bs, &stop] {
+  // 2000 x 2000 grid) is completed by a helper of `pool` while the other
+  // thread builds the BS field and the coverage; the paths then only descend
+  // it, or wait for it in the field's lock. The tree is the same: a partial
+  // field's frozen values, and so its descents, equal the complete one's. A
+  // failure there (the stop) comes back from the build's own paths. With no
+  // helper free, the calling thread builds alone (the clearance item finds
+  // the tree built and does nothing), or completes the field first.
+  absl::StatusOr<RelayTree> tree = absl::UnknownError("the relay tree was not built");
+  std::atomic<bool> built{false};
+  (void)ParallelFor(pool, 2, 2, [&](int item) -> absl::Status {
+    if (item == 0) {
+      tree = build();
+      built = true;
+    } else if (!built) {
       (void)cache.GetCompleteField(grid, bs, SpeedKind::kClearance, stop);
-    });
-  }
-  RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> bs_field,
-                             cache.GetCompleteField(grid, bs, SpeedKind::kUniform, stop));
-  RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<float> bs_distance, bs_field->Values(stop));
-  RelayTreeFields fields;
-  fields.base_station_distance = bs_distance;
-  fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
-    RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs, from, stop));
-    return std::move(path.cells);
-  };
-  return BuildRelayTreeFromFields(grid, request, model, fields, stop);
+    }
+    return absl::OkStatus();
+  });
+  return tree;
 }
 
 }  // namespace relayplan

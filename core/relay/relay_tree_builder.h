@@ -65,6 +65,7 @@
 #include "core/comm/communication_model.h"
 #include "core/common/geometry.h"
 #include "core/common/stop_condition.h"
+#include "core/common/thread_pool.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/relay/relay_tree.h"
 
@@ -94,12 +95,14 @@ struct RelayTreeRequest {
 // Builds the relay tree. Fields come from `cache` (computed once per map and
 // BS). Status codes: InvalidArgument as ValidateRelayTreeRequest;
 // DeadlineExceeded / Cancelled when `stop` fires; Internal for a broken
-// invariant (a descent that fails). On grids of 2^20 cells or more the
-// clearance field is marched, complete, on one helper thread of the call
-// (the same tree as on one thread).
+// invariant (a descent that fails). On grids of 2^20 cells or more, with a
+// `pool` that has a worker free, the clearance field is marched, complete,
+// by that worker while the calling thread builds (the same tree as on one
+// thread; no thread is started by the call).
 [[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayTreeRequest& request,
                                                        const CommunicationModel& model, FieldCache& cache,
-                                                       const StopCondition& stop = StopCondition());
+                                                       const StopCondition& stop = StopCondition(),
+                                                       ThreadPool* pool = nullptr);
 
 // The fields the construction reads, for callers that hold them already
 // (and for tests with hand-made fields).

@@ -58,9 +58,10 @@ void RunCold(benchmark::State& state, const OccupancyGrid& grid, const Point2& b
   const RelayTreeRequest request{bs, MakeGoals(RandomReachableGoals(grid, bs, goal_count, 1))};
   const LineOfSightModel model = LineOfSightModel::Create(10.0).value();
   RelayTree tree;
+  ThreadPool pool(1);  // as the pipeline's default 2 threads (a helper for large grids)
   for (auto _ : state) {
     FieldCache cache;
-    auto built = BuildRelayTree(grid, request, model, cache);
+    auto built = BuildRelayTree(grid, request, model, cache, StopCondition(), &pool);
     if (!built.ok()) {
       state.SkipWithError(std::string(built.status().message()).c_str());
       return;

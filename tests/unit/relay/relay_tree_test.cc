@@ -574,7 +574,8 @@ TEST(RelayTreePropertyTest, ClearanceFieldOnAHelperThreadGivesTheSameTree) {
   const Point2 bs = NearestFreeToCentre(grid);
   const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 150, 4))};
   FieldCache helped;
-  ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, helped));
+  ThreadPool pool(1);
+  ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, helped, StopCondition(), &pool));
   FieldCache alone;
   std::vector<float> distance;
   ASSERT_OK_AND_ASSIGN(const RelayTree tree,
