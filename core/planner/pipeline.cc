@@ -657,6 +657,7 @@ absl::StatusOr<PlanResult> Pipeline::PlanDeployment(const OccupancyGrid& grid, c
       if (best && (absl::IsDeadlineExceeded(planned.status()) || absl::IsCancelled(planned.status()))) break;
       return planned.status();
     }
+    group.admitted.table = TravelTable();  // only one group's table is held at a time
     planned->removed_clusters = std::move(group.admitted.team.removed_clusters);
     std::vector<StageTiming>& into = g == 0 ? timings : smaller_timings;
     into.insert(into.end(), group_timings.begin(), group_timings.end());
