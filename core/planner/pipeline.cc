@@ -155,6 +155,13 @@ absl::StatusOr<Pipeline::Admitted> Pipeline::AdmitTeamTree(const OccupancyGrid& 
   Admitted admitted;
   admitted.admission = AdmitTeam(grid, tree, robots);
   admitted.placed = PlacedRobots(robots, admitted.admission);
+  return TeamTreeFor(grid, tree, std::move(admitted), team_cap, timings, stop);
+}
+
+absl::StatusOr<Pipeline::Admitted> Pipeline::TeamTreeFor(const OccupancyGrid& grid, const RelayTree& tree,
+                                                         Admitted admitted, int team_cap,
+                                                         std::vector<StageTiming>& timings,
+                                                         const StopCondition& stop) const {
   admitted.team.usable_robots =
       team_cap > 0 ? std::min(team_cap, admitted.admission.usable) : admitted.admission.usable;
   PrunedTree pruned = PruneClustersForTeam(tree, admitted.team.usable_robots);
@@ -632,8 +639,12 @@ absl::StatusOr<PlanResult> Pipeline::PlanDeployment(const OccupancyGrid& grid, c
       sizes = SmallerTeams(usable, RelayTree{});
     }
     for (const int size : sizes) {
+      // The whole team's admission (it does not depend on the size).
+      Admitted admitted_size;
+      admitted_size.admission = groups.front().admitted.admission;
+      admitted_size.placed = groups.front().admitted.placed;
       RELAYPLAN_ASSIGN_OR_RETURN(Admitted smaller,
-                                 AdmitTeamTree(grid, tree, request.robots, size, smaller_timings, stop));
+                                 TeamTreeFor(grid, tree, std::move(admitted_size), size, smaller_timings, stop));
       if (SameClusters(smaller.team.tree, groups.back().admitted.team.tree)) {
         groups.back().smaller.push_back(size);
       } else {

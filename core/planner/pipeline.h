@@ -165,6 +165,12 @@ class Pipeline {
                                                        const std::vector<Robot>& robots, int team_cap,
                                                        std::vector<StageTiming>& timings,
                                                        const StopCondition& stop) const;
+  // AdmitTeamTree for an admission already made (admitted.admission and
+  // placed set).
+  [[nodiscard]] absl::StatusOr<Admitted> TeamTreeFor(const OccupancyGrid& grid, const RelayTree& tree,
+                                                     Admitted admitted, int team_cap,
+                                                     std::vector<StageTiming>& timings,
+                                                     const StopCondition& stop) const;
   // The travel table and cluster costs of admitted.team.tree.
   [[nodiscard]] absl::Status CostTeamTree(const OccupancyGrid& grid, Admitted& admitted,
                                           std::vector<StageTiming>& timings, const StopCondition& stop) const;

@@ -31,6 +31,15 @@ std::vector<Goal> MakeGoals(const std::vector<Point2>& positions) {
   return goals;
 }
 
+// The most goals served, then the shortest mission: `larger` is not worse
+// than `smaller`.
+void ExpectNotWorse(const PlanResult& larger, const PlanResult& smaller) {
+  EXPECT_GE(larger.plan.services.size(), smaller.plan.services.size());
+  if (larger.plan.services.size() == smaller.plan.services.size()) {
+    EXPECT_LE(larger.plan.mission_time_s, smaller.plan.mission_time_s);
+  }
+}
+
 // Every strategy and AUTO on one scenario: each plan valid, mission time at
 // least the lower bound, every goal of a served cluster served, AUTO no worse
 // than any strategy.
@@ -233,12 +242,7 @@ TEST(PlannerTest, LargerTeamIsNeverWorseUnderAuto) {
       for (const auto& [large, large_plan] : autos) {
         if (large <= small) continue;
         SCOPED_TRACE(absl::StrCat(bs_name, " ", small, " vs ", large, " robots"));
-        const size_t served_small = small_plan.plan.services.size();
-        const size_t served_large = large_plan.plan.services.size();
-        EXPECT_GE(served_large, served_small);
-        if (served_large == served_small) {
-          EXPECT_LE(large_plan.plan.mission_time_s, small_plan.plan.mission_time_s);
-        }
+        ExpectNotWorse(large_plan, small_plan);
       }
     }
   }
@@ -309,18 +313,12 @@ TEST(PlannerTest, EveryTeamSizeMakesALargerTeamNeverWorseThanAnySmallerOne) {
     }
     for (const auto& [smaller, small] : every) {
       SCOPED_TRACE(absl::StrCat("against ", smaller, " robots"));
-      EXPECT_GE(result.plan.services.size(), small.plan.services.size());
-      if (result.plan.services.size() == small.plan.services.size()) {
-        EXPECT_LE(result.plan.mission_time_s, small.plan.mission_time_s);
-      }
+      ExpectNotWorse(result, small);
     }
     PlanRequest ladder = request;
     ladder.auto_team_sizes = AutoTeamSizes::kLadder;
     ASSERT_OK_AND_ASSIGN(const PlanResult on_ladder, PlanDeployment(grid, ladder, cache, StopCondition(), options));
-    EXPECT_GE(result.plan.services.size(), on_ladder.plan.services.size());
-    if (result.plan.services.size() == on_ladder.plan.services.size()) {
-      EXPECT_LE(result.plan.mission_time_s, on_ladder.plan.mission_time_s);
-    }
+    ExpectNotWorse(result, on_ladder);
     every[robots] = std::move(result);
   }
   // More robots serve more goals here (the hop bound grows with the team).
