@@ -1,6 +1,7 @@
 #include "core/planner/pipeline.h"
 
 #include <algorithm>
+#include <mutex>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -40,12 +41,70 @@ absl::Status CheckClientTree(const OccupancyGrid& grid, const RelayTree& tree) {
 }
 
 // The order, executed plan and verdict of one strategy on an admitted team.
+// Inside AUTO, once a run's plans are offered to the team's best (see
+// AutoBest), plan and paper_plan keep only their execution mode and mission
+// time (SummaryOf): a team's other plans are not held while it is planned.
 struct StrategyRun {
   absl::Status status = absl::UnknownError("not run");
   ClusterOrder order;
   Plan plan;
   // AUTO in PIPELINED mode: the same order executed in PAPER mode too.
   std::optional<Plan> paper_plan;
+};
+
+Plan SummaryOf(const Plan& plan) {
+  Plan summary;
+  summary.execution = plan.execution;
+  summary.mission_time_s = plan.mission_time_s;
+  return summary;
+}
+
+StrategyOutcome SucceededOutcome(Strategy strategy, const Plan& plan) {
+  StrategyOutcome outcome;
+  outcome.strategy = strategy;
+  outcome.execution = plan.execution;
+  outcome.ok = true;
+  outcome.mission_time_s = plan.mission_time_s;
+  return outcome;
+}
+
+// The shortest of the plans offered so far (ties: the smaller candidate
+// index, i.e. the earlier candidate in AUTO's order), kept whole; the others
+// are dropped as they are offered. Thread-safe.
+class AutoBest {
+ public:
+  // Offers the plans of a successful run, candidate indices `index` (its plan)
+  // and `index` + 1 (its PAPER plan), then leaves the run holding summaries.
+  void Offer(int index, Strategy strategy, StrategyRun& run) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    OfferLocked(index, strategy, run.order, run.plan);
+    if (run.paper_plan) OfferLocked(index + 1, strategy, run.order, *run.paper_plan);
+    run.plan = SummaryOf(run.plan);
+    if (run.paper_plan) run.paper_plan = SummaryOf(*run.paper_plan);
+  }
+  bool empty() const { return index_ < 0; }
+  double mission_time_s() const { return plan_.mission_time_s; }
+  Strategy strategy() const { return strategy_; }
+  Plan& plan() { return plan_; }
+  ClusterOrder& order() { return order_; }
+
+ private:
+  void OfferLocked(int index, Strategy strategy, const ClusterOrder& order, Plan& plan) {
+    if (index_ >= 0 && (plan.mission_time_s > plan_.mission_time_s ||
+                        (plan.mission_time_s == plan_.mission_time_s && index > index_))) {
+      return;
+    }
+    index_ = index;
+    strategy_ = strategy;
+    order_ = order;
+    plan_ = std::move(plan);
+    plan = SummaryOf(plan_);
+  }
+  std::mutex mutex_;
+  int index_ = -1;
+  Strategy strategy_ = Strategy::kS1ClusterDistance;
+  ClusterOrder order_;
+  Plan plan_;
 };
 
 absl::Status ValidateWholeTeamPlan(const OccupancyGrid& grid, const RelayTree& tree, const std::vector<Robot>& robots,
@@ -485,7 +544,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
   for (const int size : smaller_teams) {
     if (size < usable) teams.push_back(size);
   }
-  // Team by team (so that only one team's plans are held at a time): every
+  // Team by team, holding only the shortest plan so far (AutoBest: a run's
+  // plans are offered as it finishes, the others dropped): every
   // strategy on the pool, then, with options_.auto_local_search, LS in each
   // mode (as a request for LS in that mode would run it; the modes side by
   // side on the pool). Candidates, in
@@ -496,8 +556,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
   // robots stay at their start, so AUTO is never worse than AUTO with any of
   // those smaller teams (whose own AUTO tries the same smaller sizes).
   struct Chosen {
-    StrategyRun run;
-    bool paper_plan = false;  // run.paper_plan is the chosen plan
+    Plan plan;
+    ClusterOrder order;
     Strategy strategy = Strategy::kS1ClusterDistance;
     int team = -1;  // index into teams; -1: none yet
   };
@@ -507,46 +567,44 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
   {
     StageTimer timer(kStageAuto, [this] { return Counts(); }, &result.timings);
     for (size_t t = 0; t < teams.size(); ++t) {
+      // Candidate indices: 2i (strategy i's plan), 2i + 1 (its PAPER plan),
+      // then 2 x strategy_count + m for LS in modes[m].
+      AutoBest team_best;
       std::vector<StrategyRun> runs(strategies.size());
       (void)ParallelFor(pool_.get(), strategy_count, options_.threads, [&](int i) -> absl::Status {
         runs[i] = run_strategy(strategies[i], nullptr, both_modes, teams[t]);
+        if (runs[i].status.ok()) team_best.Offer(2 * i, strategies[i], runs[i]);
         return absl::OkStatus();
       });
       std::vector<StrategyRun> ls_runs(options_.auto_local_search ? modes.size() : 0);
       (void)ParallelFor(pool_.get(), static_cast<int>(ls_runs.size()), options_.threads, [&](int m) -> absl::Status {
         ls_runs[m] = local_search(teams[t], modes[m], runs);
+        if (ls_runs[m].status.ok()) team_best.Offer(2 * strategy_count + m, Strategy::kLSLocalSearch, ls_runs[m]);
         return absl::OkStatus();
       });
-      struct Candidate {
-        StrategyRun* run;
-        Strategy strategy;
-        bool paper_plan;
-        const Plan* plan;
-      };
-      std::vector<Candidate> candidates;
       for (int i = 0; i < strategy_count; ++i) {
-        StrategyRun& run = runs[i];
+        const StrategyRun& run = runs[i];
         if (run.status.code() == absl::StatusCode::kInternal) return run.status;
+        if (t != 0) continue;
         if (!run.status.ok()) {
-          if (t == 0) {
-            StrategyOutcome outcome;
-            outcome.strategy = strategies[i];
-            outcome.execution = request.mission.execution;
-            outcome.error = std::string(run.status.message());
-            whole_team_outcomes.push_back(std::move(outcome));
-            if (first_failure.ok()) first_failure = run.status;
-          }
+          StrategyOutcome outcome;
+          outcome.strategy = strategies[i];
+          outcome.execution = request.mission.execution;
+          outcome.error = std::string(run.status.message());
+          whole_team_outcomes.push_back(std::move(outcome));
+          if (first_failure.ok()) first_failure = run.status;
           continue;
         }
-        candidates.push_back({&run, strategies[i], false, &run.plan});
-        if (run.paper_plan) candidates.push_back({&run, strategies[i], true, &*run.paper_plan});
+        whole_team_outcomes.push_back(SucceededOutcome(strategies[i], run.plan));
+        if (run.paper_plan) whole_team_outcomes.push_back(SucceededOutcome(strategies[i], *run.paper_plan));
       }
       for (size_t m = 0; m < ls_runs.size(); ++m) {
-        StrategyRun& run = ls_runs[m];
+        const StrategyRun& run = ls_runs[m];
         if (run.status.code() == absl::StatusCode::kInternal) return run.status;
+        if (t != 0) continue;
         if (run.status.ok()) {
-          candidates.push_back({&run, Strategy::kLSLocalSearch, false, &run.plan});
-        } else if (t == 0) {
+          whole_team_outcomes.push_back(SucceededOutcome(Strategy::kLSLocalSearch, run.plan));
+        } else {
           StrategyOutcome outcome;
           outcome.strategy = Strategy::kLSLocalSearch;
           outcome.execution = modes[m];
@@ -554,27 +612,10 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
           whole_team_outcomes.push_back(std::move(outcome));
         }
       }
-      int best = -1;
-      for (size_t k = 0; k < candidates.size(); ++k) {
-        if (t == 0) {
-          StrategyOutcome outcome;
-          outcome.strategy = candidates[k].strategy;
-          outcome.execution = candidates[k].plan->execution;
-          outcome.ok = true;
-          outcome.mission_time_s = candidates[k].plan->mission_time_s;
-          whole_team_outcomes.push_back(std::move(outcome));
-        }
-        if (best < 0 || candidates[k].plan->mission_time_s < candidates[best].plan->mission_time_s) {
-          best = static_cast<int>(k);
-        }
-      }
-      if (best < 0) continue;
-      const Candidate& found = candidates[best];
-      const Plan& current = chosen.paper_plan ? *chosen.run.paper_plan : chosen.run.plan;
-      if (chosen.team < 0 || found.plan->mission_time_s < current.mission_time_s) {
-        chosen.run = std::move(*found.run);
-        chosen.paper_plan = found.paper_plan;
-        chosen.strategy = found.strategy;
+      if (!team_best.empty() && (chosen.team < 0 || team_best.mission_time_s() < chosen.plan.mission_time_s)) {
+        chosen.plan = std::move(team_best.plan());
+        chosen.order = std::move(team_best.order());
+        chosen.strategy = team_best.strategy();
         chosen.team = static_cast<int>(t);
       }
       if (stop.ShouldStop()) break;
@@ -584,9 +625,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
     if (stop.ShouldStop()) return stop.Status();
     return first_failure.ok() ? absl::InternalError("AUTO: no strategy ran") : first_failure;
   }
-  Plan& plan = chosen.paper_plan ? *chosen.run.paper_plan : chosen.run.plan;
   result.strategy = chosen.strategy;
-  result.execution = plan.execution;
+  result.execution = chosen.plan.execution;
   result.robots_used = teams[chosen.team];
   // Runners-up: this team's other (strategy, mode) pairs, failures last.
   for (StrategyOutcome& outcome : whole_team_outcomes) {
@@ -598,8 +638,8 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
                      if (a.ok != b.ok) return a.ok;
                      return a.ok && a.mission_time_s < b.mission_time_s;
                    });
-  result.order = std::move(chosen.run.order);
-  result.plan = std::move(plan);
+  result.order = std::move(chosen.order);
+  result.plan = std::move(chosen.plan);
   return result;
 }
 
