@@ -193,6 +193,7 @@ absl::StatusOr<FastMarcher> FastMarcher::Create(std::shared_ptr<const SpeedGrid>
   m.inverse_bucket_width_ = 1.0f / width;
   const auto needed = static_cast<uint64_t>(std::floor(static_cast<double>(max_cost) / width)) + 3;
   m.buckets_.resize(std::bit_ceil(needed));
+  for (Bucket& bucket : m.buckets_) Reserve(bucket, 4);  // March's room checks assume 4 at least
 
   PaddedBox box;
   for (const CellIndex s : sources) box.Add(m.domain_->Padded(s), m.padded_width_);
@@ -202,10 +203,17 @@ absl::StatusOr<FastMarcher> FastMarcher::Create(std::shared_ptr<const SpeedGrid>
     const int64_t local = m.LocalIndex(m.domain_->Padded(s));
     if (std::signbit(m.values_[static_cast<size_t>(local)])) continue;
     m.values_[static_cast<size_t>(local)] = -0.0f;
-    m.buckets_[0].push_back(static_cast<int32_t>(local));
+    Bucket& first = m.buckets_[0];
+    Reserve(first, 1);
+    first.cells[first.size++] = static_cast<int32_t>(local);
     ++m.entries_;
   }
   return m;
+}
+
+void FastMarcher::Reserve(Bucket& bucket, size_t extra) {
+  if (bucket.size + extra <= bucket.cells.size()) return;
+  bucket.cells.resize(std::max({bucket.size + extra, 2 * bucket.cells.size(), size_t{64}}));
 }
 
 void FastMarcher::GrowWindow(int row_lo, int row_hi, int col_lo, int col_hi) {
@@ -236,7 +244,8 @@ void FastMarcher::GrowWindow(int row_lo, int row_hi, int col_lo, int col_hi) {
   }
   const int64_t pw = padded_width_;
   const int64_t width = new_col_end - new_col_begin;
-  decltype(values_) values(static_cast<size_t>((new_row_end - new_row_begin) * width));
+  const int64_t rows = new_row_end - new_row_begin;
+  decltype(values_) values(static_cast<size_t>(rows * width + kValuePadding));
   const uint8_t* blocked = domain_->padded_blocked().data();
   // Each new cell is written once: the old interior's values (its edge ring
   // held markers, not values) are copied, every other cell starts from the
@@ -266,17 +275,18 @@ void FastMarcher::GrowWindow(int row_lo, int row_hi, int col_lo, int col_hi) {
   for (int r = std::max(r0, r1); r < new_row_end; ++r) fill(r, new_col_begin, new_col_end);
   if (!values_.empty()) {
     // Queued cells move to their new local index.
-    for (std::vector<int32_t>& bucket : buckets_) {
-      for (int32_t& entry : bucket) {
+    for (Bucket& bucket : buckets_) {
+      for (size_t k = 0; k < bucket.size; ++k) {
+        int32_t& entry = bucket.cells[k];
         const int64_t r = entry / window_width_ + row_begin_;
         const int64_t c = entry % window_width_ + col_begin_;
         entry = static_cast<int32_t>((r - new_row_begin) * width + (c - new_col_begin));
       }
     }
   }
-  const int64_t rows = new_row_end - new_row_begin;
   if (new_row_begin > 0) std::fill(values.begin(), values.begin() + width, kWindowEdge);
-  if (new_row_end < padded_height_) std::fill(values.end() - width, values.end(), kWindowEdge);
+  if (new_row_end < padded_height_) std::fill(values.begin() + (rows - 1) * width, values.begin() + rows * width, kWindowEdge);
+  std::fill(values.begin() + rows * width, values.end(), kImpassableValue);
   for (int64_t r = 0; r < rows; ++r) {
     if (new_col_begin > 0) values[static_cast<size_t>(r * width)] = kWindowEdge;
     if (new_col_end < padded_width_) values[static_cast<size_t>(r * width + width - 1)] = kWindowEdge;
@@ -348,14 +358,14 @@ std::vector<float> FastMarcher::FrozenValues() const {
 
 int64_t FastMarcher::bytes_held() const {
   int64_t bytes = static_cast<int64_t>(sizeof(*this) + values_.capacity() * sizeof(float) +
-                                       buckets_.capacity() * sizeof(std::vector<int32_t>));
-  for (const auto& b : buckets_) bytes += static_cast<int64_t>(b.capacity() * sizeof(int32_t));
+                                       buckets_.capacity() * sizeof(Bucket));
+  for (const Bucket& b : buckets_) bytes += static_cast<int64_t>(b.cells.capacity() * sizeof(int32_t));
   return bytes;
 }
 
 void FastMarcher::Finish() {
   complete_ = true;
-  std::vector<std::vector<int32_t>>().swap(buckets_);
+  std::vector<Bucket>().swap(buckets_);
   entries_ = 0;
   slot_position_ = 0;
 }
@@ -439,6 +449,35 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
   };
   if (!targets.empty() && targets_frozen()) return absl::OkStatus();
 
+  // The queue's counters live here while marching (the pushes' stores could
+  // alias members); `save` writes them back.
+  int64_t entries = entries_;
+  int64_t pops = pops_;
+  int64_t current = current_bucket_;
+  size_t position = slot_position_;
+  const auto save = [&] {
+    entries_ = entries;
+    pops_ = pops;
+    current_bucket_ = current;
+    slot_position_ = position;
+  };
+  // Moves on from the current bucket `slot`, emptied; true when the targets
+  // are frozen then.
+  const auto bucket_done = [&](Bucket& slot) {
+    entries -= static_cast<int64_t>(slot.size);
+    slot.size = 0;
+    position = 0;
+    ++current;
+    if (targets.empty()) return false;
+    save();
+    return targets_frozen();
+  };
+  const auto finish = [&] {
+    save();
+    Finish();
+    return absl::OkStatus();
+  };
+
   // Lowers local cell `n` (stored `raw`, magnitude `old`) to `candidate` if
   // smaller, queueing it in the candidate's bucket.
   const auto relax = [&](int64_t n, float raw, float old, float candidate) {
@@ -446,8 +485,10 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     t[n] = -candidate;
     const int64_t kb = static_cast<int64_t>(candidate * inverse_width);
     if (!std::signbit(raw) || kb != static_cast<int64_t>(old * inverse_width)) {
-      buckets_[static_cast<size_t>(kb & bucket_mask)].push_back(static_cast<int32_t>(n));
-      ++entries_;
+      Bucket& bucket = buckets_[static_cast<size_t>(kb & bucket_mask)];
+      Reserve(bucket, 1);
+      bucket.cells[bucket.size++] = static_cast<int32_t>(n);
+      ++entries;
     }
   };
   // Updates the neighbours of the popped local cell `lc` (final value v).
@@ -469,88 +510,175 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     };
     return update(lc - 1, w) && update(lc + 1, w) && update(lc - w, 1) && update(lc + w, 1);
   };
-#if RELAYPLAN_FMM_SSE2
-  // The same four updates with the uniform speed, computed side by side: the
-  // 3 x 3 values around the popped cell hold every neighbour and every
-  // neighbour's other-axis pair, and each lane performs exactly the scalar
-  // operations of SolveQuadratic (IEEE single precision, no fused
-  // multiply-add), so the values are bit for bit the scalar ones; only the
-  // lanes that lower their neighbour go through `relax`, in the scalar order
-  // W, E, S, N. This replaces four data-dependent branches a pop by one.
-  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-  const __m128 step = _mm_set1_ps(uniform_cost);
-  const __m128 two_step_squared = _mm_set1_ps(2.0f * uniform_cost * uniform_cost);
-  const __m128 half = _mm_set1_ps(0.5f);
-  const __m128 impassable = _mm_set1_ps(kImpassableValue);
-  const __m128 window_edge = _mm_set1_ps(kWindowEdge);
-  const auto update_neighbours_uniform = [&](int64_t lc, float v) {
-    const float* below = t + lc - w;
-    const float* row = t + lc;
-    const float* above = t + lc + w;
-    _mm_prefetch(reinterpret_cast<const char*>(above + 2 * w), _MM_HINT_T0);
-    _mm_prefetch(reinterpret_cast<const char*>(below - 2 * w), _MM_HINT_T0);
-    const __m128 raw = _mm_setr_ps(row[-1], row[1], below[0], above[0]);
-    if (_mm_movemask_ps(_mm_cmpeq_ps(raw, window_edge)) != 0) return false;
-    const __m128 magnitude = _mm_and_ps(raw, abs_mask);
-    const __m128 other = _mm_min_ps(_mm_and_ps(_mm_setr_ps(below[-1], below[1], below[-1], above[-1]), abs_mask),
-                                    _mm_and_ps(_mm_setr_ps(above[-1], above[1], below[1], above[1]), abs_mask));
-    const __m128 value = _mm_set1_ps(v);
-    const __m128 lo = _mm_min_ps(value, other);
-    const __m128 hi = _mm_max_ps(value, other);
-    const __m128 gap = _mm_sub_ps(hi, lo);
-    const __m128 one_sided = _mm_add_ps(lo, step);
-    const __m128 root = _mm_sqrt_ps(_mm_sub_ps(two_step_squared, _mm_mul_ps(gap, gap)));
-    const __m128 two_sided = _mm_mul_ps(half, _mm_add_ps(_mm_add_ps(lo, hi), root));
-    const __m128 use_one_sided = _mm_cmpge_ps(gap, step);
-    const __m128 candidate = _mm_max_ps(
-        _mm_or_ps(_mm_and_ps(use_one_sided, one_sided), _mm_andnot_ps(use_one_sided, two_sided)), value);
-    int lower = _mm_movemask_ps(
-        _mm_and_ps(_mm_cmplt_ps(candidate, magnitude), _mm_cmpneq_ps(magnitude, impassable)));
-    if (lower == 0) return true;
-    alignas(16) float candidates[4];
-    alignas(16) float raws[4];
-    _mm_store_ps(candidates, candidate);
-    _mm_store_ps(raws, raw);
-    const int64_t offsets[4] = {-1, 1, -w, w};
-    do {
-      const int k = std::countr_zero(static_cast<unsigned>(lower));
-      lower &= lower - 1;
-      relax(lc + offsets[k], raws[k], std::fabs(raws[k]), candidates[k]);
-    } while (lower != 0);
-    return true;
-  };
-#endif
-  const auto update = [&](int64_t lc, float v) {
-#if RELAYPLAN_FMM_SSE2
-    if constexpr (kUniform && kVector) return update_neighbours_uniform(lc, v);
-#endif
-    return update_neighbours(lc, v);
-  };
 
-  while (entries_ > 0) {
-    std::vector<int32_t>& slot = buckets_[static_cast<size_t>(current_bucket_ & bucket_mask)];
-    while (slot_position_ < slot.size()) {
-      int64_t lc = slot[slot_position_++];
+#if RELAYPLAN_FMM_SSE2
+  if constexpr (kUniform && kVector) {
+    // The same four updates with the uniform speed, computed side by side:
+    // the 3 x 3 values around the popped cell (three 4-float loads) hold
+    // every neighbour and every neighbour's other-axis pair, and each lane
+    // performs exactly the scalar operations of SolveQuadratic (IEEE single
+    // precision, no fused multiply-add), so the values are bit for bit the
+    // scalar ones. The stores and pushes are branch-free: every neighbour's
+    // value is stored (unchanged unless lowered), and a push writes its cell
+    // at the end of the bucket and counts it only when it is queued, in the
+    // scalar order W, E, S, N. With the uniform speed a candidate lies within
+    // one step cost (a quarter bucket) of the popped value, so its bucket is
+    // the current one or the next; any other goes through `relax`.
+    const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    const __m128 step = _mm_set1_ps(uniform_cost);
+    const __m128 two_step_squared = _mm_set1_ps(2.0f * uniform_cost * uniform_cost);
+    const __m128 half = _mm_set1_ps(0.5f);
+    const __m128 impassable = _mm_set1_ps(kImpassableValue);
+    const __m128 window_edge = _mm_set1_ps(kWindowEdge);
+    const __m128 sign_mask = _mm_castsi128_ps(_mm_set1_epi32(static_cast<int>(0x80000000u)));
+    const __m128 inverse = _mm_set1_ps(inverse_width);
+    int64_t offsets[4] = {-1, 1, -w, w};
+    while (entries > 0) {
+      Bucket& slot = buckets_[static_cast<size_t>(current & bucket_mask)];
+      Bucket& next = buckets_[static_cast<size_t>((current + 1) & bucket_mask)];
+      int32_t* slot_cells = slot.cells.data();
+      size_t slot_size = slot.size;
+      size_t slot_room = slot.cells.size() - 4;  // pushes while the size is at most this fit
+      int32_t* next_cells = next.cells.data();
+      size_t next_size = next.size;
+      size_t next_room = next.cells.size() - 4;
+      const auto store_sizes = [&] {
+        slot.size = slot_size;
+        next.size = next_size;
+      };
+      const auto load_buckets = [&] {
+        slot_cells = slot.cells.data();
+        slot_size = slot.size;
+        slot_room = slot.cells.size() - 4;
+        next_cells = next.cells.data();
+        next_size = next.size;
+        next_room = next.cells.size() - 4;
+      };
+      while (position < slot_size) {
+        int64_t lc = slot_cells[position++];
+        const float raw_c = t[lc];
+        if (!std::signbit(raw_c)) continue;  // not queued: a stale entry
+        const float v = -raw_c;
+        if (static_cast<int64_t>(v * inverse_width) != current) continue;  // stale
+        ++pops;
+        if (slot_size > slot_room || next_size > next_room) {
+          store_sizes();
+          Reserve(slot, 4);
+          Reserve(next, 4);
+          load_buckets();
+        }
+        __m128 raw;
+        __m128 other;
+        while (true) {
+          const float* below = t + lc - w;
+          const float* above = t + lc + w;
+          _mm_prefetch(reinterpret_cast<const char*>(above + 2 * w), _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char*>(below - 2 * w), _MM_HINT_T0);
+          const __m128 below_row = _mm_loadu_ps(below - 1);  // b-1 b0 b1 b2
+          const __m128 row = _mm_loadu_ps(t + lc - 1);        // r-1 r0 r1 r2
+          const __m128 above_row = _mm_loadu_ps(above - 1);  // a-1 a0 a1 a2
+          const __m128 low_pairs = _mm_unpacklo_ps(below_row, above_row);  // b-1 a-1 b0 a0
+          raw = _mm_shuffle_ps(row, low_pairs, _MM_SHUFFLE(3, 2, 2, 0));  // W E S N: r-1 r1 b0 a0
+          if (_mm_movemask_ps(_mm_cmpeq_ps(raw, window_edge)) == 0) {
+            const __m128 corners = _mm_and_ps(_mm_unpacklo_ps(low_pairs, _mm_unpackhi_ps(below_row, above_row)),
+                                              abs_mask);  // b-1 b1 a-1 a1
+            other = _mm_min_ps(_mm_shuffle_ps(corners, corners, _MM_SHUFFLE(2, 0, 1, 0)),   // b-1 b1 b-1 a-1
+                               _mm_shuffle_ps(corners, corners, _MM_SHUFFLE(3, 1, 3, 2)));  // a-1 a1 b1 a1
+            break;
+          }
+          t[lc] = v;
+          store_sizes();
+          lc = GrowAround(lc);
+          refresh();
+          load_buckets();
+          offsets[2] = -w;
+          offsets[3] = w;
+        }
+        t[lc] = v;  // after the loads that cover it: no store-to-load stall
+        const __m128 magnitude = _mm_and_ps(raw, abs_mask);
+        const __m128 value = _mm_set1_ps(v);
+        const __m128 lo = _mm_min_ps(value, other);
+        const __m128 hi = _mm_max_ps(value, other);
+        const __m128 gap = _mm_sub_ps(hi, lo);
+        const __m128 one_sided = _mm_add_ps(lo, step);
+        const __m128 root = _mm_sqrt_ps(_mm_sub_ps(two_step_squared, _mm_mul_ps(gap, gap)));
+        const __m128 two_sided = _mm_mul_ps(half, _mm_add_ps(_mm_add_ps(lo, hi), root));
+        const __m128 use_one_sided = _mm_cmpge_ps(gap, step);
+        const __m128 candidate = _mm_max_ps(
+            _mm_or_ps(_mm_and_ps(use_one_sided, one_sided), _mm_andnot_ps(use_one_sided, two_sided)), value);
+        const __m128 lowers = _mm_and_ps(_mm_cmplt_ps(candidate, magnitude), _mm_cmpneq_ps(magnitude, impassable));
+        const int lower = _mm_movemask_ps(lowers);
+        if (lower != 0) {
+          const __m128i bucket = _mm_cvttps_epi32(_mm_mul_ps(candidate, inverse));
+          const __m128i old_bucket = _mm_cvttps_epi32(_mm_mul_ps(magnitude, inverse));
+          // Queued already in the candidate's bucket: lowered in place.
+          const int stays =
+              _mm_movemask_ps(raw) & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bucket, old_bucket)));
+          const int push = lower & ~stays;
+          const int to_slot = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bucket, _mm_set1_epi32(static_cast<int32_t>(current)))));
+          const int to_next = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bucket, _mm_set1_epi32(static_cast<int32_t>(current + 1)))));
+          alignas(16) float lowered[4];
+          _mm_store_ps(lowered, _mm_xor_ps(candidate, sign_mask));
+          if ((push & ~(to_slot | to_next)) == 0) [[likely]] {
+            int rest = lower;
+            do {
+              const int k = std::countr_zero(static_cast<unsigned>(rest));
+              rest &= rest - 1;
+              const int64_t n = lc + offsets[k];
+              t[n] = lowered[k];
+              if ((push >> k) & 1) {
+                if ((to_next >> k) & 1) {
+                  next_cells[next_size++] = static_cast<int32_t>(n);
+                } else {
+                  slot_cells[slot_size++] = static_cast<int32_t>(n);
+                }
+                ++entries;
+              }
+            } while (rest != 0);
+          } else {
+            alignas(16) float raws[4];
+            _mm_store_ps(raws, raw);
+            store_sizes();
+            for (int k = 0; k < 4; ++k) {
+              if ((lower >> k) & 1) relax(lc + offsets[k], raws[k], std::fabs(raws[k]), -lowered[k]);
+            }
+            load_buckets();
+          }
+        }
+        if ((pops & 4095) == 0 && stop.ShouldStop()) {
+          store_sizes();
+          save();
+          return stop.Status();
+        }
+      }
+      store_sizes();
+      if (bucket_done(slot)) return absl::OkStatus();
+    }
+    return finish();
+  }
+#endif
+  while (entries > 0) {
+    Bucket& slot = buckets_[static_cast<size_t>(current & bucket_mask)];
+    while (position < slot.size) {
+      int64_t lc = slot.cells[position++];
       const float raw_c = t[lc];
       if (!std::signbit(raw_c)) continue;  // not queued: a stale entry
       const float v = -raw_c;
-      if (static_cast<int64_t>(v * inverse_width) != current_bucket_) continue;  // stale
+      if (static_cast<int64_t>(v * inverse_width) != current) continue;  // stale
       t[lc] = v;
-      ++pops_;
-      while (!update(lc, v)) {
+      ++pops;
+      while (!update_neighbours(lc, v)) {
         lc = GrowAround(lc);
         refresh();
       }
-      if ((pops_ & 4095) == 0 && stop.ShouldStop()) return stop.Status();
+      if ((pops & 4095) == 0 && stop.ShouldStop()) {
+        save();
+        return stop.Status();
+      }
     }
-    entries_ -= static_cast<int64_t>(slot.size());
-    slot.clear();
-    slot_position_ = 0;
-    ++current_bucket_;
-    if (!targets.empty() && targets_frozen()) return absl::OkStatus();
+    if (bucket_done(slot)) return absl::OkStatus();
   }
-  Finish();
-  return absl::OkStatus();
+  return finish();
 }
 
 // ---------------------------------------------------------------------------

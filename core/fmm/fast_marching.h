@@ -271,8 +271,20 @@ class FastMarcher {
       ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
     }
   };
+  // A bucket of the queue: `size` local indices in push order, the first of
+  // `cells` (whose size is the capacity: pushes reserve room first, then
+  // write without a check).
+  struct Bucket {
+    std::vector<int32_t, UninitialisedAllocator<int32_t>> cells;
+    size_t size = 0;
+  };
+  // Makes room in `bucket` for `extra` more entries.
+  static void Reserve(Bucket& bucket, size_t extra);
+  // The value array holds this many floats past the window, so that the
+  // 4-float loads around the window's last interior cell stay inside it.
+  static constexpr int64_t kValuePadding = 4;
   std::vector<float, UninitialisedAllocator<float>> values_;
-  std::vector<std::vector<int32_t>> buckets_;
+  std::vector<Bucket> buckets_;
   float bucket_width_ = 1.0f;
   float inverse_bucket_width_ = 1.0f;
   int64_t current_bucket_ = 0;
