@@ -730,31 +730,21 @@ namespace fmm_internal {
 class DescentSteps {
  public:
   explicit DescentSteps(const FastMarcher& field) : field_(field), blocked_(field.domain_->padded_blocked().data()) {
-    const int64_t pw = field.padded_width_;
     const int64_t ww = field.window_width_;
-    for (int k = 0; k < 8; ++k) {
-      step_local_[k] = descent_internal::kSteps[k].dy * ww + descent_internal::kSteps[k].dx;
-      step_padded_[k] = descent_internal::kSteps[k].dy * pw + descent_internal::kSteps[k].dx;
-    }
+    for (int k = 0; k < 8; ++k) step_local_[k] = descent_internal::kSteps[k].dy * ww + descent_internal::kSteps[k].dx;
   }
 
-  // True when padded cell p (inside the window's interior, not blocked) is
-  // frozen at a finite value; then *code is its step.
-  bool CodeOf(int64_t p, int64_t local, uint8_t* code) const {
-    const float v = Value(local);
+  // True when the cell at window index `local` (inside the window's
+  // interior) is frozen at a finite value; then *code is its step. The 3 x 3
+  // values around it decide: a blocked cell holds the impassable marker, so
+  // it reads as +infinity like an unreached one, and a diagonal is allowed
+  // when neither side cell holds it. (A side cell on the window's edge holds
+  // the edge marker instead, but then so does the diagonal cell beyond it.)
+  bool CodeOf(int64_t local, uint8_t* code) const {
+    const float* c = field_.values_.data() + local;
+    const float v = Value(c[0]);
     if (!(v < kInfiniteDistance) || !(field_.complete_ || field_.BucketOf(v) < field_.current_bucket_)) return false;
-    *code = descent_internal::kSourceCode;
-    if (v > 0.0f) {
-      float n[8];
-      for (int k = 0; k < 8; ++k) n[k] = blocked_[p + step_padded_[k]] ? kInfiniteDistance : Value(local + step_local_[k]);
-      const int64_t pw = field_.padded_width_;
-      for (int k = 4; k < 8; ++k) {  // no corner cutting
-        if (blocked_[p + descent_internal::kSteps[k].dx] || blocked_[p + descent_internal::kSteps[k].dy * pw]) {
-          n[k] = kInfiniteDistance;
-        }
-      }
-      *code = DescentStep(v, n);
-    }
+    *code = v > 0.0f ? Step(c, v) : descent_internal::kSourceCode;
     return true;
   }
   // Local index of padded cell p, which must lie in the window's interior.
@@ -772,19 +762,30 @@ class DescentSteps {
     __builtin_prefetch(v);
     __builtin_prefetch(v + ww);
   }
-  // The padded and local index offsets of step `code` (1-8).
-  int64_t PaddedStep(uint8_t code) const { return step_padded_[code - 1]; }
+  // The local index offset of step `code` (1-8).
   int64_t LocalStep(uint8_t code) const { return step_local_[code - 1]; }
 
  private:
-  float Value(int64_t local) const {
-    const float v = std::fabs(field_.values_[static_cast<size_t>(local)]);
+  static float Value(float raw) {
+    const float v = std::fabs(raw);
     return v == kImpassableValue ? kInfiniteDistance : v;
+  }
+  // DescentStep of the cell at `c` (value v > 0) from its 3 x 3 values.
+  uint8_t Step(const float* c, float v) const {
+    const int64_t ww = field_.window_width_;
+    float n[8];
+    for (int k = 0; k < 8; ++k) n[k] = Value(c[step_local_[k]]);
+    for (int k = 4; k < 8; ++k) {  // no corner cutting
+      if (c[descent_internal::kSteps[k].dx] == kImpassableValue ||
+          c[descent_internal::kSteps[k].dy * ww] == kImpassableValue) {
+        n[k] = kInfiniteDistance;
+      }
+    }
+    return DescentStep(v, n);
   }
   const FastMarcher& field_;
   const uint8_t* blocked_;
   int64_t step_local_[8];
-  int64_t step_padded_[8];
 };
 
 }  // namespace fmm_internal
@@ -810,7 +811,7 @@ DescentMap DescentMap::Build(const FastMarcher& field) {
       if (steps.Blocked(p)) continue;
       const int64_t local = (r - field.row_begin_) * ww + (c - field.col_begin_);
       uint8_t code = 0;
-      if (!steps.CodeOf(p, local, &code)) continue;
+      if (!steps.CodeOf(local, &code)) continue;
       const int64_t cell = int64_t{r - 1} * map.width_ + (c - 1);
       uint8_t& byte = map.codes_[static_cast<size_t>(cell >> 1)];
       const int shift = static_cast<int>(cell & 1) * 4;
@@ -876,9 +877,9 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       tree.locations_[i] = locate(node_of[static_cast<size_t>(start)] - 1);
       continue;
     }
-    int64_t p = padded(start);
+    const int64_t p = padded(start);
     uint8_t code = 0;
-    if (steps.Blocked(p) || !steps.CodeOf(p, steps.Local(p), &code)) continue;  // not covered
+    if (steps.Blocked(p) || !steps.CodeOf(steps.Local(p), &code)) continue;  // not covered
     const auto segment = static_cast<int32_t>(tree.segments_.size());
     Segment seg;
     seg.first_code = static_cast<int64_t>(codes.size());
@@ -894,7 +895,6 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       if (code > 8 || length > cells) return absl::InternalError("a descent found no lower neighbour");
       const Step& step = kSteps[code - 1];
       c += step.dy * w + step.dx;
-      p += steps.PaddedStep(code);
       local += steps.LocalStep(code);
       // A descent is a chain of dependent reads; ask now for the rows a few
       // steps on in this direction (most steps keep it), whose reads would
@@ -912,7 +912,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       }
       node_of[static_cast<size_t>(c)] = static_cast<int32_t>(++next_node);
       visited.push_back(c);
-      if (!steps.CodeOf(p, local, &code)) return absl::InternalError("a descent left the frozen cells");
+      if (!steps.CodeOf(local, &code)) return absl::InternalError("a descent left the frozen cells");
     }
     tree.segments_[static_cast<size_t>(segment)].steps = length;
   }
