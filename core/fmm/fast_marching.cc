@@ -478,18 +478,20 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     return absl::OkStatus();
   };
 
+  // Queues local cell `n` in bucket `kb`.
+  const auto push = [&](int64_t kb, int64_t n) {
+    Bucket& bucket = buckets_[static_cast<size_t>(kb & bucket_mask)];
+    Reserve(bucket, 1);
+    bucket.cells[bucket.size++] = static_cast<int32_t>(n);
+    ++entries;
+  };
   // Lowers local cell `n` (stored `raw`, magnitude `old`) to `candidate` if
   // smaller, queueing it in the candidate's bucket.
   const auto relax = [&](int64_t n, float raw, float old, float candidate) {
     if (!(candidate < old)) return;
     t[n] = -candidate;
     const int64_t kb = static_cast<int64_t>(candidate * inverse_width);
-    if (!std::signbit(raw) || kb != static_cast<int64_t>(old * inverse_width)) {
-      Bucket& bucket = buckets_[static_cast<size_t>(kb & bucket_mask)];
-      Reserve(bucket, 1);
-      bucket.cells[bucket.size++] = static_cast<int32_t>(n);
-      ++entries;
-    }
+    if (!std::signbit(raw) || kb != static_cast<int64_t>(old * inverse_width)) push(kb, n);
   };
   // Updates the neighbours of the popped local cell `lc` (final value v).
   // A neighbour's update uses v on the popped cell's axis and the current
@@ -518,20 +520,19 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     // every neighbour and every neighbour's other-axis pair, and each lane
     // performs exactly the scalar operations of SolveQuadratic (IEEE single
     // precision, no fused multiply-add), so the values are bit for bit the
-    // scalar ones. The stores and pushes are branch-free: every neighbour's
-    // value is stored (unchanged unless lowered), and a push writes its cell
-    // at the end of the bucket and counts it only when it is queued, in the
-    // scalar order W, E, S, N. With the uniform speed a candidate lies within
-    // one step cost (a quarter bucket) of the popped value, so its bucket is
-    // the current one or the next; any other goes through `relax`.
+    // scalar ones; the lowered lanes are stored and pushed in the scalar
+    // order W, E, S, N. With the uniform speed a candidate lies within one
+    // step cost (a quarter bucket) of the popped value, so its bucket is the
+    // current one or the next, whose ends are kept here with room for the
+    // four pushes of a pop (any other bucket goes through `push`). The
+    // pushes stay behind predicted branches: computing the sizes without
+    // them makes the next pop wait for this one's square root (measured
+    // 30 % slower).
     const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
     const __m128 step = _mm_set1_ps(uniform_cost);
     const __m128 two_step_squared = _mm_set1_ps(2.0f * uniform_cost * uniform_cost);
     const __m128 half = _mm_set1_ps(0.5f);
     const __m128 impassable = _mm_set1_ps(kImpassableValue);
-    const __m128 window_edge = _mm_set1_ps(kWindowEdge);
-    const __m128 sign_mask = _mm_castsi128_ps(_mm_set1_epi32(static_cast<int>(0x80000000u)));
-    const __m128 inverse = _mm_set1_ps(inverse_width);
     int64_t offsets[4] = {-1, 1, -w, w};
     while (entries > 0) {
       Bucket& slot = buckets_[static_cast<size_t>(current & bucket_mask)];
@@ -568,6 +569,8 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
           load_buckets();
         }
         __m128 raw;
+        __m128 magnitude;
+        int unusable;  // lanes of blocked cells (the impassable marker)
         __m128 other;
         while (true) {
           const float* below = t + lc - w;
@@ -579,7 +582,10 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
           const __m128 above_row = _mm_loadu_ps(above - 1);  // a-1 a0 a1 a2
           const __m128 low_pairs = _mm_unpacklo_ps(below_row, above_row);  // b-1 a-1 b0 a0
           raw = _mm_shuffle_ps(row, low_pairs, _MM_SHUFFLE(3, 2, 2, 0));  // W E S N: r-1 r1 b0 a0
-          if (_mm_movemask_ps(_mm_cmpeq_ps(raw, window_edge)) == 0) {
+          magnitude = _mm_and_ps(raw, abs_mask);
+          unusable = _mm_movemask_ps(_mm_cmpeq_ps(magnitude, impassable));
+          // The window's edge marker is the negative impassable magnitude.
+          if ((unusable & _mm_movemask_ps(raw)) == 0) {
             const __m128 corners = _mm_and_ps(_mm_unpacklo_ps(low_pairs, _mm_unpackhi_ps(below_row, above_row)),
                                               abs_mask);  // b-1 b1 a-1 a1
             other = _mm_min_ps(_mm_shuffle_ps(corners, corners, _MM_SHUFFLE(2, 0, 1, 0)),   // b-1 b1 b-1 a-1
@@ -595,7 +601,6 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
           offsets[3] = w;
         }
         t[lc] = v;  // after the loads that cover it: no store-to-load stall
-        const __m128 magnitude = _mm_and_ps(raw, abs_mask);
         const __m128 value = _mm_set1_ps(v);
         const __m128 lo = _mm_min_ps(value, other);
         const __m128 hi = _mm_max_ps(value, other);
@@ -606,44 +611,35 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
         const __m128 use_one_sided = _mm_cmpge_ps(gap, step);
         const __m128 candidate = _mm_max_ps(
             _mm_or_ps(_mm_and_ps(use_one_sided, one_sided), _mm_andnot_ps(use_one_sided, two_sided)), value);
-        const __m128 lowers = _mm_and_ps(_mm_cmplt_ps(candidate, magnitude), _mm_cmpneq_ps(magnitude, impassable));
-        const int lower = _mm_movemask_ps(lowers);
+        const int lower = _mm_movemask_ps(_mm_cmplt_ps(candidate, magnitude)) & ~unusable;
         if (lower != 0) {
-          const __m128i bucket = _mm_cvttps_epi32(_mm_mul_ps(candidate, inverse));
-          const __m128i old_bucket = _mm_cvttps_epi32(_mm_mul_ps(magnitude, inverse));
-          // Queued already in the candidate's bucket: lowered in place.
-          const int stays =
-              _mm_movemask_ps(raw) & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bucket, old_bucket)));
-          const int push = lower & ~stays;
-          const int to_slot = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bucket, _mm_set1_epi32(static_cast<int32_t>(current)))));
-          const int to_next = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(bucket, _mm_set1_epi32(static_cast<int32_t>(current + 1)))));
-          alignas(16) float lowered[4];
-          _mm_store_ps(lowered, _mm_xor_ps(candidate, sign_mask));
-          if ((push & ~(to_slot | to_next)) == 0) [[likely]] {
-            int rest = lower;
-            do {
-              const int k = std::countr_zero(static_cast<unsigned>(rest));
-              rest &= rest - 1;
-              const int64_t n = lc + offsets[k];
-              t[n] = lowered[k];
-              if ((push >> k) & 1) {
-                if ((to_next >> k) & 1) {
-                  next_cells[next_size++] = static_cast<int32_t>(n);
-                } else {
-                  slot_cells[slot_size++] = static_cast<int32_t>(n);
-                }
+          alignas(16) float candidates[4];
+          alignas(16) float magnitudes[4];
+          _mm_store_ps(candidates, candidate);
+          _mm_store_ps(magnitudes, magnitude);
+          const int queued = _mm_movemask_ps(raw);
+          int rest = lower;
+          do {
+            const int k = std::countr_zero(static_cast<unsigned>(rest));
+            rest &= rest - 1;
+            const int64_t n = lc + offsets[k];
+            const float c = candidates[k];
+            t[n] = -c;
+            const int64_t kb = static_cast<int64_t>(c * inverse_width);
+            if (((queued >> k) & 1) == 0 || kb != static_cast<int64_t>(magnitudes[k] * inverse_width)) {
+              if (kb == current) {
+                slot_cells[slot_size++] = static_cast<int32_t>(n);
                 ++entries;
+              } else if (kb == current + 1) {
+                next_cells[next_size++] = static_cast<int32_t>(n);
+                ++entries;
+              } else {
+                store_sizes();
+                push(kb, n);
+                load_buckets();
               }
-            } while (rest != 0);
-          } else {
-            alignas(16) float raws[4];
-            _mm_store_ps(raws, raw);
-            store_sizes();
-            for (int k = 0; k < 4; ++k) {
-              if ((lower >> k) & 1) relax(lc + offsets[k], raws[k], std::fabs(raws[k]), -lowered[k]);
             }
-            load_buckets();
-          }
+          } while (rest != 0);
         }
         if ((pops & 4095) == 0 && stop.ShouldStop()) {
           store_sizes();
