@@ -414,7 +414,11 @@ std::shared_ptr<const SpeedGrid> FieldCache::GetSpeedGrid(const OccupancyGrid& g
 
 FieldCacheStats FieldCache::stats() const { return core_->stats(); }
 
-void FieldCache::Clear() { core_->Clear(); }
+void FieldCache::Clear() {
+  core_->Clear();
+  std::lock_guard<std::mutex> lock(companions_mutex_);
+  companions_.clear();
+}
 
 // ---------------------------------------------------------------------------
 // Paths

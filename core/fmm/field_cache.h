@@ -35,9 +35,12 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <typeindex>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
@@ -214,12 +217,27 @@ class FieldCache {
   // (digest, blocking rule, kind).
   [[nodiscard]] std::shared_ptr<const SpeedGrid> GetSpeedGrid(const OccupancyGrid& grid, SpeedKind speed);
 
+  // The cache's one object of type T, made by T's default constructor on
+  // first use: state derived from the maps whose fields the cache holds and
+  // meant to live as long as they do, such as a memo of searches on them
+  // (core/relay's HopTreeMemo). T must be thread-safe and bound its own size;
+  // it is not counted in stats(). Clear() drops it too.
+  template <typename T>
+  [[nodiscard]] std::shared_ptr<T> Companion() {
+    std::lock_guard<std::mutex> lock(companions_mutex_);
+    std::shared_ptr<void>& companion = companions_[std::type_index(typeid(T))];
+    if (companion == nullptr) companion = std::make_shared<T>();
+    return std::static_pointer_cast<T>(companion);
+  }
+
   [[nodiscard]] FieldCacheStats stats() const;
-  // Drops every entry (held shared pointers stay valid).
+  // Drops every entry and companion (held shared pointers stay valid).
   void Clear();
 
  private:
   std::shared_ptr<fmm_internal::CacheCore> core_;
+  std::mutex companions_mutex_;
+  absl::flat_hash_map<std::type_index, std::shared_ptr<void>> companions_;
 };
 
 // The Voronoi path of DESIGN.md "Relay tree": the descent, from `target` to

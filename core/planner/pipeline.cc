@@ -236,7 +236,8 @@ absl::StatusOr<Pipeline::Admitted> Pipeline::TeamTreeFor(const OccupancyGrid& gr
     RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<float> bs_distance, bs_field->Values(stop));
     RELAYPLAN_ASSIGN_OR_RETURN(admitted.team.fewest_hop_clusters,
                                AddFewestHopClusters(grid, model, bs_distance, admitted.team.usable_robots,
-                                                    admitted.team.tree, stop));
+                                                    admitted.team.tree, stop, kDefaultHopSearchEffort,
+                                                    cache_->Companion<HopTreeMemo>().get()));
   }
   return admitted;
 }

@@ -74,17 +74,21 @@ absl::StatusOr<HopTree> ComputeHopTree(const OccupancyGrid& grid, const Communic
   return tree;
 }
 
-absl::StatusOr<std::shared_ptr<const HopTree>> SharedHopTree(const OccupancyGrid& grid,
-                                                             const CommunicationModel& model, CellIndex base_station,
-                                                             absl::Span<const float> base_station_distance,
-                                                             int max_hops, const StopCondition& stop, int64_t effort) {
-  struct Entry {
-    std::string key;  // the search's key but for max_hops
-    int max_hops = 0;
-    absl::StatusOr<std::shared_ptr<const HopTree>> value;
-  };
-  static std::mutex mutex;
-  static auto* memo = new std::list<Entry>();  // most recent first
+struct HopTreeMemo::Entry {
+  std::string key;  // the search's key but for max_hops
+  int max_hops = 0;
+  absl::StatusOr<std::shared_ptr<const HopTree>> value;
+};
+
+HopTreeMemo::HopTreeMemo() = default;
+HopTreeMemo::~HopTreeMemo() = default;
+
+absl::StatusOr<std::shared_ptr<const HopTree>> HopTreeMemo::Search(const OccupancyGrid& grid,
+                                                                   const CommunicationModel& model,
+                                                                   CellIndex base_station,
+                                                                   absl::Span<const float> base_station_distance,
+                                                                   int max_hops, const StopCondition& stop,
+                                                                   int64_t effort) {
   uint64_t range_bits = 0;
   const double range = model.range_m();
   std::memcpy(&range_bits, &range, sizeof(range_bits));
@@ -92,12 +96,12 @@ absl::StatusOr<std::shared_ptr<const HopTree>> SharedHopTree(const OccupancyGrid
                                        "/", range_bits, "/", effort);
   std::shared_ptr<const HopTree> deeper;  // a finished search to more hops
   {
-    std::lock_guard<std::mutex> lock(mutex);
-    for (auto it = memo->begin(); it != memo->end(); ++it) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = entries_.begin(); it != entries_.end(); ++it) {
       if (it->key != key) continue;
       if (it->max_hops == max_hops) {
-        memo->splice(memo->begin(), *memo, it);
-        return memo->front().value;
+        entries_.splice(entries_.begin(), entries_, it);
+        return entries_.front().value;
       }
       if (it->max_hops > max_hops && it->value.ok() && deeper == nullptr) deeper = *it->value;
     }
@@ -131,13 +135,13 @@ absl::StatusOr<std::shared_ptr<const HopTree>> SharedHopTree(const OccupancyGrid
   Entry entry{key, max_hops, value};
   if (!value.ok() && !absl::IsResourceExhausted(value.status())) return value;
   if (bytes(entry) > kMaxBytes) return value;
-  std::lock_guard<std::mutex> lock(mutex);
-  memo->push_front(std::move(entry));
+  std::lock_guard<std::mutex> lock(mutex_);
+  entries_.push_front(std::move(entry));
   int64_t total = 0;
-  for (const Entry& e : *memo) total += bytes(e);
-  while (memo->size() > static_cast<size_t>(kHopTreeMemoEntries) || total > kMaxBytes) {
-    total -= bytes(memo->back());
-    memo->pop_back();
+  for (const Entry& e : entries_) total += bytes(e);
+  while (entries_.size() > static_cast<size_t>(kHopTreeMemoEntries) || total > kMaxBytes) {
+    total -= bytes(entries_.back());
+    entries_.pop_back();
   }
   return value;
 }
@@ -153,7 +157,8 @@ std::vector<CellIndex> FewestHopChain(const HopTree& hop_tree, CellIndex cell) {
 
 absl::StatusOr<int> AddFewestHopClusters(const OccupancyGrid& grid, const CommunicationModel& model,
                                          absl::Span<const float> base_station_distance, int usable_robots,
-                                         RelayTree& tree, const StopCondition& stop, int64_t effort) {
+                                         RelayTree& tree, const StopCondition& stop, int64_t effort,
+                                         HopTreeMemo* memo) {
   if (static_cast<int64_t>(base_station_distance.size()) != grid.cell_count()) {
     return absl::InvalidArgumentError("base_station_distance: the field does not match the grid");
   }
@@ -170,8 +175,10 @@ absl::StatusOr<int> AddFewestHopClusters(const OccupancyGrid& grid, const Commun
   }
   if (left.empty() || max_x_mc_hops < 1) return 0;
 
+  HopTreeMemo own;  // without a memo: this call's alone
   absl::StatusOr<std::shared_ptr<const HopTree>> searched =
-      SharedHopTree(grid, model, tree.base_station_cell.index, base_station_distance, max_x_mc_hops, stop, effort);
+      (memo != nullptr ? *memo : own)
+          .Search(grid, model, tree.base_station_cell.index, base_station_distance, max_x_mc_hops, stop, effort);
   if (absl::IsResourceExhausted(searched.status())) return 0;
   if (!searched.ok()) return searched.status();
   const HopTree& hops = **searched;

@@ -40,13 +40,15 @@
 //
 // Cost: one LinkedRuns per cell of layers 0 .. M - 2 (the search), one per
 // goal cell left out, and per pick a scan of the candidate cells; the search
-// is memoised (SharedHopTree).
+// is memoised (HopTreeMemo).
 // Thread safety: thread-safe (the memo is locked).
 #ifndef RELAYPLAN_CORE_RELAY_FEWEST_HOP_CLUSTERS_H_
 #define RELAYPLAN_CORE_RELAY_FEWEST_HOP_CLUSTERS_H_
 
 #include <cstdint>
+#include <list>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -84,22 +86,37 @@ inline constexpr int64_t kDefaultHopSearchEffort = int64_t{400} << 20;
                                                      const StopCondition& stop = StopCondition(),
                                                      int64_t effort = kDefaultHopSearchEffort);
 
-// ComputeHopTree memoised for the process: the last kHopTreeMemoEntries
-// searches (key: map digest, blocking rule, BS cell, range, max_hops,
-// effort) holding at most 64 MiB together (8 bytes per cell), least recently
-// used evicted first. The
-// search is a function of that key (the BS field is too), so a hit is the
-// same tree; it saves the search for every strategy and request on one map,
-// BS and team size (the eval runner asks 18 times per instance). A search
-// with fewer hops than a finished one of the same key is that one cut at
-// max_hops (the same tree: each layer is made from the one before alone), so
-// AUTO's smaller teams search once. Errors from `stop` are not kept.
-// Thread-safe.
+// ComputeHopTree memoised: the last kHopTreeMemoEntries searches (key: map
+// digest, blocking rule, BS cell, range, max_hops, effort) holding at most
+// 64 MiB together (8 bytes per cell), least recently used evicted first.
+// The search is a function of that key (the BS field is too), so a hit is
+// the same tree; it saves the search for every strategy and request on one
+// map, BS and team size (the eval runner asks 18 times per instance). A
+// search with fewer hops than a finished one of the same key is that one cut
+// at max_hops (the same tree: each layer is made from the one before alone),
+// so AUTO's smaller teams search once. Errors from `stop` are not kept.
+// The planner keeps one beside its fields (FieldCache::Companion), so a warm
+// cache has it warm and a new cache starts cold. Thread-safe.
 inline constexpr int kHopTreeMemoEntries = 8;
-[[nodiscard]] absl::StatusOr<std::shared_ptr<const HopTree>> SharedHopTree(
-    const OccupancyGrid& grid, const CommunicationModel& model, CellIndex base_station,
-    absl::Span<const float> base_station_distance, int max_hops, const StopCondition& stop = StopCondition(),
-    int64_t effort = kDefaultHopSearchEffort);
+class HopTreeMemo {
+ public:
+  HopTreeMemo();
+  ~HopTreeMemo();
+  HopTreeMemo(const HopTreeMemo&) = delete;
+  HopTreeMemo& operator=(const HopTreeMemo&) = delete;
+
+  // ComputeHopTree's result for these arguments, from the memo when it has
+  // it. Same status codes as ComputeHopTree.
+  [[nodiscard]] absl::StatusOr<std::shared_ptr<const HopTree>> Search(
+      const OccupancyGrid& grid, const CommunicationModel& model, CellIndex base_station,
+      absl::Span<const float> base_station_distance, int max_hops, const StopCondition& stop = StopCondition(),
+      int64_t effort = kDefaultHopSearchEffort);
+
+ private:
+  struct Entry;
+  std::mutex mutex_;
+  std::list<Entry> entries_;  // most recent first
+};
 
 // The fewest-hop chain of `cell` in `hop_tree`: BS -> cell, both excluded.
 // Precondition: hop_tree.hops[cell] >= 1.
@@ -112,11 +129,13 @@ inline constexpr int kHopTreeMemoEntries = 8;
 // added and the result is 0. InvalidArgument when the field does not match
 // the grid; DeadlineExceeded / Cancelled from `stop` (the tree is then
 // unchanged).
+// The search is `memo`'s (null: searched for this call alone).
 [[nodiscard]] absl::StatusOr<int> AddFewestHopClusters(const OccupancyGrid& grid, const CommunicationModel& model,
                                                        absl::Span<const float> base_station_distance,
                                                        int usable_robots, RelayTree& tree,
                                                        const StopCondition& stop = StopCondition(),
-                                                       int64_t effort = kDefaultHopSearchEffort);
+                                                       int64_t effort = kDefaultHopSearchEffort,
+                                                       HopTreeMemo* memo = nullptr);
 
 }  // namespace relayplan
 

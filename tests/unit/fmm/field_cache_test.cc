@@ -367,6 +367,29 @@ TEST(FieldCacheTest, ObstacleDistanceIsCachedOnce) {
   EXPECT_EQ(cache.stats().domain_hits, 1);
 }
 
+// A companion is one object per type and cache, kept until Clear(); another
+// cache has its own.
+TEST(FieldCacheTest, CompanionIsOnePerTypeAndCacheUntilCleared) {
+  struct Counter {
+    int value = 0;
+  };
+  struct Other {
+    int value = 7;
+  };
+  FieldCache cache;
+  std::shared_ptr<Counter> first = cache.Companion<Counter>();
+  ASSERT_NE(first, nullptr);
+  first->value = 3;
+  EXPECT_EQ(cache.Companion<Counter>().get(), first.get());
+  EXPECT_EQ(cache.Companion<Other>()->value, 7);
+  FieldCache another;
+  EXPECT_EQ(another.Companion<Counter>()->value, 0);
+  cache.Clear();
+  EXPECT_EQ(first->value, 3);  // held pointers stay valid
+  EXPECT_NE(cache.Companion<Counter>().get(), first.get());
+  EXPECT_EQ(cache.Companion<Counter>()->value, 0);
+}
+
 struct Clearance {
   double min = 0.0;
   double mean = 0.0;

@@ -691,7 +691,7 @@ TEST(FewestHopClustersTest, AGoalOfAClusterTooBigForTheTeamGetsAFewestHopChain) 
 
 // The memo answers a shallower search from a finished deeper one of the same
 // key by cutting it: the same hops and parents as the search itself.
-TEST(FewestHopClustersTest, SharedHopTreeCutFromADeeperSearchIsTheShallowSearch) {
+TEST(FewestHopClustersTest, HopTreeMemoCutFromADeeperSearchIsTheShallowSearch) {
   const LineOfSightModel model = Model(4.0);
   std::mt19937 rng(7);
   ASSERT_OK_AND_ASSIGN(const OccupancyGrid grid, OccupancyGrid::Create(testing::RandomBlockMap(rng, 60)));
@@ -700,14 +700,15 @@ TEST(FewestHopClustersTest, SharedHopTreeCutFromADeeperSearchIsTheShallowSearch)
   const CellIndex bs_cell = grid.Index(*grid.WorldToCell(bs));
   ASSERT_OK_AND_ASSIGN(std::shared_ptr<Field> field, cache.GetCompleteField(grid, bs_cell, SpeedKind::kUniform));
   ASSERT_OK_AND_ASSIGN(const std::vector<float> distance, field->Values());
-  ASSERT_OK_AND_ASSIGN(const std::shared_ptr<const HopTree> deep, SharedHopTree(grid, model, bs_cell, distance, 9));
+  HopTreeMemo memo;
+  ASSERT_OK_AND_ASSIGN(const std::shared_ptr<const HopTree> deep, memo.Search(grid, model, bs_cell, distance, 9));
   int reached_beyond = 0;
   for (const int32_t h : deep->hops) reached_beyond += h > 3 ? 1 : 0;
   EXPECT_GT(reached_beyond, 0);  // the cut removes something
   for (const int max_hops : {3, 1, 0}) {
     SCOPED_TRACE(max_hops);
     ASSERT_OK_AND_ASSIGN(const std::shared_ptr<const HopTree> cut,
-                         SharedHopTree(grid, model, bs_cell, distance, max_hops));
+                         memo.Search(grid, model, bs_cell, distance, max_hops));
     ASSERT_OK_AND_ASSIGN(const HopTree searched, ComputeHopTree(grid, model, bs_cell, distance, max_hops));
     EXPECT_EQ(cut->hops, searched.hops);
     EXPECT_EQ(cut->parent, searched.parent);
