@@ -1,11 +1,12 @@
 #include "core/relay/relay_tree_builder.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <deque>
 #include <string>
-#include <atomic>
+#include <thread>
 #include <tuple>
 #include <unordered_map>
 #include <utility>
@@ -26,14 +27,18 @@ constexpr int kStopCheckInterval = 32;
 // the pool (BuildRelayTree); below, the hand-off is not worth it.
 constexpr int64_t kClearanceHelperCells = int64_t{1} << 20;
 
+// Threads that sweep and count coverage areas: the caller and up to three
+// workers of the pool.
+constexpr int kMaxCoverageThreads = 4;
+
 // A cell holding goals that still need an x_mc.
 struct GoalCell {
   CellIndex cell = 0;
   std::vector<int> goals;  // request indices, ascending
-  // The linked cells, runs [runs_begin, runs_end) of the stored runs, when
-  // stored (runs_begin < 0 otherwise).
-  int64_t runs_begin = -1;
-  int64_t runs_end = -1;
+  // The linked cells (CommunicationModel::LinkedRuns), when `stored`.
+  std::vector<CellRun> runs;
+  bool stored = false;
+  bool coverable = false;  // some linked cell is reachable
   bool connected = false;
 };
 
@@ -50,38 +55,75 @@ void AddOverRuns(const OccupancyGrid& grid, absl::Span<const CellRun> runs, int3
   }
 }
 
+// The row of a cell index by one multiplication and a correction instead of
+// a division (exact for any index of a grid: below 2^28).
+class RowOf {
+ public:
+  explicit RowOf(CellIndex width) : width_(width), inverse_(1.0 / width) {}
+  int operator()(CellIndex cell) const {
+    int row = static_cast<int>(cell * inverse_);
+    if (int64_t{row} * width_ > cell) {
+      --row;
+    } else if (int64_t{row + 1} * width_ <= cell) {
+      ++row;
+    }
+    return row;
+  }
+
+ private:
+  int64_t width_;
+  double inverse_;
+};
+
 // Per-cell flags of the construction.
 constexpr uint8_t kReachableCell = 1;  // free and connected to the BS
 constexpr uint8_t kGoalCell = 2;       // holds goals that need an x_mc
 
-// The initial coverage counts. When the areas hold far more cells than the
-// grid (long range, many goals: the large scenario), each run adds its weight
-// at its two ends in a difference array - row-major for horizontal runs,
-// transposed (x * height + y) for vertical ones, so neither strides through
-// memory - and one prefix-sum pass per array plus a transposing add make the
-// counts. Otherwise runs are added cell by cell.
+// The initial coverage counts, added up by several threads: each thread
+// (`slot`) adds its areas to its own arrays, and Finish() sums them, so the
+// counts do not depend on which thread took which area. When the areas hold
+// far more cells than the grid (long range, many goals: the large scenario),
+// each run adds its weight at its two ends in a difference array -
+// row-major for horizontal runs, transposed (x * height + y) for vertical
+// ones, so neither strides through memory - and one prefix-sum pass per
+// array plus a transposing add make the counts. Otherwise runs are added
+// cell by cell. Slot 0 writes into the counts themselves; the other slots'
+// arrays (4 bytes a cell, 8 by run ends) are made when they first add.
 class InitialCounts {
  public:
-  // `count`: grid.cell_count() zeros, filled by Finish().
-  InitialCounts(const OccupancyGrid& grid, std::vector<int32_t>* count) : grid_(grid), count_(*count) {}
+  // `count`: grid.cell_count() zeros, filled by Finish(). `first_area`, the
+  // cells of one area, and `areas`, how many there are, choose the method.
+  InitialCounts(const OccupancyGrid& grid, std::vector<int32_t>* count, int slots, int64_t first_area,
+                size_t areas)
+      : grid_(grid),
+        count_(*count),
+        by_run_ends_(first_area * static_cast<int64_t>(areas) > 4 * static_cast<int64_t>(count->size())),
+        slots_(slots) {}
 
-  // Adds `weight` over the runs. `areas_left`, this one included, sizes the
-  // choice made on the first call.
-  void Add(absl::Span<const CellRun> runs, int32_t weight, size_t areas_left) {
-    if (!decided_) Decide(runs, areas_left);
+  // Adds `weight` over the runs. Calls with different slots may run at once.
+  void Add(int slot, absl::Span<const CellRun> runs, int32_t weight) {
+    Slot& own = slots_[slot];
+    int32_t* count = slot == 0 ? count_.data() : own.count.data();
+    if (slot != 0 && own.count.empty()) {
+      own.count.assign(count_.size(), 0);
+      count = own.count.data();
+    }
     if (!by_run_ends_) {
-      AddOverRuns(grid_, runs, weight, count_.data());
+      AddOverRuns(grid_, runs, weight, count);
       return;
     }
+    if (own.transposed.empty()) own.transposed.assign(count_.size(), 0);
     const int64_t n = static_cast<int64_t>(count_.size());
     const int64_t width = grid_.width();
     const int64_t height = grid_.height();
+    const RowOf row_of(grid_.width());
     for (const CellRun& run : runs) {
-      int32_t* diff = count_.data();
+      int32_t* diff = count;
       int64_t start = run.first;
       if (run.vertical) {
-        diff = transposed_.data();
-        start = (run.first % width) * height + run.first / width;
+        diff = own.transposed.data();
+        const int64_t row = row_of(run.first);
+        start = (run.first - row * width) * height + row;
       }
       diff[start] += weight;
       if (start + run.length < n) diff[start + run.length] -= weight;
@@ -89,9 +131,24 @@ class InitialCounts {
   }
 
   void Finish() {
+    std::vector<int32_t> transposed;
+    for (size_t s = 0; s < slots_.size(); ++s) {
+      Slot& slot = slots_[s];
+      if (!slot.count.empty()) {
+        for (size_t c = 0; c < count_.size(); ++c) count_[c] += slot.count[c];
+        std::vector<int32_t>().swap(slot.count);
+      }
+      if (transposed.empty()) {
+        transposed.swap(slot.transposed);
+      } else if (!slot.transposed.empty()) {
+        for (size_t c = 0; c < transposed.size(); ++c) transposed[c] += slot.transposed[c];
+        std::vector<int32_t>().swap(slot.transposed);
+      }
+    }
     if (!by_run_ends_) return;
     PrefixSum(count_);
-    PrefixSum(transposed_);
+    if (transposed.empty()) return;
+    PrefixSum(transposed);
     const int w = grid_.width();
     const int h = grid_.height();
     constexpr int kTile = 64;
@@ -99,22 +156,19 @@ class InitialCounts {
       for (int x0 = 0; x0 < w; x0 += kTile) {
         for (int y = y0; y < std::min(h, y0 + kTile); ++y) {
           for (int x = x0; x < std::min(w, x0 + kTile); ++x) {
-            count_[static_cast<size_t>(y) * w + x] += transposed_[static_cast<size_t>(x) * h + y];
+            count_[static_cast<size_t>(y) * w + x] += transposed[static_cast<size_t>(x) * h + y];
           }
         }
       }
     }
-    std::vector<int32_t>().swap(transposed_);
   }
 
  private:
-  void Decide(absl::Span<const CellRun> runs, size_t areas_left) {
-    decided_ = true;
-    int64_t cells = 0;
-    for (const CellRun& run : runs) cells += run.length;
-    by_run_ends_ = cells * static_cast<int64_t>(areas_left) > 4 * static_cast<int64_t>(count_.size());
-    if (by_run_ends_) transposed_.assign(count_.size(), 0);
-  }
+  struct Slot {
+    std::vector<int32_t> count;       // slots other than 0: counts or row-major differences
+    std::vector<int32_t> transposed;  // vertical runs' differences, x * height + y (by run ends)
+  };
+
   static void PrefixSum(std::vector<int32_t>& values) {
     int32_t sum = 0;
     for (int32_t& v : values) v = sum += v;
@@ -122,9 +176,8 @@ class InitialCounts {
 
   const OccupancyGrid& grid_;
   std::vector<int32_t>& count_;
-  bool decided_ = false;
-  bool by_run_ends_ = false;
-  std::vector<int32_t> transposed_;  // vertical runs' difference array, x * height + y
+  const bool by_run_ends_;
+  std::vector<Slot> slots_;
 };
 
 // True when some cell of the runs is reachable (the coverage area, linked
@@ -384,8 +437,9 @@ absl::Status ValidateRelayTreeRequest(const OccupancyGrid& grid, const RelayTree
 }
 
 absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, const RelayTreeRequest& request,
-                                                   const CommunicationModel& model, const RelayTreeFields& fields,
-                                                   const StopCondition& stop) {
+                                                   const CommunicationModel& model,
+                                                   const RelayTreeFields& fields, const StopCondition& stop,
+                                                   ThreadPool* pool) {
   RELAYPLAN_RETURN_IF_ERROR(ValidateRelayTreeRequest(grid, request, model));
   if (static_cast<int>(fields.base_station_distance.size()) != grid.cell_count()) {
     return absl::InternalError("the BS distance field does not match the grid");
@@ -430,45 +484,65 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     } else {
       auto [it, inserted] = goal_cell_of.try_emplace(index, static_cast<int32_t>(goal_cells.size()));
       if (inserted) {
-        goal_cells.push_back(GoalCell{index, {}, -1, -1, false});
+        goal_cells.emplace_back().cell = index;
         flags[index] |= kGoalCell;
       }
       goal_cells[it->second].goals.push_back(goal);
     }
   }
 
-
   // Coverage counts: the number of not-yet-connected goals linked to a cell
   // (meaningful on reachable cells; the runs also hold linked unreachable
-  // cells, whose counts the greedy never reads).
+  // cells, whose counts the greedy never reads). The areas are swept by up to
+  // `threads` threads taking goal cells in turn; counts are sums, so they do
+  // not depend on the order. Which areas are stored within the budget may
+  // (the tree does not).
+  const int threads = pool == nullptr ? 1 : std::min(kMaxCoverageThreads, pool->workers() + 1);
   std::vector<int32_t> count(grid.cell_count(), 0);
   std::vector<CellRun> runs;
-  std::vector<CellRun> stored_runs;  // every stored goal cell's runs, one after another
-  InitialCounts initial_counts(grid, &count);
-  size_t unconnected = 0;
-  for (size_t g = 0; g < goal_cells.size(); ++g) {
-    if (g % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
+  if (!goal_cells.empty()) {
+    if (stop.ShouldStop()) return stop.Status();
+    model.LinkedRuns(grid, goal_cells[0].cell, &runs);
+  }
+  int64_t first_area = 0;
+  for (const CellRun& run : runs) first_area += run.length;
+  InitialCounts initial_counts(grid, &count, threads, first_area, goal_cells.size());
+  std::atomic<int64_t> stored_run_count{0};
+  const auto cover = [&](size_t g, int slot, const std::vector<CellRun>& area) {
     GoalCell& goal_cell = goal_cells[g];
-    model.LinkedRuns(grid, goal_cell.cell, &runs);
-    if (!AnyReachable(grid, runs, flags)) {
-      for (int goal : goal_cell.goals) tree.unserved.push_back({goal, UnservedReason::kNotCoverable});
-      goal_cell.connected = true;
+    goal_cell.coverable = AnyReachable(grid, area, flags);
+    if (!goal_cell.coverable) return;
+    initial_counts.Add(slot, area, static_cast<int32_t>(goal_cell.goals.size()));
+    const auto size = static_cast<int64_t>(area.size());
+    if (stored_run_count.fetch_add(size) + size <= fields.stored_run_budget) {
+      goal_cell.runs.assign(area.begin(), area.end());
+      goal_cell.stored = true;
+    } else {
+      stored_run_count.fetch_sub(size);
+    }
+  };
+  if (!goal_cells.empty()) cover(0, 0, runs);
+  std::atomic<size_t> next_goal_cell{1};
+  RELAYPLAN_RETURN_IF_ERROR(ParallelFor(pool, threads, threads, [&](int slot) -> absl::Status {
+    std::vector<CellRun> area;
+    for (int taken = 1;; ++taken) {
+      const size_t g = next_goal_cell++;
+      if (g >= goal_cells.size()) return absl::OkStatus();
+      if (taken % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
+      model.LinkedRuns(grid, goal_cells[g].cell, &area);
+      cover(g, slot, area);
+    }
+  }));
+  initial_counts.Finish();
+  size_t unconnected = 0;
+  for (GoalCell& goal_cell : goal_cells) {
+    if (goal_cell.coverable) {
+      ++unconnected;
       continue;
     }
-    ++unconnected;
-    initial_counts.Add(runs, static_cast<int32_t>(goal_cell.goals.size()), goal_cells.size() - g);
-    if (stored_runs.empty()) {
-      // Areas of one map and range are alike: size the store from the first.
-      stored_runs.reserve(static_cast<size_t>(std::min<int64_t>(
-          fields.stored_run_budget, static_cast<int64_t>(runs.size() * (goal_cells.size() - g) * 5 / 4))));
-    }
-    if (static_cast<int64_t>(stored_runs.size() + runs.size()) <= fields.stored_run_budget) {
-      goal_cell.runs_begin = static_cast<int64_t>(stored_runs.size());
-      stored_runs.insert(stored_runs.end(), runs.begin(), runs.end());
-      goal_cell.runs_end = static_cast<int64_t>(stored_runs.size());
-    }
+    for (int goal : goal_cell.goals) tree.unserved.push_back({goal, UnservedReason::kNotCoverable});
+    goal_cell.connected = true;
   }
-  initial_counts.Finish();
   CoverageBuckets buckets(count, distance, flags);
 
   if (!base_cluster.goals.empty()) tree.clusters.push_back(std::move(base_cluster));
@@ -498,15 +572,8 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
         cluster.goals.insert(cluster.goals.end(), goal_cell.goals.begin(), goal_cell.goals.end());
         const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
         taken += weight;
-        absl::Span<const CellRun> area;
-        if (goal_cell.runs_begin >= 0) {
-          area = absl::MakeConstSpan(stored_runs).subspan(goal_cell.runs_begin,
-                                                           goal_cell.runs_end - goal_cell.runs_begin);
-        } else {
-          model.LinkedRuns(grid, goal_cell.cell, &runs);
-          area = runs;
-        }
-        AddOverRuns(grid, area, -weight, count.data());
+        if (!goal_cell.stored) model.LinkedRuns(grid, goal_cell.cell, &runs);
+        AddOverRuns(grid, goal_cell.stored ? goal_cell.runs : runs, -weight, count.data());
       }
     }
     if (taken != current || count[pick] != 0) {
@@ -542,7 +609,7 @@ absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayT
       RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs, from, stop));
       return std::move(path.cells);
     };
-    return BuildRelayTreeFromFields(grid, request, model, fields, stop);
+    return BuildRelayTreeFromFields(grid, request, model, fields, stop, pool);
   };
   if (grid.cell_count() < kClearanceHelperCells || pool == nullptr || pool->workers() == 0) return build();
   // On a large grid the Voronoi paths' clearance field (its domain, the
@@ -553,18 +620,26 @@ absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayT
   // field's frozen values, and so its descents, equal the complete one's. A
   // failure there (the stop) comes back from the build's own paths. With no
   // helper free, the calling thread builds alone (the clearance item finds
-  // the tree built and does nothing), or completes the field first.
+  // the tree built and does nothing). The calling thread is the one that
+  // builds, whichever item it takes: the coverage's own helpers come from the
+  // pool, which the clearance worker rejoins when the field is done.
   absl::StatusOr<RelayTree> tree = absl::UnknownError("the relay tree was not built");
+  const std::thread::id caller = std::this_thread::get_id();
+  bool building = false;  // the calling thread's only
   std::atomic<bool> built{false};
-  (void)ParallelFor(pool, 2, 2, [&](int item) -> absl::Status {
-    if (item == 0) {
-      tree = build();
-      built = true;
+  (void)ParallelFor(pool, 2, 2, [&](int) -> absl::Status {
+    if (std::this_thread::get_id() == caller) {
+      if (!building) {
+        building = true;
+        tree = build();
+        built = true;
+      }
     } else if (!built) {
       (void)cache.GetCompleteField(grid, bs, SpeedKind::kClearance, stop);
     }
     return absl::OkStatus();
   });
+  if (!building) tree = build();  // a helper took both items
   return tree;
 }
 

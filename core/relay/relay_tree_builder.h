@@ -46,7 +46,9 @@
 // runs' ends (difference arrays) when the areas hold more than four times
 // the grid's cells, cell by cell otherwise, and a connected goal's weight is
 // subtracted run by run; runs are kept up to
-// RelayTreeFields::stored_run_budget and swept again beyond it. The greedy
+// RelayTreeFields::stored_run_budget and swept again beyond it. The areas
+// may be swept and counted on several threads (BuildRelayTreeFromFields).
+// The greedy
 // is O(C log C) over the C covered cells (a bucket is sorted when the greedy
 // reaches it, its stale entries moved down first), and per cluster a path
 // descent plus O(path · hops) distance checks with a line-of-sight test per
@@ -97,8 +99,9 @@ struct RelayTreeRequest {
 // DeadlineExceeded / Cancelled when `stop` fires; Internal for a broken
 // invariant (a descent that fails). On grids of 2^20 cells or more, with a
 // `pool` that has a worker free, the clearance field is marched, complete,
-// by that worker while the calling thread builds (the same tree as on one
-// thread; no thread is started by the call).
+// by that worker while the calling thread builds; the coverage areas are
+// swept and counted as BuildRelayTreeFromFields does with the same `pool`.
+// The tree is the same as on one thread; no thread is started by the call.
 [[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayTreeRequest& request,
                                                        const CommunicationModel& model, FieldCache& cache,
                                                        const StopCondition& stop = StopCondition(),
@@ -119,11 +122,21 @@ struct RelayTreeFields {
   int64_t stored_run_budget = kDefaultStoredRunBudget;
 };
 
+// With a `pool`, the coverage areas (step 2, their initial counts and the
+// stored runs) are swept by the calling thread and up to three of the pool's
+// workers, each taking the next goal cell; the greedy (steps 3-4) runs on
+// the calling thread. The tree is exactly the one-thread tree: counts are
+// sums, whichever thread adds an area, and the greedy reads only them (which
+// areas are stored within the budget may depend on timing). Each thread but
+// the caller holds its own counts while sweeping: 8 bytes per grid cell (4
+// when the areas are few). Same status codes as BuildRelayTree; the threads
+// honour `stop` every 32 goal cells each.
 [[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid,
                                                                  const RelayTreeRequest& request,
                                                                  const CommunicationModel& model,
                                                                  const RelayTreeFields& fields,
-                                                                 const StopCondition& stop = StopCondition());
+                                                                 const StopCondition& stop = StopCondition(),
+                                                                 ThreadPool* pool = nullptr);
 
 }  // namespace relayplan
 

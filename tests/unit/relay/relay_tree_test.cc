@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -588,6 +589,83 @@ TEST(RelayTreePropertyTest, ClearanceFieldOnAHelperThreadGivesTheSameTree) {
     EXPECT_EQ(tree.clusters[k].goals, expected.clusters[k].goals) << "cluster " << k;
   }
   EXPECT_EQ(tree.unserved.size(), expected.unserved.size());
+}
+
+// Every field of two trees, exactly.
+void ExpectSameTree(const RelayTree& tree, const RelayTree& expected) {
+  EXPECT_EQ(tree.map_digest, expected.map_digest);
+  EXPECT_EQ(tree.base_station_cell, expected.base_station_cell);
+  EXPECT_EQ(tree.goal_cells, expected.goal_cells);
+  ASSERT_EQ(tree.clusters.size(), expected.clusters.size());
+  for (size_t k = 0; k < tree.clusters.size(); ++k) {
+    EXPECT_EQ(tree.clusters[k].id, expected.clusters[k].id) << "cluster " << k;
+    EXPECT_EQ(tree.clusters[k].at_base_station, expected.clusters[k].at_base_station) << "cluster " << k;
+    EXPECT_EQ(tree.clusters[k].x_mc, expected.clusters[k].x_mc) << "cluster " << k;
+    EXPECT_EQ(tree.clusters[k].chain, expected.clusters[k].chain) << "cluster " << k;
+    EXPECT_EQ(tree.clusters[k].goals, expected.clusters[k].goals) << "cluster " << k;
+  }
+  ASSERT_EQ(tree.unserved.size(), expected.unserved.size());
+  for (size_t u = 0; u < tree.unserved.size(); ++u) {
+    EXPECT_EQ(tree.unserved[u].goal, expected.unserved[u].goal) << "unserved " << u;
+    EXPECT_EQ(tree.unserved[u].reason, expected.unserved[u].reason) << "unserved " << u;
+  }
+}
+
+// Coverage areas swept, counted and subtracted by several threads (the
+// caller and 1 or 3 pool workers; with every area stored, some or none) give
+// exactly the one-thread tree, on the large grid (whose clearance field also
+// takes a worker) and on the default map.
+TEST(RelayTreePropertyTest, CoverageOnSeveralThreadsGivesTheOneThreadTree) {
+  const LineOfSightModel model = Model(10.0);
+  const OccupancyGrid large = MakeLargeScenarioGrid(1);
+  struct Case {
+    const OccupancyGrid* grid;
+    Point2 bs;
+    int goals;
+  };
+  ASSERT_OK_AND_ASSIGN(const Point2 extreme, DefaultBaseStation("extreme"));
+  for (const Case& c : {Case{&large, NearestFreeToCentre(large), 400}, Case{&DefaultMap(), extreme, 300}}) {
+    const OccupancyGrid& grid = *c.grid;
+    const RelayTreeRequest request{c.bs, Goals(RandomReachableGoals(grid, c.bs, c.goals, 5))};
+    FieldCache cache;
+    std::vector<float> distance;
+    RelayTreeFields fields = FieldsFromCache(cache, grid, c.bs, &distance);
+    ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTreeFromFields(grid, request, model, fields));
+    ASSERT_GT(expected.clusters.size(), 5u);
+    for (const int workers : {1, 3}) {
+      ThreadPool pool(workers);
+      SCOPED_TRACE(absl::StrCat(grid.width(), " x ", grid.height(), ", ", workers, " workers"));
+      FieldCache fresh;
+      ASSERT_OK_AND_ASSIGN(const RelayTree built,
+                           BuildRelayTree(grid, request, model, fresh, StopCondition(), &pool));
+      ExpectSameTree(built, expected);
+      for (const int64_t budget : {int64_t{0}, int64_t{20000}}) {
+        SCOPED_TRACE(absl::StrCat("run budget ", budget));
+        fields.stored_run_budget = budget;
+        ASSERT_OK_AND_ASSIGN(const RelayTree tree,
+                             BuildRelayTreeFromFields(grid, request, model, fields, StopCondition(), &pool));
+        ExpectSameTree(tree, expected);
+      }
+      fields.stored_run_budget = kDefaultStoredRunBudget;
+    }
+  }
+}
+
+// A build cancelled while the threads sweep the areas stops there: the
+// first check (before any area) passes, the next (a thread's 32nd goal cell)
+// cancels.
+TEST(RelayTreePropertyTest, CancelledCoverageOnSeveralThreadsStops) {
+  const OccupancyGrid& grid = DefaultMap();
+  ASSERT_OK_AND_ASSIGN(const Point2 bs, DefaultBaseStation("extreme"));
+  const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 300, 5))};
+  FieldCache cache;
+  std::vector<float> distance;
+  const RelayTreeFields fields = FieldsFromCache(cache, grid, bs, &distance);
+  ThreadPool pool(1);
+  std::atomic<int> checks{0};
+  const StopCondition cancelled(StopCondition::Clock::time_point::max(), [&checks] { return ++checks > 1; });
+  EXPECT_THAT(BuildRelayTreeFromFields(grid, request, Model(10.0), fields, cancelled, &pool),
+              StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled")));
 }
 
 TEST(RelayTreePropertyTest, DefaultMapBothBaseStations) {
