@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/parallel_for.h"
 #include "core/grid/scenarios.h"
 
 namespace relayplan {
@@ -350,38 +351,10 @@ absl::Status CheckTaskGraph(const OccupancyGrid& grid, const RelayTree& tree, ab
   return absl::OkStatus();
 }
 
-}  // namespace
-
-absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& model, const RelayTree& tree,
-                          absl::Span<const Robot> robots, const MissionOptions& options, const Plan& plan,
-                          const PlanValidationOptions& check) {
-  if (plan.map_digest != grid.digest()) return Violation("the plan was made for another map");
-  if (plan.robots.size() != robots.size()) return Violation("the plan has a schedule count unlike the team");
-  const std::optional<Cell> bs_cell = grid.WorldToCell(tree.base_station);
-  if (!bs_cell) return Violation("the BS is outside the map");
-  const CellIndex bs = grid.Index(*bs_cell);
-  const std::vector<uint8_t> reachable = ConnectedToCell(grid, bs);
-
-  double total_distance = 0.0;
-  std::vector<Timeline> timelines;
-  for (size_t r = 0; r < robots.size(); ++r) {
-    const RobotPlan& robot = plan.robots[r];
-    const std::string name = absl::StrCat("robot ", r, " (", robots[r].id, ")");
-    if (robot.id != robots[r].id || !Near(robot.start, robots[r].start)) {
-      return Violation(name + " has another id or start than requested");
-    }
-    const std::optional<Cell> start = grid.WorldToCell(robot.start);
-    const bool reaches = start && reachable[grid.Index(*start)] != 0;
-    if (reaches != robot.reaches_base_station) return Violation(name + " has a wrong reaches_base_station flag");
-    if (!reaches && !robot.segments.empty()) return Violation(name + " cannot reach the BS but moves");
-    if (absl::Status s = CheckSchedule(grid, robot, options, name); !s.ok()) return s;
-    total_distance += robot.distance_m;
-    timelines.emplace_back(robot);
-  }
-  if (absl::Status graph = CheckTaskGraph(grid, tree, robots, options, plan, timelines, check); !graph.ok()) {
-    return graph;
-  }
-
+// The services, every goal served or unserved once, and the plan's totals.
+absl::Status CheckServices(const OccupancyGrid& grid, const CommunicationModel& model, const RelayTree& tree,
+                           absl::Span<const Robot> robots, const MissionOptions& options, const Plan& plan,
+                           const std::vector<Timeline>& timelines, CellIndex bs) {
   std::vector<int> seen(tree.goals.size(), 0);
   double last_end = 0.0;
   for (size_t i = 0; i < plan.services.size(); ++i) {
@@ -434,10 +407,76 @@ absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& m
   if (plan.lower_bound_s > plan.mission_time_s + TimeTolerance(plan.mission_time_s)) {
     return Violation("the lower bound exceeds the mission time");
   }
+  double total_distance = 0.0;
+  for (const RobotPlan& robot : plan.robots) total_distance += robot.distance_m;
   if (std::abs(plan.total_distance_m - total_distance) > DistanceTolerance(total_distance)) {
     return Violation("total_distance_m is not the sum of the robots' distances");
   }
   return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& model, const RelayTree& tree,
+                          absl::Span<const Robot> robots, const MissionOptions& options, const Plan& plan,
+                          const PlanValidationOptions& check, ThreadPool* pool) {
+  if (plan.map_digest != grid.digest()) return Violation("the plan was made for another map");
+  if (plan.robots.size() != robots.size()) return Violation("the plan has a schedule count unlike the team");
+  const std::optional<Cell> bs_cell = grid.WorldToCell(tree.base_station);
+  if (!bs_cell) return Violation("the BS is outside the map");
+  const CellIndex bs = grid.Index(*bs_cell);
+  std::vector<Timeline> timelines;
+  timelines.reserve(robots.size());
+  for (const RobotPlan& robot : plan.robots) timelines.emplace_back(robot);
+  const auto robot_name = [&robots](size_t r) { return absl::StrCat("robot ", r, " (", robots[r].id, ")"); };
+
+  // Four independent parts, on up to two threads: the BS's connected cells,
+  // the schedules, the task graph and the services. The graph and the
+  // services read the schedules' points, so they run only when every segment
+  // has one (otherwise a schedule's check fails first anyway). The first
+  // violation is reported in the order of one thread: robot by robot, then
+  // the graph, then the services.
+  bool every_segment_has_a_point = true;
+  for (const RobotPlan& robot : plan.robots) {
+    for (const Segment& segment : robot.segments) every_segment_has_a_point &= !segment.path.empty();
+  }
+  std::vector<uint8_t> reachable;
+  std::vector<absl::Status> schedules(robots.size());
+  absl::Status graph;
+  absl::Status services;
+  (void)ParallelFor(pool, every_segment_has_a_point ? 4 : 2, 2, [&](int part) -> absl::Status {
+    switch (part) {
+      case 0:
+        reachable = ConnectedToCell(grid, bs);
+        break;
+      case 1:
+        for (size_t r = 0; r < robots.size(); ++r) {
+          schedules[r] = CheckSchedule(grid, plan.robots[r], options, robot_name(r));
+        }
+        break;
+      case 2:
+        graph = CheckTaskGraph(grid, tree, robots, options, plan, timelines, check);
+        break;
+      default:
+        services = CheckServices(grid, model, tree, robots, options, plan, timelines, bs);
+    }
+    return absl::OkStatus();
+  });
+  for (size_t r = 0; r < robots.size(); ++r) {
+    const RobotPlan& robot = plan.robots[r];
+    if (robot.id != robots[r].id || !Near(robot.start, robots[r].start)) {
+      return Violation(robot_name(r) + " has another id or start than requested");
+    }
+    const std::optional<Cell> start = grid.WorldToCell(robot.start);
+    const bool reaches = start && reachable[grid.Index(*start)] != 0;
+    if (reaches != robot.reaches_base_station)
+      return Violation(robot_name(r) + " has a wrong reaches_base_station flag");
+    if (!reaches && !robot.segments.empty())
+      return Violation(robot_name(r) + " cannot reach the BS but moves");
+    if (!schedules[r].ok()) return schedules[r];
+  }
+  if (!graph.ok()) return graph;
+  return services;
 }
 
 }  // namespace relayplan

@@ -33,7 +33,11 @@
 //   and that HOLD depends on the SERVE; every SERVE task is a service's.
 // Positions along a leg are taken at constant speed over its duration.
 //
-// Returns OK or FailedPrecondition naming the first violation.
+// Returns OK or FailedPrecondition naming the first violation, in a fixed
+// order whatever `pool`: robot by robot, then the task graph, then the
+// services, goals and totals. With a `pool`, the BS's connected cells, the
+// schedules, the task graph and the services are checked on the calling
+// thread and one of its workers.
 // Thread safety: pure function.
 #ifndef RELAYPLAN_CORE_MISSION_PLAN_VALIDATOR_H_
 #define RELAYPLAN_CORE_MISSION_PLAN_VALIDATOR_H_
@@ -41,6 +45,7 @@
 #include "absl/status/status.h"
 #include "absl/types/span.h"
 #include "core/comm/communication_model.h"
+#include "core/common/thread_pool.h"
 #include "core/grid/occupancy_grid.h"
 #include "core/mission/plan.h"
 #include "core/relay/relay_tree.h"
@@ -58,7 +63,8 @@ struct PlanValidationOptions {
 [[nodiscard]] absl::Status ValidatePlan(const OccupancyGrid& grid, const CommunicationModel& model,
                                         const RelayTree& tree, absl::Span<const Robot> robots,
                                         const MissionOptions& options, const Plan& plan,
-                                        const PlanValidationOptions& check = PlanValidationOptions());
+                                        const PlanValidationOptions& check = PlanValidationOptions(),
+                                        ThreadPool* pool = nullptr);
 
 }  // namespace relayplan
 

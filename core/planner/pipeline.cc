@@ -48,10 +48,12 @@ struct StrategyRun {
   std::optional<Plan> paper_plan;
 };
 
-absl::Status ValidateWholeTeamPlan(const OccupancyGrid& grid, const RelayTree& tree, const std::vector<Robot>& robots,
-                                   const MissionOptions& mission, const Plan& plan, std::string_view what) {
+absl::Status ValidateWholeTeamPlan(const OccupancyGrid& grid, const RelayTree& tree,
+                                   const std::vector<Robot>& robots, const MissionOptions& mission,
+                                   const Plan& plan, std::string_view what, ThreadPool* pool) {
   RELAYPLAN_ASSIGN_OR_RETURN(const LineOfSightModel model, LineOfSightModel::Create(tree.range_m));
-  const absl::Status valid = ValidatePlan(grid, model, tree, robots, mission, plan);
+  const absl::Status valid =
+      ValidatePlan(grid, model, tree, robots, mission, plan, PlanValidationOptions(), pool);
   if (valid.ok()) return valid;
   return absl::InternalError(absl::StrCat("the plan of ", std::string(what), " failed validation (a bug): ", valid.message()));
 }
@@ -250,7 +252,8 @@ absl::StatusOr<AllocateResult> Pipeline::Allocate(const OccupancyGrid& grid, con
   {
     StageTimer timer(kStageValidatePlan, [this] { return Counts(); }, &result.timings);
     RELAYPLAN_RETURN_IF_ERROR(ValidateWholeTeamPlan(grid, result.team.tree, request.robots, request.mission,
-                                                    result.plan, StrategyShortName(request.order.strategy)));
+                                                    result.plan, StrategyShortName(request.order.strategy),
+                                                    pool_.get()));
   }
   return result;
 }
@@ -360,10 +363,12 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
     StageTimer timer(kStageValidatePlan, std::function<CacheCounts()>(), into);
     const std::string what = absl::StrCat(std::string(StrategyShortName(strategy)), " (", ExecutionModeName(run.plan.execution),
                                           ")");
-    run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, run.plan, what);
+    run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, run.plan, what,
+                                       pool_.get());
     if (run.status.ok() && run.paper_plan) {
       run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, *run.paper_plan,
-                                         absl::StrCat(std::string(StrategyShortName(strategy)), " (paper)"));
+                                         absl::StrCat(std::string(StrategyShortName(strategy)), " (paper)"),
+                                         pool_.get());
     }
     return run;
   };
@@ -446,8 +451,9 @@ absl::StatusOr<PlanResult> Pipeline::PlanOnTree(const OccupancyGrid& grid, Relay
     }
     run.order = std::move(order);
     run.plan = PlanForWholeTeam(*std::move(plan), request.robots, admission);
-    run.status = ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, run.plan,
-                                       absl::StrCat("LS (", ExecutionModeName(run.plan.execution), ")"));
+    run.status =
+        ValidateWholeTeamPlan(grid, result.tree, request.robots, request.mission, run.plan,
+                              absl::StrCat("LS (", ExecutionModeName(run.plan.execution), ")"), pool_.get());
     return run;
   };
 

@@ -329,14 +329,21 @@ TEST(MissionTest, RefusesBadInputNamingTheField) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("tree")));
 }
 
+// Three robots' S1 plan for goals at the cells (x, 1) of `grid` (a
+// corridor), the BS at (0, 1).
+PlanRequest CorridorRequest(const OccupancyGrid& grid, const std::vector<int>& goal_x) {
+  PlanRequest request;
+  request.base_station = At(grid, 0, 1);
+  for (const int x : goal_x) request.goals.push_back({absl::StrCat("g", x), At(grid, x, 1)});
+  request.robots = Team(3, request.base_station);
+  request.strategy = Strategy::kS1ClusterDistance;
+  return request;
+}
+
 TEST(PlanValidatorTest, RejectsBrokenPlans) {
   const OccupancyGrid grid = Corridor(30);
   FieldCache cache;
-  PlanRequest request;
-  request.base_station = At(grid, 0, 1);
-  request.goals = {{"g", At(grid, 25, 1)}};
-  request.robots = Team(3, request.base_station);
-  request.strategy = Strategy::kS1ClusterDistance;
+  const PlanRequest request = CorridorRequest(grid, {25});
   ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache));
   const LineOfSightModel model = LineOfSightModel::Create(10.0).value();
   ASSERT_OK(ValidatePlan(grid, model, result.tree, request.robots, request.mission, result.plan));
@@ -359,6 +366,62 @@ TEST(PlanValidatorTest, RejectsBrokenPlans) {
   lost.services.clear();
   EXPECT_THAT(ValidatePlan(grid, model, result.tree, request.robots, request.mission, lost),
               StatusIs(absl::StatusCode::kFailedPrecondition, _));
+}
+
+// Checked on a worker too, a plan gets the same verdict, and a plan broken
+// in several places reports the first violation of the one-thread order
+// (robot by robot, then the task graph, then the services), word for word.
+TEST(PlanValidatorTest, AWorkerGivesTheSameFirstViolation) {
+  const OccupancyGrid grid = Corridor(30);
+  FieldCache cache;
+  const PlanRequest request = CorridorRequest(grid, {25, 14});
+  ASSERT_OK_AND_ASSIGN(PlanResult result, PlanDeployment(grid, request, cache));
+  const LineOfSightModel model = LineOfSightModel::Create(10.0).value();
+  ASSERT_GE(result.plan.services.size(), 2u);
+  ASSERT_FALSE(result.plan.robots[2].segments.empty());
+
+  std::vector<std::pair<std::string, Plan>> plans = {{"valid", result.plan}};
+  Plan late_service = result.plan;  // the services' check alone fails
+  late_service.mission_time_s += 5.0;
+  plans.emplace_back("mission time", late_service);
+  Plan renamed = late_service;  // and robot 1 before it
+  renamed.robots[1].id = "someone else";
+  plans.emplace_back("renamed robot", renamed);
+  Plan pointless = late_service;  // robot 2's schedule: a segment without a point
+  pointless.robots[2].segments.front().path.clear();
+  plans.emplace_back("segment without a point", pointless);
+  Plan renamed_pointless = pointless;  // robot 1 before robot 2
+  renamed_pointless.robots[1].id = "someone else";
+  plans.emplace_back("renamed robot and a segment without a point", renamed_pointless);
+  Plan unordered = result.plan;  // the task graph before the services
+  unordered.tasks.front().id = 7;
+  unordered.mission_time_s += 5.0;
+  plans.emplace_back("task id", unordered);
+  Plan renamed_unordered = unordered;  // robot 1 before the task graph
+  renamed_unordered.robots[1].id = "someone else";
+  plans.emplace_back("renamed robot and a task id", renamed_unordered);
+
+  ThreadPool pool(1);
+  const std::vector<std::string> expected = {"",
+                                             "mission_time_s is",
+                                             "has another id or start than requested",
+                                             "segment 0 has no points",
+                                             "has another id or start than requested",
+                                             "task 0 has id 7",
+                                             "has another id or start than requested"};
+  for (size_t p = 0; p < plans.size(); ++p) {
+    SCOPED_TRACE(plans[p].first);
+    const absl::Status alone =
+        ValidatePlan(grid, model, result.tree, request.robots, request.mission, plans[p].second);
+    const absl::Status helped = ValidatePlan(grid, model, result.tree, request.robots, request.mission,
+                                             plans[p].second, PlanValidationOptions(), &pool);
+    EXPECT_EQ(helped, alone);
+    if (expected[p].empty()) {
+      EXPECT_OK(helped);
+    } else {
+      EXPECT_THAT(helped, StatusIs(absl::StatusCode::kFailedPrecondition, HasSubstr(expected[p])));
+    }
+  }
 }
 
 TEST(PlanValidatorTest, LargeTimesAreComparedWithARelativeTolerance) {
