@@ -547,12 +547,18 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
 
   if (!base_cluster.goals.empty()) tree.clusters.push_back(std::move(base_cluster));
   std::vector<CellRun> linked;
+  // The greedy's first failure, if any: reported after the chains of the
+  // clusters picked before it (their order on one thread).
+  absl::Status greedy = absl::OkStatus();
   int picks = 0;
   while (unconnected > 0) {
     const CellIndex pick = buckets.Top();
     if (pick < 0) break;
     const int32_t current = count[pick];
-    if (++picks % kStopCheckInterval == 0 && stop.ShouldStop()) return stop.Status();
+    if (++picks % kStopCheckInterval == 0 && stop.ShouldStop()) {
+      greedy = stop.Status();
+      break;
+    }
 
     // The goals x_mc covers are those linked to it (links are symmetric).
     Cluster cluster;
@@ -577,15 +583,36 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
       }
     }
     if (taken != current || count[pick] != 0) {
-      return absl::InternalError(absl::StrCat("coverage count of cell ", pick, " was ", current, " but ",
-                                              taken, " goals are linked to it"));
+      greedy = absl::InternalError(absl::StrCat("coverage count of cell ", pick, " was ", current, " but ",
+                                                taken, " goals are linked to it"));
+      break;
     }
     std::sort(cluster.goals.begin(), cluster.goals.end());
-
-    RELAYPLAN_ASSIGN_OR_RETURN(const std::vector<CellIndex> path, fields.voronoi_path(pick));
-    RELAYPLAN_ASSIGN_OR_RETURN(cluster.chain, BuildChain(grid, model, pick, bs, path));
     tree.clusters.push_back(std::move(cluster));
   }
+  // The chains (step 4) depend only on their x_mc: built on the threads,
+  // each into its cluster.
+  const size_t first_chain = tree.clusters.empty() || !tree.clusters[0].at_base_station ? 0 : 1;
+  std::vector<absl::Status> chains(tree.clusters.size() - first_chain);
+  (void)ParallelFor(pool, static_cast<int>(chains.size()), threads, [&](int k) -> absl::Status {
+    if (stop.ShouldStop()) {
+      chains[k] = stop.Status();
+      return absl::OkStatus();
+    }
+    Cluster& cluster = tree.clusters[first_chain + k];
+    const CellIndex x_mc = cluster.x_mc.index;
+    absl::StatusOr<std::vector<CellIndex>> path = fields.voronoi_path(x_mc);
+    absl::StatusOr<std::vector<GridPosition>> chain =
+        path.ok() ? BuildChain(grid, model, x_mc, bs, *path) : path.status();
+    if (chain.ok()) {
+      cluster.chain = *std::move(chain);
+    } else {
+      chains[k] = chain.status();
+    }
+    return absl::OkStatus();
+  });
+  for (const absl::Status& chain : chains) RELAYPLAN_RETURN_IF_ERROR(chain);
+  RELAYPLAN_RETURN_IF_ERROR(greedy);
   for (const GoalCell& goal_cell : goal_cells) {
     if (!goal_cell.connected) return absl::InternalError("a coverable goal was left without a cluster");
   }

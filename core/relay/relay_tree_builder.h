@@ -113,7 +113,8 @@ struct RelayTreeFields {
   // Speed-1 distance from the BS, metres, row-major; +infinity unreachable.
   absl::Span<const float> base_station_distance;
   // The Voronoi path from a free reachable cell to the BS: cells from `from`
-  // (first) to the BS cell (last), consecutive cells 8-adjacent.
+  // (first) to the BS cell (last), consecutive cells 8-adjacent. Called from
+  // several threads at once when the construction is given a pool.
   std::function<absl::StatusOr<std::vector<CellIndex>>(CellIndex from)> voronoi_path;
   // At most this many coverage runs (CommunicationModel::LinkedRuns, 12
   // bytes each) are kept between counting and the greedy; the areas beyond
@@ -124,13 +125,15 @@ struct RelayTreeFields {
 
 // With a `pool`, the coverage areas (step 2, their initial counts and the
 // stored runs) are swept by the calling thread and up to three of the pool's
-// workers, each taking the next goal cell; the greedy (steps 3-4) runs on
-// the calling thread. The tree is exactly the one-thread tree: counts are
-// sums, whichever thread adds an area, and the greedy reads only them (which
-// areas are stored within the budget may depend on timing). Each thread but
+// workers, each taking the next goal cell; the greedy (step 3) runs on the
+// calling thread, and the chains (step 4, one per cluster) on the threads
+// again. The tree is exactly the one-thread tree: counts are sums, whichever
+// thread adds an area, the greedy reads only them (which areas are stored
+// within the budget may depend on timing), and a chain depends only on its
+// x_mc; a failure is the first in the one-thread order. Each thread but
 // the caller holds its own counts while sweeping: 8 bytes per grid cell (4
 // when the areas are few). Same status codes as BuildRelayTree; the threads
-// honour `stop` every 32 goal cells each.
+// honour `stop` every 32 goal cells each and before each chain.
 [[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid,
                                                                  const RelayTreeRequest& request,
                                                                  const CommunicationModel& model,

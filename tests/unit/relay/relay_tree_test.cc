@@ -651,20 +651,58 @@ TEST(RelayTreePropertyTest, CoverageOnSeveralThreadsGivesTheOneThreadTree) {
   }
 }
 
+// 300 random goals on the default map, the BS at its extreme, and the fields
+// from `cache` (which they refer to: the case does not move).
+struct ExtremeCase {
+  ExtremeCase()
+      : bs(DefaultBaseStation("extreme").value()),
+        request{bs, Goals(RandomReachableGoals(grid, bs, 300, 5))} {
+    fields = FieldsFromCache(cache, grid, bs, &distance);
+  }
+  ExtremeCase(const ExtremeCase&) = delete;
+  ExtremeCase& operator=(const ExtremeCase&) = delete;
+
+  const OccupancyGrid& grid = DefaultMap();
+  const Point2 bs;
+  const RelayTreeRequest request;
+  FieldCache cache;
+  std::vector<float> distance;
+  RelayTreeFields fields;
+};
+
+// Chains built on the threads report the failure of the first cluster in
+// pick order, whichever thread met which failure first.
+TEST(RelayTreePropertyTest, ChainsOnSeveralThreadsReportTheFirstClustersFailure) {
+  ExtremeCase c;
+  const OccupancyGrid& grid = c.grid;
+  const RelayTreeRequest& request = c.request;
+  RelayTreeFields& fields = c.fields;
+  ASSERT_OK_AND_ASSIGN(const RelayTree expected,
+                       BuildRelayTreeFromFields(grid, request, Model(10.0), fields));
+  ASSERT_GT(expected.clusters.size(), 8u);
+  const CellIndex earlier = expected.clusters[expected.clusters.size() - 6].x_mc.index;
+  const CellIndex later = expected.clusters[expected.clusters.size() - 2].x_mc.index;
+  const auto paths = fields.voronoi_path;
+  fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
+    if (from == earlier || from == later) return absl::InternalError(absl::StrCat("no path from ", from));
+    return paths(from);
+  };
+  ThreadPool pool(3);
+  for (ThreadPool* threads : {static_cast<ThreadPool*>(nullptr), &pool}) {
+    EXPECT_THAT(BuildRelayTreeFromFields(grid, request, Model(10.0), fields, StopCondition(), threads),
+                StatusIs(absl::StatusCode::kInternal, absl::StrCat("no path from ", earlier)));
+  }
+}
+
 // A build cancelled while the threads sweep the areas stops there: the
 // first check (before any area) passes, the next (a thread's 32nd goal cell)
 // cancels.
 TEST(RelayTreePropertyTest, CancelledCoverageOnSeveralThreadsStops) {
-  const OccupancyGrid& grid = DefaultMap();
-  ASSERT_OK_AND_ASSIGN(const Point2 bs, DefaultBaseStation("extreme"));
-  const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 300, 5))};
-  FieldCache cache;
-  std::vector<float> distance;
-  const RelayTreeFields fields = FieldsFromCache(cache, grid, bs, &distance);
+  const ExtremeCase c;
   ThreadPool pool(1);
   std::atomic<int> checks{0};
   const StopCondition cancelled(StopCondition::Clock::time_point::max(), [&checks] { return ++checks > 1; });
-  EXPECT_THAT(BuildRelayTreeFromFields(grid, request, Model(10.0), fields, cancelled, &pool),
+  EXPECT_THAT(BuildRelayTreeFromFields(c.grid, c.request, Model(10.0), c.fields, cancelled, &pool),
               StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled")));
 }
 
