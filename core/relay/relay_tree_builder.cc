@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <deque>
+#include <numbers>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -26,6 +27,14 @@ constexpr int kStopCheckInterval = 32;
 // Grids from this many cells on build the clearance field on a helper of
 // the pool (BuildRelayTree); below, the hand-off is not worth it.
 constexpr int64_t kClearanceHelperCells = int64_t{1} << 20;
+
+// A helper's clearance march pauses for the coverage (BuildRelayTree) when
+// the goals' areas, at most goals · π · range² cells, exceed this many times
+// the grid's cells: the greedy that follows then lasts long enough to hide
+// the rest of the march. On the large scenario (2000 x 2000 cells, 200 cells'
+// range) that is from about 3200 goals: 5000 goals gain ~65 ms of 760, 1000
+// and 2000 goals would lose (the march outlasts their greedy).
+constexpr double kPauseClearanceAreaRatio = 100.0;
 
 // Threads that sweep and count coverage areas: the caller and up to three
 // workers of the pool.
@@ -550,45 +559,65 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
   // The greedy's first failure, if any: reported after the chains of the
   // clusters picked before it (their order on one thread).
   absl::Status greedy = absl::OkStatus();
-  int picks = 0;
-  while (unconnected > 0) {
-    const CellIndex pick = buckets.Top();
-    if (pick < 0) break;
-    const int32_t current = count[pick];
-    if (++picks % kStopCheckInterval == 0 && stop.ShouldStop()) {
-      greedy = stop.Status();
-      break;
-    }
-
-    // The goals x_mc covers are those linked to it (links are symmetric).
-    Cluster cluster;
-    cluster.id = static_cast<int>(tree.clusters.size());
-    cluster.x_mc = GridPositionOf(grid, pick);
-    model.LinkedRuns(grid, pick, &linked);
-    int32_t taken = 0;
-    for (const CellRun& run : linked) {
-      const CellIndex step = RunStep(grid, run);
-      for (int32_t i = 0; i < run.length; ++i) {
-        const CellIndex c = run.first + static_cast<CellIndex>(i) * step;
-        if ((flags[c] & kGoalCell) == 0) continue;
-        GoalCell& goal_cell = goal_cells[goal_cell_of.find(c)->second];
-        if (goal_cell.connected) continue;
-        goal_cell.connected = true;
-        --unconnected;
-        cluster.goals.insert(cluster.goals.end(), goal_cell.goals.begin(), goal_cell.goals.end());
-        const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
-        taken += weight;
-        if (!goal_cell.stored) model.LinkedRuns(grid, goal_cell.cell, &runs);
-        AddOverRuns(grid, goal_cell.stored ? goal_cell.runs : runs, -weight, count.data());
+  const auto run_greedy = [&] {
+    int picks = 0;
+    while (unconnected > 0) {
+      const CellIndex pick = buckets.Top();
+      if (pick < 0) break;
+      const int32_t current = count[pick];
+      if (++picks % kStopCheckInterval == 0 && stop.ShouldStop()) {
+        greedy = stop.Status();
+        break;
       }
+
+      // The goals x_mc covers are those linked to it (links are symmetric).
+      Cluster cluster;
+      cluster.id = static_cast<int>(tree.clusters.size());
+      cluster.x_mc = GridPositionOf(grid, pick);
+      model.LinkedRuns(grid, pick, &linked);
+      int32_t taken = 0;
+      for (const CellRun& run : linked) {
+        const CellIndex step = RunStep(grid, run);
+        for (int32_t i = 0; i < run.length; ++i) {
+          const CellIndex c = run.first + static_cast<CellIndex>(i) * step;
+          if ((flags[c] & kGoalCell) == 0) continue;
+          GoalCell& goal_cell = goal_cells[goal_cell_of.find(c)->second];
+          if (goal_cell.connected) continue;
+          goal_cell.connected = true;
+          --unconnected;
+          cluster.goals.insert(cluster.goals.end(), goal_cell.goals.begin(), goal_cell.goals.end());
+          const int32_t weight = static_cast<int32_t>(goal_cell.goals.size());
+          taken += weight;
+          if (!goal_cell.stored) model.LinkedRuns(grid, goal_cell.cell, &runs);
+          AddOverRuns(grid, goal_cell.stored ? goal_cell.runs : runs, -weight, count.data());
+        }
+      }
+      if (taken != current || count[pick] != 0) {
+        greedy = absl::InternalError(absl::StrCat("coverage count of cell ", pick, " was ", current, " but ",
+                                                  taken, " goals are linked to it"));
+        break;
+      }
+      std::sort(cluster.goals.begin(), cluster.goals.end());
+      tree.clusters.push_back(std::move(cluster));
     }
-    if (taken != current || count[pick] != 0) {
-      greedy = absl::InternalError(absl::StrCat("coverage count of cell ", pick, " was ", current, " but ",
-                                                taken, " goals are linked to it"));
-      break;
-    }
-    std::sort(cluster.goals.begin(), cluster.goals.end());
-    tree.clusters.push_back(std::move(cluster));
+  };
+  if (fields.prepare_paths && threads > 1) {
+    // The calling thread runs the greedy, whichever item it takes; a worker
+    // that is free prepares the paths meanwhile.
+    const std::thread::id caller = std::this_thread::get_id();
+    bool greedy_run = false;  // the calling thread's only
+    (void)ParallelFor(pool, 2, 2, [&](int) -> absl::Status {
+      if (std::this_thread::get_id() != caller) {
+        fields.prepare_paths();
+      } else if (!greedy_run) {
+        greedy_run = true;
+        run_greedy();
+      }
+      return absl::OkStatus();
+    });
+    if (!greedy_run) run_greedy();  // a worker took both items
+  } else {
+    run_greedy();
   }
   // The chains (step 4) depend only on their x_mc: built on the threads,
   // each into its cluster.
@@ -626,6 +655,15 @@ absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayT
                                          const StopCondition& stop, ThreadPool* pool) {
   RELAYPLAN_RETURN_IF_ERROR(ValidateRelayTreeRequest(grid, request, model));
   const CellIndex bs = grid.Index(*grid.WorldToCell(request.base_station));
+  const bool clearance_helper =
+      grid.cell_count() >= kClearanceHelperCells && pool != nullptr && pool->workers() > 0;
+  // Set when the coverage starts: a helper's clearance march pauses there
+  // when the areas are many (kPauseClearanceAreaRatio).
+  std::atomic<bool> coverage_started{false};
+  const double range_cells = model.range_m() / grid.resolution();
+  const bool pause_clearance =
+      static_cast<double>(request.goals.size()) * std::numbers::pi * range_cells * range_cells >
+      kPauseClearanceAreaRatio * grid.cell_count();
   auto build = [&]() -> absl::StatusOr<RelayTree> {
     RELAYPLAN_ASSIGN_OR_RETURN(std::shared_ptr<Field> bs_field,
                                cache.GetCompleteField(grid, bs, SpeedKind::kUniform, stop));
@@ -636,20 +674,30 @@ absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayT
       RELAYPLAN_ASSIGN_OR_RETURN(GridPath path, VoronoiPath(cache, grid, bs, from, stop));
       return std::move(path.cells);
     };
+    if (clearance_helper) {
+      fields.prepare_paths = [&] { (void)cache.GetCompleteField(grid, bs, SpeedKind::kClearance, stop); };
+    }
+    coverage_started = true;
     return BuildRelayTreeFromFields(grid, request, model, fields, stop, pool);
   };
-  if (grid.cell_count() < kClearanceHelperCells || pool == nullptr || pool->workers() == 0) return build();
+  if (!clearance_helper) return build();
   // On a large grid the Voronoi paths' clearance field (its domain, the
   // obstacle distance, and its march: ~40 % of the relay tree on the
-  // 2000 x 2000 grid) is completed by a helper of `pool` while the other
-  // thread builds the BS field and the coverage; the paths then only descend
-  // it, or wait for it in the field's lock. The tree is the same: a partial
+  // 2000 x 2000 grid) is marched by a helper of `pool` while the calling
+  // thread builds the BS field. With many areas (kPauseClearanceAreaRatio)
+  // the march pauses when the coverage starts (the helper joins it) and a
+  // worker completes it during the greedy (RelayTreeFields::prepare_paths);
+  // otherwise the helper joins the coverage once the field is complete. The paths then only descend it, or
+  // wait for it in the field's lock. The tree is the same: a partial
   // field's frozen values, and so its descents, equal the complete one's. A
   // failure there (the stop) comes back from the build's own paths. With no
   // helper free, the calling thread builds alone (the clearance item finds
   // the tree built and does nothing). The calling thread is the one that
   // builds, whichever item it takes: the coverage's own helpers come from the
-  // pool, which the clearance worker rejoins when the field is done.
+  // pool.
+  const StopCondition until_coverage(StopCondition::Clock::time_point::max(), [&] {
+    return (pause_clearance && coverage_started.load()) || stop.ShouldStop();
+  });
   absl::StatusOr<RelayTree> tree = absl::UnknownError("the relay tree was not built");
   const std::thread::id caller = std::this_thread::get_id();
   bool building = false;  // the calling thread's only
@@ -662,7 +710,7 @@ absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayT
         built = true;
       }
     } else if (!built) {
-      (void)cache.GetCompleteField(grid, bs, SpeedKind::kClearance, stop);
+      (void)cache.GetCompleteField(grid, bs, SpeedKind::kClearance, until_coverage);
     }
     return absl::OkStatus();
   });

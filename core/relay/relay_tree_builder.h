@@ -99,7 +99,9 @@ struct RelayTreeRequest {
 // DeadlineExceeded / Cancelled when `stop` fires; Internal for a broken
 // invariant (a descent that fails). On grids of 2^20 cells or more, with a
 // `pool` that has a worker free, the clearance field is marched, complete,
-// by that worker while the calling thread builds; the coverage areas are
+// by that worker while the calling thread builds (with many goals - their
+// areas over 100 times the grid's cells - the march pauses while the
+// coverage is swept and ends during the greedy); the coverage areas are
 // swept and counted as BuildRelayTreeFromFields does with the same `pool`.
 // The tree is the same as on one thread; no thread is started by the call.
 [[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayTreeRequest& request,
@@ -116,6 +118,10 @@ struct RelayTreeFields {
   // (first) to the BS cell (last), consecutive cells 8-adjacent. Called from
   // several threads at once when the construction is given a pool.
   std::function<absl::StatusOr<std::vector<CellIndex>>(CellIndex from)> voronoi_path;
+  // Optional: work that makes later voronoi_path calls cheaper (BuildRelayTree
+  // completes the clearance field), run on a free worker of the pool while
+  // the calling thread runs the greedy; not run without one.
+  std::function<void()> prepare_paths;
   // At most this many coverage runs (CommunicationModel::LinkedRuns, 12
   // bytes each) are kept between counting and the greedy; the areas beyond
   // it are swept again when their goals are taken. The tree is the same

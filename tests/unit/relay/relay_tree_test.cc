@@ -565,32 +565,6 @@ TEST(RelayTreePropertyTest, StoredRunBudgetDoesNotChangeTheTree) {
   }
 }
 
-// On a grid of 2^20 cells or more BuildRelayTree completes the clearance
-// field on a helper thread; the tree equals the one built on this thread
-// from fields marched only as far as each path needs (a fresh cache).
-TEST(RelayTreePropertyTest, ClearanceFieldOnAHelperThreadGivesTheSameTree) {
-  const OccupancyGrid grid = MakeLargeScenarioGrid(1);
-  ASSERT_GE(grid.cell_count(), int64_t{1} << 20);
-  const LineOfSightModel model = Model(10.0);
-  const Point2 bs = NearestFreeToCentre(grid);
-  const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 150, 4))};
-  FieldCache helped;
-  ThreadPool pool(1);
-  ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, helped, StopCondition(), &pool));
-  FieldCache alone;
-  std::vector<float> distance;
-  ASSERT_OK_AND_ASSIGN(const RelayTree tree,
-                       BuildRelayTreeFromFields(grid, request, model, FieldsFromCache(alone, grid, bs, &distance)));
-  ASSERT_GT(tree.clusters.size(), 2u);
-  ASSERT_EQ(tree.clusters.size(), expected.clusters.size());
-  for (size_t k = 0; k < tree.clusters.size(); ++k) {
-    EXPECT_EQ(tree.clusters[k].x_mc, expected.clusters[k].x_mc) << "cluster " << k;
-    EXPECT_EQ(tree.clusters[k].chain, expected.clusters[k].chain) << "cluster " << k;
-    EXPECT_EQ(tree.clusters[k].goals, expected.clusters[k].goals) << "cluster " << k;
-  }
-  EXPECT_EQ(tree.unserved.size(), expected.unserved.size());
-}
-
 // Every field of two trees, exactly.
 void ExpectSameTree(const RelayTree& tree, const RelayTree& expected) {
   EXPECT_EQ(tree.map_digest, expected.map_digest);
@@ -704,6 +678,34 @@ TEST(RelayTreePropertyTest, CancelledCoverageOnSeveralThreadsStops) {
   const StopCondition cancelled(StopCondition::Clock::time_point::max(), [&checks] { return ++checks > 1; });
   EXPECT_THAT(BuildRelayTreeFromFields(c.grid, c.request, Model(10.0), c.fields, cancelled, &pool),
               StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled")));
+}
+
+// On a grid of 2^20 cells or more BuildRelayTree completes the clearance
+// field on a helper thread; the tree equals the one built on this thread
+// from fields marched only as far as each path needs (a fresh cache). With
+// few areas the helper marches it at once; with many (900 goals at 400
+// cells' range: over 100 times the grid's cells) the march pauses for the
+// coverage and ends during the greedy.
+TEST(RelayTreePropertyTest, ClearanceFieldOnAHelperThreadGivesTheSameTree) {
+  const OccupancyGrid grid = MakeLargeScenarioGrid(1);
+  ASSERT_GE(grid.cell_count(), int64_t{1} << 20);
+  const Point2 bs = NearestFreeToCentre(grid);
+  for (const auto& [range_m, goals] : {std::pair{10.0, 150}, std::pair{20.0, 900}}) {
+    SCOPED_TRACE(absl::StrCat(goals, " goals at ", range_m, " m"));
+    const LineOfSightModel model = Model(range_m);
+    const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, goals, 4))};
+    FieldCache helped;
+    ThreadPool pool(1);
+    ASSERT_OK_AND_ASSIGN(const RelayTree expected,
+                         BuildRelayTree(grid, request, model, helped, StopCondition(), &pool));
+    FieldCache alone;
+    std::vector<float> distance;
+    ASSERT_OK_AND_ASSIGN(
+        const RelayTree tree,
+        BuildRelayTreeFromFields(grid, request, model, FieldsFromCache(alone, grid, bs, &distance)));
+    ASSERT_GT(tree.clusters.size(), 2u);
+    ExpectSameTree(tree, expected);
+  }
 }
 
 TEST(RelayTreePropertyTest, DefaultMapBothBaseStations) {
