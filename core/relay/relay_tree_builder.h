@@ -46,7 +46,9 @@
 // runs' ends (difference arrays) when the areas hold more than four times
 // the grid's cells, cell by cell otherwise, and a connected goal's weight is
 // subtracted run by run; runs are kept up to
-// RelayTreeFields::stored_run_budget and swept again beyond it. The greedy
+// RelayTreeFields::stored_run_budget and swept again beyond it. The areas
+// may be swept and counted on several threads (BuildRelayTreeFromFields).
+// The greedy
 // is O(C log C) over the C covered cells (a bucket is sorted when the greedy
 // reaches it, its stale entries moved down first), and per cluster a path
 // descent plus O(path · hops) distance checks with a line-of-sight test per
@@ -97,8 +99,11 @@ struct RelayTreeRequest {
 // DeadlineExceeded / Cancelled when `stop` fires; Internal for a broken
 // invariant (a descent that fails). On grids of 2^20 cells or more, with a
 // `pool` that has a worker free, the clearance field is marched, complete,
-// by that worker while the calling thread builds (the same tree as on one
-// thread; no thread is started by the call).
+// by that worker while the calling thread builds (with many goals - their
+// areas over 100 times the grid's cells - the march pauses while the
+// coverage is swept and ends during the greedy); the coverage areas are
+// swept and counted as BuildRelayTreeFromFields does with the same `pool`.
+// The tree is the same as on one thread; no thread is started by the call.
 [[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayTreeRequest& request,
                                                        const CommunicationModel& model, FieldCache& cache,
                                                        const StopCondition& stop = StopCondition(),
@@ -110,8 +115,13 @@ struct RelayTreeFields {
   // Speed-1 distance from the BS, metres, row-major; +infinity unreachable.
   absl::Span<const float> base_station_distance;
   // The Voronoi path from a free reachable cell to the BS: cells from `from`
-  // (first) to the BS cell (last), consecutive cells 8-adjacent.
+  // (first) to the BS cell (last), consecutive cells 8-adjacent. Called from
+  // several threads at once when the construction is given a pool.
   std::function<absl::StatusOr<std::vector<CellIndex>>(CellIndex from)> voronoi_path;
+  // Optional: work that makes later voronoi_path calls cheaper (BuildRelayTree
+  // completes the clearance field), run on a free worker of the pool while
+  // the calling thread runs the greedy; not run without one.
+  std::function<void()> prepare_paths;
   // At most this many coverage runs (CommunicationModel::LinkedRuns, 12
   // bytes each) are kept between counting and the greedy; the areas beyond
   // it are swept again when their goals are taken. The tree is the same
@@ -119,11 +129,23 @@ struct RelayTreeFields {
   int64_t stored_run_budget = kDefaultStoredRunBudget;
 };
 
+// With a `pool`, the coverage areas (step 2, their initial counts and the
+// stored runs) are swept by the calling thread and up to three of the pool's
+// workers, each taking the next goal cell; the greedy (step 3) runs on the
+// calling thread, and the chains (step 4, one per cluster) on the threads
+// again. The tree is exactly the one-thread tree: counts are sums, whichever
+// thread adds an area, the greedy reads only them (which areas are stored
+// within the budget may depend on timing), and a chain depends only on its
+// x_mc; a failure is the first in the one-thread order. Each thread but
+// the caller holds its own counts while sweeping: 8 bytes per grid cell (4
+// when the areas are few). Same status codes as BuildRelayTree; the threads
+// honour `stop` every 32 goal cells each and before each chain.
 [[nodiscard]] absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid,
                                                                  const RelayTreeRequest& request,
                                                                  const CommunicationModel& model,
                                                                  const RelayTreeFields& fields,
-                                                                 const StopCondition& stop = StopCondition());
+                                                                 const StopCondition& stop = StopCondition(),
+                                                                 ThreadPool* pool = nullptr);
 
 }  // namespace relayplan
 

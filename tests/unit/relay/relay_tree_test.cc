@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -564,30 +565,147 @@ TEST(RelayTreePropertyTest, StoredRunBudgetDoesNotChangeTheTree) {
   }
 }
 
-// On a grid of 2^20 cells or more BuildRelayTree completes the clearance
-// field on a helper thread; the tree equals the one built on this thread
-// from fields marched only as far as each path needs (a fresh cache).
-TEST(RelayTreePropertyTest, ClearanceFieldOnAHelperThreadGivesTheSameTree) {
-  const OccupancyGrid grid = MakeLargeScenarioGrid(1);
-  ASSERT_GE(grid.cell_count(), int64_t{1} << 20);
-  const LineOfSightModel model = Model(10.0);
-  const Point2 bs = NearestFreeToCentre(grid);
-  const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, 150, 4))};
-  FieldCache helped;
-  ThreadPool pool(1);
-  ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTree(grid, request, model, helped, StopCondition(), &pool));
-  FieldCache alone;
-  std::vector<float> distance;
-  ASSERT_OK_AND_ASSIGN(const RelayTree tree,
-                       BuildRelayTreeFromFields(grid, request, model, FieldsFromCache(alone, grid, bs, &distance)));
-  ASSERT_GT(tree.clusters.size(), 2u);
+// Every field of two trees, exactly.
+void ExpectSameTree(const RelayTree& tree, const RelayTree& expected) {
+  EXPECT_EQ(tree.map_digest, expected.map_digest);
+  EXPECT_EQ(tree.base_station_cell, expected.base_station_cell);
+  EXPECT_EQ(tree.goal_cells, expected.goal_cells);
   ASSERT_EQ(tree.clusters.size(), expected.clusters.size());
   for (size_t k = 0; k < tree.clusters.size(); ++k) {
+    EXPECT_EQ(tree.clusters[k].id, expected.clusters[k].id) << "cluster " << k;
+    EXPECT_EQ(tree.clusters[k].at_base_station, expected.clusters[k].at_base_station) << "cluster " << k;
     EXPECT_EQ(tree.clusters[k].x_mc, expected.clusters[k].x_mc) << "cluster " << k;
     EXPECT_EQ(tree.clusters[k].chain, expected.clusters[k].chain) << "cluster " << k;
     EXPECT_EQ(tree.clusters[k].goals, expected.clusters[k].goals) << "cluster " << k;
   }
-  EXPECT_EQ(tree.unserved.size(), expected.unserved.size());
+  ASSERT_EQ(tree.unserved.size(), expected.unserved.size());
+  for (size_t u = 0; u < tree.unserved.size(); ++u) {
+    EXPECT_EQ(tree.unserved[u].goal, expected.unserved[u].goal) << "unserved " << u;
+    EXPECT_EQ(tree.unserved[u].reason, expected.unserved[u].reason) << "unserved " << u;
+  }
+}
+
+// Coverage areas swept, counted and subtracted by several threads (the
+// caller and 1 or 3 pool workers; with every area stored, some or none) give
+// exactly the one-thread tree, on the large grid (whose clearance field also
+// takes a worker) and on the default map.
+TEST(RelayTreePropertyTest, CoverageOnSeveralThreadsGivesTheOneThreadTree) {
+  const LineOfSightModel model = Model(10.0);
+  const OccupancyGrid large = MakeLargeScenarioGrid(1);
+  struct Case {
+    const OccupancyGrid* grid;
+    Point2 bs;
+    int goals;
+  };
+  ASSERT_OK_AND_ASSIGN(const Point2 extreme, DefaultBaseStation("extreme"));
+  for (const Case& c : {Case{&large, NearestFreeToCentre(large), 400}, Case{&DefaultMap(), extreme, 300}}) {
+    const OccupancyGrid& grid = *c.grid;
+    const RelayTreeRequest request{c.bs, Goals(RandomReachableGoals(grid, c.bs, c.goals, 5))};
+    FieldCache cache;
+    std::vector<float> distance;
+    RelayTreeFields fields = FieldsFromCache(cache, grid, c.bs, &distance);
+    ASSERT_OK_AND_ASSIGN(const RelayTree expected, BuildRelayTreeFromFields(grid, request, model, fields));
+    ASSERT_GT(expected.clusters.size(), 5u);
+    for (const int workers : {1, 3}) {
+      ThreadPool pool(workers);
+      SCOPED_TRACE(absl::StrCat(grid.width(), " x ", grid.height(), ", ", workers, " workers"));
+      FieldCache fresh;
+      ASSERT_OK_AND_ASSIGN(const RelayTree built,
+                           BuildRelayTree(grid, request, model, fresh, StopCondition(), &pool));
+      ExpectSameTree(built, expected);
+      for (const int64_t budget : {int64_t{0}, int64_t{20000}}) {
+        SCOPED_TRACE(absl::StrCat("run budget ", budget));
+        fields.stored_run_budget = budget;
+        ASSERT_OK_AND_ASSIGN(const RelayTree tree,
+                             BuildRelayTreeFromFields(grid, request, model, fields, StopCondition(), &pool));
+        ExpectSameTree(tree, expected);
+      }
+      fields.stored_run_budget = kDefaultStoredRunBudget;
+    }
+  }
+}
+
+// 300 random goals on the default map, the BS at its extreme, and the fields
+// from `cache` (which they refer to: the case does not move).
+struct ExtremeCase {
+  ExtremeCase()
+      : bs(DefaultBaseStation("extreme").value()),
+        request{bs, Goals(RandomReachableGoals(grid, bs, 300, 5))} {
+    fields = FieldsFromCache(cache, grid, bs, &distance);
+  }
+  ExtremeCase(const ExtremeCase&) = delete;
+  ExtremeCase& operator=(const ExtremeCase&) = delete;
+
+  const OccupancyGrid& grid = DefaultMap();
+  const Point2 bs;
+  const RelayTreeRequest request;
+  FieldCache cache;
+  std::vector<float> distance;
+  RelayTreeFields fields;
+};
+
+// Chains built on the threads report the failure of the first cluster in
+// pick order, whichever thread met which failure first.
+TEST(RelayTreePropertyTest, ChainsOnSeveralThreadsReportTheFirstClustersFailure) {
+  ExtremeCase c;
+  const OccupancyGrid& grid = c.grid;
+  const RelayTreeRequest& request = c.request;
+  RelayTreeFields& fields = c.fields;
+  ASSERT_OK_AND_ASSIGN(const RelayTree expected,
+                       BuildRelayTreeFromFields(grid, request, Model(10.0), fields));
+  ASSERT_GT(expected.clusters.size(), 8u);
+  const CellIndex earlier = expected.clusters[expected.clusters.size() - 6].x_mc.index;
+  const CellIndex later = expected.clusters[expected.clusters.size() - 2].x_mc.index;
+  const auto paths = fields.voronoi_path;
+  fields.voronoi_path = [&](CellIndex from) -> absl::StatusOr<std::vector<CellIndex>> {
+    if (from == earlier || from == later) return absl::InternalError(absl::StrCat("no path from ", from));
+    return paths(from);
+  };
+  ThreadPool pool(3);
+  for (ThreadPool* threads : {static_cast<ThreadPool*>(nullptr), &pool}) {
+    EXPECT_THAT(BuildRelayTreeFromFields(grid, request, Model(10.0), fields, StopCondition(), threads),
+                StatusIs(absl::StatusCode::kInternal, absl::StrCat("no path from ", earlier)));
+  }
+}
+
+// A build cancelled while the threads sweep the areas stops there: the
+// first check (before any area) passes, the next (a thread's 32nd goal cell)
+// cancels.
+TEST(RelayTreePropertyTest, CancelledCoverageOnSeveralThreadsStops) {
+  const ExtremeCase c;
+  ThreadPool pool(1);
+  std::atomic<int> checks{0};
+  const StopCondition cancelled(StopCondition::Clock::time_point::max(), [&checks] { return ++checks > 1; });
+  EXPECT_THAT(BuildRelayTreeFromFields(c.grid, c.request, Model(10.0), c.fields, cancelled, &pool),
+              StatusIs(absl::StatusCode::kCancelled, HasSubstr("cancelled")));
+}
+
+// On a grid of 2^20 cells or more BuildRelayTree completes the clearance
+// field on a helper thread; the tree equals the one built on this thread
+// from fields marched only as far as each path needs (a fresh cache). With
+// few areas the helper marches it at once; with many (900 goals at 400
+// cells' range: over 100 times the grid's cells) the march pauses for the
+// coverage and ends during the greedy.
+TEST(RelayTreePropertyTest, ClearanceFieldOnAHelperThreadGivesTheSameTree) {
+  const OccupancyGrid grid = MakeLargeScenarioGrid(1);
+  ASSERT_GE(grid.cell_count(), int64_t{1} << 20);
+  const Point2 bs = NearestFreeToCentre(grid);
+  for (const auto& [range_m, goals] : {std::pair{10.0, 150}, std::pair{20.0, 900}}) {
+    SCOPED_TRACE(absl::StrCat(goals, " goals at ", range_m, " m"));
+    const LineOfSightModel model = Model(range_m);
+    const RelayTreeRequest request{bs, Goals(RandomReachableGoals(grid, bs, goals, 4))};
+    FieldCache helped;
+    ThreadPool pool(1);
+    ASSERT_OK_AND_ASSIGN(const RelayTree expected,
+                         BuildRelayTree(grid, request, model, helped, StopCondition(), &pool));
+    FieldCache alone;
+    std::vector<float> distance;
+    ASSERT_OK_AND_ASSIGN(
+        const RelayTree tree,
+        BuildRelayTreeFromFields(grid, request, model, FieldsFromCache(alone, grid, bs, &distance)));
+    ASSERT_GT(tree.clusters.size(), 2u);
+    ExpectSameTree(tree, expected);
+  }
 }
 
 TEST(RelayTreePropertyTest, DefaultMapBothBaseStations) {
