@@ -40,6 +40,25 @@ constexpr double kPauseClearanceAreaRatio = 100.0;
 // workers of the pool.
 constexpr int kMaxCoverageThreads = 4;
 
+// Runs `on_caller` on the calling thread and, on a worker of `pool` that is
+// free meanwhile, `on_helper` (which may then run twice, so a second run must
+// be harmless); returns when both are done.
+void RunWithHelper(ThreadPool* pool, const std::function<void()>& on_caller,
+                   const std::function<void()>& on_helper) {
+  const std::thread::id caller = std::this_thread::get_id();
+  bool caller_ran = false;  // the calling thread's only
+  (void)ParallelFor(pool, 2, 2, [&](int) -> absl::Status {
+    if (std::this_thread::get_id() != caller) {
+      on_helper();
+    } else if (!caller_ran) {
+      caller_ran = true;
+      on_caller();
+    }
+    return absl::OkStatus();
+  });
+  if (!caller_ran) on_caller();  // a worker took both items
+}
+
 // A cell holding goals that still need an x_mc.
 struct GoalCell {
   CellIndex cell = 0;
@@ -602,20 +621,8 @@ absl::StatusOr<RelayTree> BuildRelayTreeFromFields(const OccupancyGrid& grid, co
     }
   };
   if (fields.prepare_paths && threads > 1) {
-    // The calling thread runs the greedy, whichever item it takes; a worker
-    // that is free prepares the paths meanwhile.
-    const std::thread::id caller = std::this_thread::get_id();
-    bool greedy_run = false;  // the calling thread's only
-    (void)ParallelFor(pool, 2, 2, [&](int) -> absl::Status {
-      if (std::this_thread::get_id() != caller) {
-        fields.prepare_paths();
-      } else if (!greedy_run) {
-        greedy_run = true;
-        run_greedy();
-      }
-      return absl::OkStatus();
-    });
-    if (!greedy_run) run_greedy();  // a worker took both items
+    // A worker that is free prepares the paths while the caller runs the greedy.
+    RunWithHelper(pool, run_greedy, fields.prepare_paths);
   } else {
     run_greedy();
   }
@@ -699,22 +706,16 @@ absl::StatusOr<RelayTree> BuildRelayTree(const OccupancyGrid& grid, const RelayT
     return (pause_clearance && coverage_started.load()) || stop.ShouldStop();
   });
   absl::StatusOr<RelayTree> tree = absl::UnknownError("the relay tree was not built");
-  const std::thread::id caller = std::this_thread::get_id();
-  bool building = false;  // the calling thread's only
   std::atomic<bool> built{false};
-  (void)ParallelFor(pool, 2, 2, [&](int) -> absl::Status {
-    if (std::this_thread::get_id() == caller) {
-      if (!building) {
-        building = true;
+  RunWithHelper(
+      pool,
+      [&] {
         tree = build();
         built = true;
-      }
-    } else if (!built) {
-      (void)cache.GetCompleteField(grid, bs, SpeedKind::kClearance, until_coverage);
-    }
-    return absl::OkStatus();
-  });
-  if (!building) tree = build();  // a helper took both items
+      },
+      [&] {
+        if (!built) (void)cache.GetCompleteField(grid, bs, SpeedKind::kClearance, until_coverage);
+      });
   return tree;
 }
 
