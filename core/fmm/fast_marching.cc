@@ -524,19 +524,29 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     // order W, E, S, N. With the uniform speed a candidate lies within one
     // step cost (a quarter bucket) of the popped value, so its bucket is the
     // current one or the next, whose ends are kept here with room for the
-    // four pushes of a pop (any other bucket goes through `push`). The
-    // pushes stay behind predicted branches: computing the sizes without
-    // them makes the next pop wait for this one's square root (measured
-    // 30 % slower).
+    // four pushes of a pop (any other bucket goes through `push`). Which
+    // lowered lane goes to which bucket is decided four lanes at a time
+    // (bucket numbers as int32: below 2^31 because a distance is at most
+    // cells x step and a bucket is 4 steps); each lowered lane writes its
+    // index at the end of both buckets and advances the one it belongs to,
+    // without a branch (BM_FastMarching_LargeScenario 47-48 -> 45-46 ms).
+    // The loop over the lowered lanes stays a branch: most pops lower one
+    // lane, which it predicts well, while storing all four lanes (a
+    // blend) or a branch per lane measured 10 % and 40 % slower.
     const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
     const __m128 step = _mm_set1_ps(uniform_cost);
     const __m128 two_step_squared = _mm_set1_ps(2.0f * uniform_cost * uniform_cost);
     const __m128 half = _mm_set1_ps(0.5f);
     const __m128 impassable = _mm_set1_ps(kImpassableValue);
+    const __m128 inverse = _mm_set1_ps(inverse_width);
+    const __m128 sign = _mm_set1_ps(-0.0f);
+    static constexpr int kBitCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
     int64_t offsets[4] = {-1, 1, -w, w};
     while (entries > 0) {
       Bucket& slot = buckets_[static_cast<size_t>(current & bucket_mask)];
       Bucket& next = buckets_[static_cast<size_t>((current + 1) & bucket_mask)];
+      const __m128i slot_kb = _mm_set1_epi32(static_cast<int32_t>(current));
+      const __m128i next_kb = _mm_set1_epi32(static_cast<int32_t>(current + 1));
       int32_t* slot_cells = slot.cells.data();
       size_t slot_size = slot.size;
       size_t slot_room = slot.cells.size() - 4;  // pushes while the size is at most this fit
@@ -613,33 +623,35 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
             _mm_or_ps(_mm_and_ps(use_one_sided, one_sided), _mm_andnot_ps(use_one_sided, two_sided)), value);
         const int lower = _mm_movemask_ps(_mm_cmplt_ps(candidate, magnitude)) & ~unusable;
         if (lower != 0) {
-          alignas(16) float candidates[4];
-          alignas(16) float magnitudes[4];
-          _mm_store_ps(candidates, candidate);
-          _mm_store_ps(magnitudes, magnitude);
+          const __m128i kb = _mm_cvttps_epi32(_mm_mul_ps(candidate, inverse));
+          const __m128i old_kb = _mm_cvttps_epi32(_mm_mul_ps(magnitude, inverse));
           const int queued = _mm_movemask_ps(raw);
+          const int same = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, old_kb)));
+          const int pushes = lower & ~(queued & same);
+          const int to_slot = pushes & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, slot_kb)));
+          const int to_next = pushes & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, next_kb)));
+          alignas(16) float negated[4];
+          _mm_store_ps(negated, _mm_xor_ps(candidate, sign));
           int rest = lower;
           do {
             const int k = std::countr_zero(static_cast<unsigned>(rest));
             rest &= rest - 1;
             const int64_t n = lc + offsets[k];
-            const float c = candidates[k];
-            t[n] = -c;
-            const int64_t kb = static_cast<int64_t>(c * inverse_width);
-            if (((queued >> k) & 1) == 0 || kb != static_cast<int64_t>(magnitudes[k] * inverse_width)) {
-              if (kb == current) {
-                slot_cells[slot_size++] = static_cast<int32_t>(n);
-                ++entries;
-              } else if (kb == current + 1) {
-                next_cells[next_size++] = static_cast<int32_t>(n);
-                ++entries;
-              } else {
-                store_sizes();
-                push(kb, n);
-                load_buckets();
-              }
-            }
+            t[n] = negated[k];
+            slot_cells[slot_size] = static_cast<int32_t>(n);
+            slot_size += (to_slot >> k) & 1;
+            next_cells[next_size] = static_cast<int32_t>(n);
+            next_size += (to_next >> k) & 1;
           } while (rest != 0);
+          entries += kBitCount[static_cast<unsigned>(to_slot | to_next)];
+          if (const int rare = pushes & ~(to_slot | to_next); rare != 0) {
+            for (int k = 0; k < 4; ++k) {
+              if (((rare >> k) & 1) == 0) continue;
+              store_sizes();
+              push(static_cast<int64_t>(-negated[k] * inverse_width), lc + offsets[k]);
+              load_buckets();
+            }
+          }
         }
         if ((pops & 4095) == 0 && stop.ShouldStop()) {
           store_sizes();
