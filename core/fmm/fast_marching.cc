@@ -568,11 +568,11 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
       while (position < slot_size) {
         int64_t lc = slot_cells[position++];
         const float raw_c = t[lc];
-        if (!std::signbit(raw_c)) continue;  // not queued: a stale entry
+        if (!std::signbit(raw_c)) [[unlikely]] continue;  // not queued: a stale entry
         const float v = -raw_c;
-        if (static_cast<int64_t>(v * inverse_width) != current) continue;  // stale
+        if (static_cast<int64_t>(v * inverse_width) != current) [[unlikely]] continue;  // stale
         ++pops;
-        if (slot_size > slot_room || next_size > next_room) {
+        if (slot_size > slot_room || next_size > next_room) [[unlikely]] {
           store_sizes();
           Reserve(slot, 4);
           Reserve(next, 4);
@@ -595,7 +595,7 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
           magnitude = _mm_and_ps(raw, abs_mask);
           unusable = _mm_movemask_ps(_mm_cmpeq_ps(magnitude, impassable));
           // The window's edge marker is the negative impassable magnitude.
-          if ((unusable & _mm_movemask_ps(raw)) == 0) {
+          if ((unusable & _mm_movemask_ps(raw)) == 0) [[likely]] {
             const __m128 corners = _mm_and_ps(_mm_unpacklo_ps(low_pairs, _mm_unpackhi_ps(below_row, above_row)),
                                               abs_mask);  // b-1 b1 a-1 a1
             other = _mm_min_ps(_mm_shuffle_ps(corners, corners, _MM_SHUFFLE(2, 0, 1, 0)),   // b-1 b1 b-1 a-1
@@ -644,7 +644,7 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
             next_size += (to_next >> k) & 1;
           } while (rest != 0);
           entries += kBitCount[static_cast<unsigned>(to_slot | to_next)];
-          if (const int rare = pushes & ~(to_slot | to_next); rare != 0) {
+          if (const int rare = pushes & ~(to_slot | to_next); rare != 0) [[unlikely]] {
             for (int k = 0; k < 4; ++k) {
               if (((rare >> k) & 1) == 0) continue;
               store_sizes();
@@ -653,7 +653,7 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
             }
           }
         }
-        if ((pops & 4095) == 0 && stop.ShouldStop()) {
+        if ((pops & 4095) == 0 && stop.ShouldStop()) [[unlikely]] {
           store_sizes();
           save();
           return stop.Status();
