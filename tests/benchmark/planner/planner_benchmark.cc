@@ -6,8 +6,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <optional>
 #include <cstdlib>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -123,16 +124,45 @@ double CpuSeconds() {
 
 // The floor the travel table is measured against: one breadth-first pass
 // (4-neighbour hop counts over the free cells) from each anchor, on the
-// table's two threads. Returns wall milliseconds.
-double BreadthFirstFloorMs(const OccupancyGrid& grid, absl::Span<const CellIndex> sources, int threads) {
-  const auto start = std::chrono::steady_clock::now();
+// table's two threads: wall milliseconds and process CPU seconds of the
+// passes. Each thread reuses its arrays from pass to pass (reset, not
+// reallocated; their pages touched before the clock starts), as the table's
+// marches reuse theirs: a pass on fresh pages costs up to 2.5 x as much on
+// this VM (page faults), which made the floor vary 14.5-38 ms an anchor with
+// what the process had allocated before.
+struct BreadthFirstFloor {
+  double wall_ms = 0.0;
+  double cpu_s = 0.0;
+};
+BreadthFirstFloor MeasureBreadthFirstFloor(const OccupancyGrid& grid, absl::Span<const CellIndex> sources,
+                                           int threads) {
+  struct Arrays {
+    std::vector<int32_t> hops;
+    std::vector<CellIndex> queue;
+  };
+  std::mutex arrays_mutex;
+  std::vector<Arrays> idle;
+  const auto cells = static_cast<size_t>(grid.cell_count());
+  for (int t = 0; t < threads; ++t) {
+    idle.push_back({std::vector<int32_t>(cells, -1), std::vector<CellIndex>(cells, 0)});
+    idle.back().queue.clear();
+  }
   ThreadPool pool(threads - 1);
+  const double cpu_before = CpuSeconds();
+  const auto start = std::chrono::steady_clock::now();
   (void)ParallelFor(&pool, static_cast<int>(sources.size()), threads, [&](int i) -> absl::Status {
     const int w = grid.width();
     const int h = grid.height();
-    std::vector<int32_t> hops(static_cast<size_t>(grid.cell_count()), -1);
-    std::vector<CellIndex> queue;
-    queue.reserve(static_cast<size_t>(grid.cell_count()));
+    Arrays arrays;
+    {
+      std::lock_guard<std::mutex> lock(arrays_mutex);
+      arrays = std::move(idle.back());
+      idle.pop_back();
+    }
+    std::vector<int32_t>& hops = arrays.hops;
+    std::vector<CellIndex>& queue = arrays.queue;
+    std::fill(hops.begin(), hops.end(), -1);
+    queue.clear();
     hops[static_cast<size_t>(sources[i])] = 0;
     queue.push_back(sources[i]);
     const std::vector<uint8_t>& blocked = grid.blocked_mask();
@@ -153,17 +183,12 @@ double BreadthFirstFloorMs(const OccupancyGrid& grid, absl::Span<const CellIndex
       if (y + 1 < h) visit(c + w);
     }
     benchmark::DoNotOptimize(hops.data());
+    std::lock_guard<std::mutex> lock(arrays_mutex);
+    idle.push_back(std::move(arrays));
     return absl::OkStatus();
   });
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-// One breadth-first pass per source on the calling thread (the floor of one
-// march), CPU seconds.
-double BreadthFirstFloorCpuSeconds(const OccupancyGrid& grid, absl::Span<const CellIndex> sources) {
-  const double before = CpuSeconds();
-  (void)BreadthFirstFloorMs(grid, sources, 1);
-  return CpuSeconds() - before;
+  return {std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),
+          CpuSeconds() - cpu_before};
 }
 
 // The travel table of the large grid (2000 goals, range 10 m; smoke: a 300 x
@@ -230,7 +255,8 @@ void BM_TravelTableLarge(benchmark::State& state) {
     cpu_s = CpuSeconds() - before;
   }
   const size_t passes = part == 0 || part == 3 ? anchors.size() : sample;
-  const double bfs_s = BreadthFirstFloorCpuSeconds(in.grid, absl::MakeConstSpan(anchors).first(passes));
+  // One pass per source on the calling thread: the floor of one march.
+  const double bfs_s = MeasureBreadthFirstFloor(in.grid, absl::MakeConstSpan(anchors).first(passes), 1).cpu_s;
   state.counters["anchors"] = static_cast<double>(anchors.size());
   state.counters["points"] = static_cast<double>(points.size());
   state.counters["cpu_ms_per_anchor"] = cpu_s * 1e3 / static_cast<double>(passes);
@@ -269,7 +295,7 @@ void LargeScenario(benchmark::State& state, const OccupancyGrid& grid, int goals
   getrusage(RUSAGE_SELF, &usage);
   state.counters["peak_rss_mib"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
   const std::vector<CellIndex> anchors = TravelTable::AnchorsOf(result.tree);
-  const double bfs_ms = BreadthFirstFloorMs(grid, anchors, PipelineOptions().threads);
+  const double bfs_ms = MeasureBreadthFirstFloor(grid, anchors, PipelineOptions().threads).wall_ms;
   state.counters["bfs_floor_ms"] = bfs_ms;
   for (const StageTiming& t : result.timings) {
     if (t.stage == "cluster_costs") state.counters["table_over_bfs"] = t.milliseconds / bfs_ms;
