@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <queue>
 #include <utility>
 
@@ -829,8 +830,55 @@ DescentMap DescentMap::Build(const FastMarcher& field) {
   return map;
 }
 
-// How far ahead a descent prefetches, in steps.
-constexpr int64_t kPrefetchSteps = 8;
+namespace {
+
+// Descents DescentTree::Build follows at once, one step of each in turn.
+constexpr int kDescentLanes = 8;
+// How far ahead a descent prefetches, in its own steps.
+constexpr int64_t kPrefetchSteps = 3;
+// Node ids are taken in blocks of 2^kNodeBlockBits (fewer on huge maps).
+constexpr int kNodeBlockBits = 6;
+
+#if RELAYPLAN_FMM_SSE2
+// DescentStep(v, n) of the cell at `c` in a window `window_width` wide (its
+// value v is finite and > 0), computed without branches on the values, so
+// that one descent's unpredictable step does not flush the steps of the
+// others followed with it. DescentStep's choice is the first neighbour, in
+// tie order, whose slope equals the largest slope over all eight, where an
+// invalid neighbour's slope is 0 and a largest slope of 0 means stuck: axes
+// come first, so an axis wins a tie with a diagonal, and the largest diagonal
+// slope is the largest v - n divided by the length, division being
+// monotonic. The same float operations give the same code. Neighbour values
+// are read as DescentSteps reads them: |raw| < v leaves out the impassable
+// marker (above every finite value) and +infinity.
+uint8_t SteepestStepWithoutBranches(const float* c, int64_t window_width, float v) {
+  const int64_t ww = window_width;
+  // W, E, S, N and SW, SE, NW, NE (descent_internal::kSteps' order).
+  const __m128 axis_raw = _mm_setr_ps(c[-1], c[1], c[-ww], c[ww]);
+  const __m128 diagonal_raw = _mm_setr_ps(c[-ww - 1], c[-ww + 1], c[ww - 1], c[ww + 1]);
+  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  const __m128 vv = _mm_set1_ps(v);
+  const __m128 axis = _mm_and_ps(axis_raw, abs_mask);
+  const __m128 diagonal = _mm_and_ps(diagonal_raw, abs_mask);
+  // No corner cutting: SW beside W and S, SE beside E and S, and so on.
+  const __m128 side_blocked = _mm_cmpeq_ps(axis_raw, _mm_set1_ps(kImpassableValue));
+  const __m128 cut = _mm_or_ps(_mm_shuffle_ps(side_blocked, side_blocked, _MM_SHUFFLE(1, 0, 1, 0)),
+                               _mm_shuffle_ps(side_blocked, side_blocked, _MM_SHUFFLE(3, 3, 2, 2)));
+  const __m128 axis_slope = _mm_and_ps(_mm_cmplt_ps(axis, vv), _mm_sub_ps(vv, axis));
+  const __m128 diagonal_slope = _mm_andnot_ps(
+      cut, _mm_and_ps(_mm_cmplt_ps(diagonal, vv),
+                      _mm_div_ps(_mm_sub_ps(vv, diagonal), _mm_set1_ps(descent_internal::kDiagonal))));
+  __m128 largest = _mm_max_ps(axis_slope, diagonal_slope);
+  largest = _mm_max_ps(largest, _mm_shuffle_ps(largest, largest, _MM_SHUFFLE(2, 3, 0, 1)));
+  largest = _mm_max_ps(largest, _mm_shuffle_ps(largest, largest, _MM_SHUFFLE(1, 0, 3, 2)));
+  const int at_largest = _mm_movemask_ps(_mm_cmpeq_ps(axis_slope, largest)) |
+                         (_mm_movemask_ps(_mm_cmpeq_ps(diagonal_slope, largest)) << 4);
+  const auto step = static_cast<uint8_t>(std::countr_zero(static_cast<unsigned>(at_largest)) + 1);
+  return _mm_cvtss_f32(largest) > 0.0f ? step : descent_internal::kStuckCode;
+}
+#endif
+
+}  // namespace
 
 absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::Span<const CellIndex> starts,
                                                std::vector<int32_t>* scratch) {
@@ -862,72 +910,156 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     own.assign(static_cast<size_t>(cells), 0);
     scratch = &own;
   }
-  // scratch[cell]: 0 for a cell not on the tree yet, else 1 + its node id;
-  // a segment's nodes are numbered consecutively from node_base (its start
-  // cell is node_base + 0).
+  // scratch[cell]: 0 for a cell not on the tree yet, else 1 + its node id.
+  // Ids come in blocks, each taken by one descent: block b holds the nodes
+  // at offsets blocks[b].offset, +1, ... of segment blocks[b].segment. A
+  // segment leaves at most part of one block unused, so ids stay below
+  // cells + block size * starts.
   std::vector<int32_t>& node_of = *scratch;
-  std::vector<int64_t> node_base;
+  int block_bits = kNodeBlockBits;
+  while (block_bits > 0 &&
+         cells + (static_cast<int64_t>(tree.starts_.size()) << block_bits) > std::numeric_limits<int32_t>::max()) {
+    --block_bits;
+  }
+  const int32_t block_mask = (int32_t{1} << block_bits) - 1;
+  std::vector<Location> blocks;
   std::vector<CellIndex> visited;
   const fmm_internal::DescentSteps steps(field);
-  const int w = domain.width();
-  const auto padded = [&](CellIndex c) { return domain.Padded(c); };
   const auto locate = [&](int32_t node) {
-    const auto it = std::upper_bound(node_base.begin(), node_base.end(), int64_t{node}) - 1;
-    const auto segment = static_cast<int32_t>(it - node_base.begin());
-    return Location{segment, static_cast<int32_t>(node - *it)};
+    const Location& block = blocks[static_cast<size_t>(node >> block_bits)];
+    return Location{block.segment, block.offset + (node & block_mask)};
   };
+  const auto fail = [&](const char* message) {
+    for (const CellIndex c : visited) node_of[static_cast<size_t>(c)] = 0;
+    return absl::InternalError(message);
+  };
+  // steps.CodeOf, with the march's state read once (it does not change here).
+#if RELAYPLAN_FMM_SSE2
+  const float* values = field.values_.data();
+  const int64_t window_width = field.window_width_;
+  const bool complete = field.complete_;
+  const int64_t current_bucket = field.current_bucket_;
+#endif
+  const auto code_of = [&](int64_t local, uint8_t* code) {
+#if RELAYPLAN_FMM_SSE2
+    const float* c = values + local;
+    const float v = std::fabs(c[0]);  // below the impassable marker: finite
+    if (!(v < kImpassableValue) || !(complete || field.BucketOf(v) < current_bucket)) return false;
+    *code = v > 0.0f ? SteepestStepWithoutBranches(c, window_width, v) : kSourceCode;
+    return true;
+#else
+    return steps.CodeOf(local, code);
+#endif
+  };
+  // The descents being followed, each a segment in the making: its steps go
+  // to its own codes until it ends on the source or on a cell already on the
+  // tree (whose location is fixed once taken, even while the descent that
+  // took it goes on), then to `codes` in one piece.
+  struct Lane {
+    CellIndex cell = 0;
+    int64_t local = 0;      // window index of `cell`
+    int32_t segment = -1;   // -1: idle
+    int32_t steps = 0;      // taken so far
+    int32_t next_id = 0;    // the next node id of its block ...
+    int32_t block_end = 0;  // ... which ends here
+    uint8_t code = 0;       // the step from `cell`
+  };
+  Lane lanes[kDescentLanes];
+  std::vector<uint8_t> lane_codes[kDescentLanes];
   std::vector<uint8_t> codes;  // one a byte while building
-  int64_t next_node = 0;
-  tree.locations_.resize(tree.starts_.size());
-  for (size_t i = 0; i < tree.starts_.size(); ++i) {
-    const CellIndex start = tree.starts_[i];
-    if (node_of[static_cast<size_t>(start)] != 0) {
-      tree.locations_[i] = locate(node_of[static_cast<size_t>(start)] - 1);
-      continue;
+  const auto take = [&](Lane& lane) {
+    if (lane.next_id == lane.block_end) {
+      lane.next_id = static_cast<int32_t>(blocks.size() << block_bits);
+      lane.block_end = lane.next_id + block_mask + 1;
+      blocks.push_back(Location{lane.segment, lane.steps});
     }
-    const int64_t p = padded(start);
-    uint8_t code = 0;
-    if (steps.Blocked(p) || !steps.CodeOf(steps.Local(p), &code)) continue;  // not covered
-    const auto segment = static_cast<int32_t>(tree.segments_.size());
-    Segment seg;
-    seg.first_code = static_cast<int64_t>(codes.size());
-    tree.segments_.push_back(seg);
-    node_base.push_back(next_node);
-    tree.locations_[i] = Location{segment, 0};
-    node_of[static_cast<size_t>(start)] = static_cast<int32_t>(++next_node);
-    visited.push_back(start);
-    CellIndex c = start;
-    int64_t local = steps.Local(p);  // then followed step by step, without divisions
-    int32_t length = 0;
-    while (code != kSourceCode) {
-      if (code > 8 || length > cells) return absl::InternalError("a descent found no lower neighbour");
-      const Step& step = kSteps[code - 1];
-      c += step.dy * w + step.dx;
-      local += steps.LocalStep(code);
-      // A descent is a chain of dependent reads; ask now for the rows a few
-      // steps on in this direction (most steps keep it), whose reads would
-      // otherwise wait for memory one after the other.
-      steps.Prefetch(local + kPrefetchSteps * steps.LocalStep(code));
-      __builtin_prefetch(node_of.data() + c + kPrefetchSteps * (step.dy * w + step.dx), 1);
-      codes.push_back(code);
-      ++length;
-      const int32_t seen = node_of[static_cast<size_t>(c)];
-      if (seen != 0) {
-        const Location at = locate(seen - 1);
-        tree.segments_[static_cast<size_t>(segment)].next_segment = at.segment;
-        tree.segments_[static_cast<size_t>(segment)].next_offset = at.offset;
-        break;
+    node_of[static_cast<size_t>(lane.cell)] = ++lane.next_id;  // 1 + the id taken
+    visited.push_back(lane.cell);
+  };
+  const auto end_segment = [&](int k, Location next) {
+    Lane& lane = lanes[k];
+    Segment& segment = tree.segments_[static_cast<size_t>(lane.segment)];
+    segment.first_code = static_cast<int64_t>(codes.size());
+    segment.steps = lane.steps;
+    segment.next_segment = next.segment;
+    segment.next_offset = next.offset;
+    codes.insert(codes.end(), lane_codes[k].begin(), lane_codes[k].end());
+    lane_codes[k].clear();
+    lane.segment = -1;
+  };
+  size_t next_start = 0;
+  // Gives lane k the descent from the next start not on the tree yet, if any.
+  const auto begin_descent = [&](int k) {
+    Lane& lane = lanes[k];
+    while (next_start < tree.starts_.size()) {
+      const size_t i = next_start++;
+      const CellIndex start = tree.starts_[i];
+      if (node_of[static_cast<size_t>(start)] != 0) {
+        tree.locations_[i] = locate(node_of[static_cast<size_t>(start)] - 1);
+        continue;
       }
-      node_of[static_cast<size_t>(c)] = static_cast<int32_t>(++next_node);
-      visited.push_back(c);
-      if (!steps.CodeOf(local, &code)) return absl::InternalError("a descent left the frozen cells");
+      const int64_t p = domain.Padded(start);
+      uint8_t code = 0;
+      if (steps.Blocked(p) || !code_of(steps.Local(p), &code)) continue;  // not covered
+      lane = Lane{start, steps.Local(p), static_cast<int32_t>(tree.segments_.size()), 0, 0, 0, code};
+      tree.segments_.push_back(Segment{});
+      tree.locations_[i] = Location{lane.segment, 0};
+      take(lane);
+      if (code == kSourceCode) {
+        end_segment(k, Location{});
+        continue;
+      }
+      return true;
     }
-    tree.segments_[static_cast<size_t>(segment)].steps = length;
+    return false;
+  };
+  tree.locations_.resize(tree.starts_.size());
+  // Per code: the cell and window index offsets of its step (0 for codes
+  // that are not steps, which end a descent before they are used).
+  const int w = domain.width();
+  int64_t cell_step[16] = {};
+  int64_t local_step[16] = {};
+  for (uint8_t code = 1; code <= 8; ++code) {
+    cell_step[code] = int64_t{kSteps[code - 1].dy} * w + kSteps[code - 1].dx;
+    local_step[code] = steps.LocalStep(code);
+  }
+  int active = 0;
+  for (int k = 0; k < kDescentLanes; ++k) active += begin_descent(k) ? 1 : 0;
+  while (active > 0) {
+    for (int k = 0; k < kDescentLanes; ++k) {
+      Lane& lane = lanes[k];
+      if (lane.segment < 0) continue;
+      const uint8_t code = lane.code;
+      if (static_cast<unsigned>(code - 1) >= 8u || lane.steps > cells) {
+        return fail("a descent found no lower neighbour");
+      }
+      lane.cell += static_cast<CellIndex>(cell_step[code]);
+      lane.local += local_step[code];
+      // Ask for the rows and the scratch a few steps on in this direction
+      // (most steps keep it); the other descents' steps run meanwhile.
+      steps.Prefetch(lane.local + kPrefetchSteps * local_step[code]);
+      __builtin_prefetch(node_of.data() + lane.cell + kPrefetchSteps * cell_step[code], 1);
+      lane_codes[k].push_back(code);
+      ++lane.steps;
+      const int32_t seen = node_of[static_cast<size_t>(lane.cell)];
+      if (seen != 0) {
+        end_segment(k, locate(seen - 1));
+      } else {
+        take(lane);
+        if (!code_of(lane.local, &lane.code)) return fail("a descent left the frozen cells");
+        if (lane.code != kSourceCode) continue;
+        end_segment(k, Location{});
+      }
+      if (!begin_descent(k)) --active;
+    }
   }
   for (const CellIndex c : visited) node_of[static_cast<size_t>(c)] = 0;
   tree.tree_cells_ = static_cast<int64_t>(visited.size());
-  tree.codes_.assign((codes.size() + 1) / 2, 0);
-  for (size_t k = 0; k < codes.size(); ++k) tree.codes_[k >> 1] |= static_cast<uint8_t>(codes[k] << ((k & 1) * 4));
+  codes.push_back(0);  // pairs them up
+  tree.codes_.resize(codes.size() / 2);
+  for (size_t k = 0; k < tree.codes_.size(); ++k) {
+    tree.codes_[k] = static_cast<uint8_t>(codes[2 * k] | (codes[2 * k + 1] << 4));
+  }
   return tree;
 }
 

@@ -105,7 +105,10 @@ class DescentMap {
 // Size: half a byte per tree cell plus 24 bytes per segment and 12 per start
 // (large scenario, 5 700 points on 2000 x 2000: about 0.2 MB a tree, against
 // 2 MB for a DescentMap). Building costs 8 neighbour reads per tree cell
-// instead of per reached cell. Immutable and thread-safe.
+// instead of per reached cell; the build follows several descents at once,
+// one step of each in turn, and picks each step without branching on the
+// values, so that the descents' reads and steps overlap instead of waiting
+// for each other. Immutable and thread-safe.
 class DescentTree {
  public:
   // An empty tree (covers no start).
@@ -113,9 +116,12 @@ class DescentTree {
 
   // The tree of the descents of `field` from `starts` (row-major cells, any
   // order, repeats allowed). `scratch`, when given, is width*height zeros on
-  // entry and is left so (it saves allocating that much per build).
+  // entry and is left so, on failure too (it saves allocating that much per
+  // build). Which segment holds which part of the union depends on how the
+  // descents were interleaved; the paths and tree_cells() do not.
   // InvalidArgument when a start is outside the map or `scratch` has another
-  // size; FailedPrecondition when a start is not frozen yet.
+  // size; FailedPrecondition when a start is not frozen yet; Internal when a
+  // descent does not reach the source (a broken invariant).
   // Thread safety: as DescendPath.
   [[nodiscard]] static absl::StatusOr<DescentTree> Build(const FastMarcher& field,
                                                          absl::Span<const CellIndex> starts,

@@ -8,6 +8,7 @@
 
 #include "core/fmm/fast_marching.h"
 #include "core/fmm/obstacle_distance.h"
+#include "core/grid/scenarios.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/testing/random_maps.h"
@@ -223,6 +224,79 @@ TEST(DescentTreeTest, ClearanceFieldsGiveDescendPathsPaths) {
       ASSERT_OK_AND_ASSIGN(const GridPath from_map, map.DescendFrom(grid, start));
       ASSERT_EQ(from_tree.cells, expected->cells) << "round " << round << " start " << start;
       ASSERT_EQ(from_map.cells, expected->cells) << "round " << round << " start " << start;
+    }
+  }
+}
+
+// Many descents followed at once (DescentTree::Build interleaves them): on
+// the default map and on random maps, with repeated starts, starts on other
+// starts' paths (met before or while those are followed), blocked and
+// unreachable starts and the source itself, every start's path is
+// DescentMap's and DescendPath's, the tree holds exactly the union of the
+// paths, and the scratch is all zeros after each build.
+TEST(DescentTreeTest, ManyDescentsAtOnceGiveTheMapsPathsAndTheirUnion) {
+  std::vector<std::pair<OccupancyGrid, CellIndex>> maps;
+  const OccupancyGrid& office = DefaultMap();
+  maps.push_back({office, office.Index(*office.WorldToCell(*DefaultBaseStation("centre")))});
+  for (uint32_t seed : {7u, 8u}) {
+    maps.push_back({testing::RandomObstacleGrid(600, 500, 0.05, seed, 0.2, 20), 0});
+  }
+  for (uint32_t seed = 1; seed <= 3; ++seed) maps.push_back({testing::RandomObstacleGrid(150, 110, 0.1, seed, 0.25, 6), 0});
+  for (auto& [grid, source] : maps) {
+    if (source == 0) source = grid.Index(grid.width() / 3, grid.height() / 2);
+    while (grid.IsBlocked(source)) ++source;
+    const FastMarcher complete = Solved(grid, source);
+    ASSERT_OK_AND_ASSIGN(FastMarcher partial, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
+    std::vector<std::pair<float, CellIndex>> reached;  // the partial march stops at the median of these
+    for (CellIndex c = 0; c < grid.cell_count(); c += 101) {
+      if (std::isfinite(complete.Value(c))) reached.push_back({complete.Value(c), c});
+    }
+    std::nth_element(reached.begin(), reached.begin() + reached.size() / 2, reached.end());
+    ASSERT_OK(partial.EnsureFrozen({reached[reached.size() / 2].second}));
+    std::vector<int32_t> scratch(static_cast<size_t>(grid.cell_count()), 0);
+    for (const FastMarcher* field : {&complete, static_cast<const FastMarcher*>(&partial)}) {
+      const DescentMap map = DescentMap::Build(*field);
+      std::vector<CellIndex> starts;
+      const CellIndex stride = std::max<CellIndex>(7, grid.cell_count() / 3000) | 1;
+      for (CellIndex c = 3; c < grid.cell_count(); c += stride) {
+        if (field == &complete || partial.IsFrozen(c)) starts.push_back(c);  // blocked ones too
+      }
+      const size_t spread = starts.size();
+      ASSERT_GT(spread, 200u);
+      std::mt19937 rng(static_cast<uint32_t>(spread));
+      for (size_t k = 0; k < spread; k += 11) {
+        absl::StatusOr<GridPath> path = map.DescendFrom(grid, starts[k]);
+        if (!path.ok()) continue;
+        starts.push_back(path->cells[path->cells.size() / 2]);  // on another start's path
+        starts.push_back(path->cells[rng() % path->cells.size()]);
+        starts.push_back(starts[k]);                            // again
+      }
+      starts.push_back(source);
+      std::shuffle(starts.begin(), starts.end(), rng);
+      ASSERT_OK_AND_ASSIGN(const DescentTree tree, DescentTree::Build(*field, starts, &scratch));
+      EXPECT_TRUE(std::all_of(scratch.begin(), scratch.end(), [](int32_t v) { return v == 0; }));
+      std::vector<uint8_t> on_tree(static_cast<size_t>(grid.cell_count()), 0);
+      int not_covered = 0;
+      for (const CellIndex start : starts) {
+        absl::StatusOr<GridPath> expected = map.DescendFrom(grid, start);
+        absl::StatusOr<GridPath> from_tree = tree.DescendFrom(grid, start);
+        if (!expected.ok()) {  // blocked or unreachable
+          ++not_covered;
+          EXPECT_TRUE(grid.IsBlocked(start) || std::isinf(field->Value(start)));
+          EXPECT_THAT(from_tree, StatusIs(absl::StatusCode::kNotFound, HasSubstr("not connected")));
+          continue;
+        }
+        ASSERT_OK(from_tree);
+        ASSERT_EQ(from_tree->cells, expected->cells) << "start " << start;
+        ASSERT_OK_AND_ASSIGN(const GridPath direct, DescendPath(grid, *field, start));
+        ASSERT_EQ(from_tree->cells, direct.cells) << "start " << start;
+        EXPECT_EQ(from_tree->length_m, direct.length_m);
+        for (const CellIndex c : expected->cells) on_tree[static_cast<size_t>(c)] = 1;
+      }
+      EXPECT_EQ(tree.tree_cells(), std::count(on_tree.begin(), on_tree.end(), 1));
+      EXPECT_TRUE(field != &complete || not_covered > 0);
+      ASSERT_OK_AND_ASSIGN(const GridPath at_source, tree.DescendFrom(grid, source));
+      EXPECT_EQ(at_source.cells, std::vector<CellIndex>{source});
     }
   }
 }
