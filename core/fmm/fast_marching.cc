@@ -840,7 +840,7 @@ constexpr int64_t kPrefetchSteps = 3;
 constexpr int kNodeBlockBits = 6;
 
 #if RELAYPLAN_FMM_SSE2
-// DescentStep(v, n) of the cell at `c` in a window `window_width` wide (its
+// DescentStep(v, n) of the cell at `c` in a window `ww` wide (its
 // value v is finite and > 0), computed without branches on the values, so
 // that one descent's unpredictable step does not flush the steps of the
 // others followed with it. DescentStep's choice is the first neighbour, in
@@ -851,8 +851,7 @@ constexpr int kNodeBlockBits = 6;
 // monotonic. The same float operations give the same code. Neighbour values
 // are read as DescentSteps reads them: |raw| < v leaves out the impassable
 // marker (above every finite value) and +infinity.
-uint8_t SteepestStepWithoutBranches(const float* c, int64_t window_width, float v) {
-  const int64_t ww = window_width;
+[[gnu::always_inline]] inline uint8_t SteepestStepWithoutBranches(const float* c, int64_t ww, float v) {
   // W, E, S, N and SW, SE, NW, NE (descent_internal::kSteps' order).
   const __m128 axis_raw = _mm_setr_ps(c[-1], c[1], c[-ww], c[ww]);
   const __m128 diagonal_raw = _mm_setr_ps(c[-ww - 1], c[-ww + 1], c[ww - 1], c[ww + 1]);
@@ -915,10 +914,10 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   // at offsets blocks[b].offset, +1, ... of segment blocks[b].segment. A
   // segment leaves at most part of one block unused, so ids stay below
   // cells + block size * starts.
-  std::vector<int32_t>& node_of = *scratch;
+  int32_t* const node_of = scratch->data();
+  const auto start_count = static_cast<int64_t>(tree.starts_.size());
   int block_bits = kNodeBlockBits;
-  while (block_bits > 0 &&
-         cells + (static_cast<int64_t>(tree.starts_.size()) << block_bits) > std::numeric_limits<int32_t>::max()) {
+  while (block_bits > 0 && cells + (start_count << block_bits) > std::numeric_limits<int32_t>::max()) {
     --block_bits;
   }
   const int32_t block_mask = (int32_t{1} << block_bits) - 1;
@@ -940,7 +939,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   const bool complete = field.complete_;
   const int64_t current_bucket = field.current_bucket_;
 #endif
-  const auto code_of = [&](int64_t local, uint8_t* code) {
+  const auto code_of = [=, &field, &steps](int64_t local, uint8_t* code) {
 #if RELAYPLAN_FMM_SSE2
     const float* c = values + local;
     const float v = std::fabs(c[0]);  // below the impassable marker: finite
@@ -1038,7 +1037,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       // Ask for the rows and the scratch a few steps on in this direction
       // (most steps keep it); the other descents' steps run meanwhile.
       steps.Prefetch(lane.local + kPrefetchSteps * local_step[code]);
-      __builtin_prefetch(node_of.data() + lane.cell + kPrefetchSteps * cell_step[code], 1);
+      __builtin_prefetch(node_of + lane.cell + kPrefetchSteps * cell_step[code], 1);
       lane_codes[k].push_back(code);
       ++lane.steps;
       const int32_t seen = node_of[static_cast<size_t>(lane.cell)];

@@ -241,7 +241,9 @@ TEST(DescentTreeTest, ManyDescentsAtOnceGiveTheMapsPathsAndTheirUnion) {
   for (uint32_t seed : {7u, 8u}) {
     maps.push_back({testing::RandomObstacleGrid(600, 500, 0.05, seed, 0.2, 20), 0});
   }
-  for (uint32_t seed = 1; seed <= 3; ++seed) maps.push_back({testing::RandomObstacleGrid(150, 110, 0.1, seed, 0.25, 6), 0});
+  for (uint32_t seed = 1; seed <= 3; ++seed) {
+    maps.push_back({testing::RandomObstacleGrid(150, 110, 0.1, seed, 0.25, 6), 0});
+  }
   for (auto& [grid, source] : maps) {
     if (source == 0) source = grid.Index(grid.width() / 3, grid.height() / 2);
     while (grid.IsBlocked(source)) ++source;
@@ -269,7 +271,7 @@ TEST(DescentTreeTest, ManyDescentsAtOnceGiveTheMapsPathsAndTheirUnion) {
         if (!path.ok()) continue;
         starts.push_back(path->cells[path->cells.size() / 2]);  // on another start's path
         starts.push_back(path->cells[rng() % path->cells.size()]);
-        starts.push_back(starts[k]);                            // again
+        starts.push_back(starts[k]);  // again
       }
       starts.push_back(source);
       std::shuffle(starts.begin(), starts.end(), rng);
