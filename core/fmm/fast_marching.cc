@@ -932,10 +932,16 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     for (const CellIndex c : visited) node_of[static_cast<size_t>(c)] = 0;
     return absl::InternalError(message);
   };
-  // steps.CodeOf, with the march's state read once (it does not change here).
-#if RELAYPLAN_FMM_SSE2
+  // steps.CodeOf and steps.Prefetch, with the march's state read once (it
+  // does not change here).
   const float* values = field.values_.data();
   const int64_t window_width = field.window_width_;
+  const auto prefetch = [values, window_width](int64_t local) {
+    __builtin_prefetch(values + local - window_width);
+    __builtin_prefetch(values + local);
+    __builtin_prefetch(values + local + window_width);
+  };
+#if RELAYPLAN_FMM_SSE2
   const bool complete = field.complete_;
   const int64_t current_bucket = field.current_bucket_;
 #endif
@@ -966,7 +972,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   Lane lanes[kDescentLanes];
   std::vector<uint8_t> lane_codes[kDescentLanes];
   std::vector<uint8_t> codes;  // one a byte while building
-  const auto take = [&](Lane& lane) {
+  const auto take = [&, node_of](Lane& lane) {
     if (lane.next_id == lane.block_end) {
       lane.next_id = static_cast<int32_t>(blocks.size() << block_bits);
       lane.block_end = lane.next_id + block_mask + 1;
@@ -1036,7 +1042,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       lane.local += local_step[code];
       // Ask for the rows and the scratch a few steps on in this direction
       // (most steps keep it); the other descents' steps run meanwhile.
-      steps.Prefetch(lane.local + kPrefetchSteps * local_step[code]);
+      prefetch(lane.local + kPrefetchSteps * local_step[code]);
       __builtin_prefetch(node_of + lane.cell + kPrefetchSteps * cell_step[code], 1);
       lane_codes[k].push_back(code);
       ++lane.steps;
@@ -1056,8 +1062,10 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   tree.tree_cells_ = static_cast<int64_t>(visited.size());
   codes.push_back(0);  // pairs them up
   tree.codes_.resize(codes.size() / 2);
-  for (size_t k = 0; k < tree.codes_.size(); ++k) {
-    tree.codes_[k] = static_cast<uint8_t>(codes[2 * k] | (codes[2 * k + 1] << 4));
+  const uint8_t* one_a_byte = codes.data();
+  uint8_t* two_a_byte = tree.codes_.data();
+  for (size_t k = 0, n = tree.codes_.size(); k < n; ++k) {
+    two_a_byte[k] = static_cast<uint8_t>(one_a_byte[2 * k] | (one_a_byte[2 * k + 1] << 4));
   }
   return tree;
 }
