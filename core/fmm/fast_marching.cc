@@ -541,7 +541,6 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     const __m128 impassable = _mm_set1_ps(kImpassableValue);
     const __m128 inverse = _mm_set1_ps(inverse_width);
     const __m128 sign = _mm_set1_ps(-0.0f);
-    static constexpr int kBitCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
     int64_t offsets[4] = {-1, 1, -w, w};
     while (entries > 0) {
       Bucket& slot = buckets_[static_cast<size_t>(current & bucket_mask)];
@@ -554,7 +553,10 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
       int32_t* next_cells = next.cells.data();
       size_t next_size = next.size;
       size_t next_room = next.cells.size() - 4;
+      // Also counts the entries pushed into the two buckets since the last
+      // store (the pushes below only advance the local sizes).
       const auto store_sizes = [&] {
+        entries += static_cast<int64_t>(slot_size - slot.size) + static_cast<int64_t>(next_size - next.size);
         slot.size = slot_size;
         next.size = next_size;
       };
@@ -644,7 +646,6 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
             next_cells[next_size] = static_cast<int32_t>(n);
             next_size += (to_next >> k) & 1;
           } while (rest != 0);
-          entries += kBitCount[static_cast<unsigned>(to_slot | to_next)];
           if (const int rare = pushes & ~(to_slot | to_next); rare != 0) [[unlikely]] {
             for (int k = 0; k < 4; ++k) {
               if (((rare >> k) & 1) == 0) continue;
