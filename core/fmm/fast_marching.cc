@@ -763,15 +763,6 @@ class DescentSteps {
            (p % field_.padded_width_ - field_.col_begin_);
   }
   bool Blocked(int64_t p) const { return blocked_[p] != 0; }
-  // Asks the cache for the three rows around window index `local` (any
-  // index: a prefetch never faults).
-  void Prefetch(int64_t local) const {
-    const float* v = field_.values_.data() + local;
-    const int64_t ww = field_.window_width_;
-    __builtin_prefetch(v - ww);
-    __builtin_prefetch(v);
-    __builtin_prefetch(v + ww);
-  }
   // The local index offset of step `code` (1-8).
   int64_t LocalStep(uint8_t code) const { return step_local_[code - 1]; }
 
@@ -933,8 +924,9 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     for (const CellIndex c : visited) node_of[static_cast<size_t>(c)] = 0;
     return absl::InternalError(message);
   };
-  // steps.CodeOf and steps.Prefetch, with the march's state read once (it
-  // does not change here).
+  // steps.CodeOf with the march's state read once (it does not change
+  // here), and a request for the three rows around a window index (any
+  // index: a prefetch never faults).
   const float* values = field.values_.data();
   const int64_t window_width = field.window_width_;
   const auto prefetch = [values, window_width](int64_t local) {
