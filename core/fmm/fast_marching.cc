@@ -389,16 +389,18 @@ absl::Status FastMarcher::EnsureFrozen(absl::Span<const CellIndex> targets, cons
   absl::StatusOr<std::vector<int64_t>> padded = PaddedTargets(targets);
   if (!padded.ok()) return padded.status();
   if (complete_ || padded->empty()) return absl::OkStatus();
+  GrowToHold(*padded);
+  return domain_->uniform() ? March<true, false, true>(*padded, stop) : March<false, false, true>(*padded, stop);
+}
+
+void FastMarcher::GrowToHold(absl::Span<const int64_t> padded_targets) {
   // The march pops every passable target not frozen yet, or completes the
-  // field (when one is unreachable), so the window will hold their bounding
-  // box and the two cells a pop reads around it: allocating it now saves the
-  // copies of growing there step by step.
+  // field (when one is unreachable).
   PaddedBox box;
-  for (const int64_t p : *padded) {
+  for (const int64_t p : padded_targets) {
     if (!IsFrozenPadded(p)) box.Add(p, padded_width_);  // blocked cells count as frozen
   }
   if (!box.empty()) GrowWindow(box.row_lo - 2, box.row_hi + 2, box.col_lo - 2, box.col_hi + 2);
-  return domain_->uniform() ? March<true, false, true>(*padded, stop) : March<false, false, true>(*padded, stop);
 }
 
 absl::Status FastMarcher::EnsureAnyFrozen(absl::Span<const CellIndex> targets, const StopCondition& stop) {
@@ -423,8 +425,324 @@ absl::Status CompleteWithScalarUpdates(FastMarcher& march) {
 }
 }  // namespace fmm_internal
 
+#if RELAYPLAN_FMM_SSE2
+// March's queue and pops for the uniform speed, with the four neighbour
+// updates of a pop computed side by side: the 3 x 3 values around the popped
+// cell (three 4-float loads) hold every neighbour and every neighbour's
+// other-axis pair, and each lane performs exactly the scalar operations of
+// SolveQuadratic (IEEE single precision, no fused multiply-add), so the
+// values are bit for bit the scalar ones; the lowered lanes are stored and
+// pushed in the scalar order W, E, S, N. With the uniform speed a candidate
+// lies within one step cost (a quarter bucket) of the popped value, so its
+// bucket is the current one or the next, whose ends are kept here (any other
+// bucket goes through Push). Which lowered lane goes to which bucket is
+// decided four lanes at a time (bucket numbers as int32: below 2^31 because
+// a distance is at most cells x step and a bucket is 4 steps); each lowered
+// lane writes its index at the end of both buckets and advances the one it
+// belongs to, without a branch. The loop over the lowered lanes stays a
+// branch: most pops lower one lane, which it predicts well, while storing all
+// four lanes (a blend) or a branch per lane measured 10 % and 40 % slower.
+//
+// The pops run in stretches (Step) with no call in them: a stretch ends at
+// the 4096th pop for the stop check, before the two buckets' room for four
+// entries a pop could run out, at the end of the bucket, and at the rare
+// events (the window's edge, another bucket), which Advance handles
+// (BM_FastMarching_LargeScenario 43.3-43.4 -> 41.9-42.6 ms).
+template <bool kAny>
+class FastMarcher::VectorMarch {
+ public:
+  VectorMarch(FastMarcher& march, absl::Span<const int64_t> targets)
+      : m_(march),
+        targets_(targets),
+        bucket_mask_(static_cast<int64_t>(march.buckets_.size()) - 1),
+        entries_(march.entries_),
+        pops_(march.pops_) {
+    const auto step = static_cast<float>(march.domain_->resolution());
+    h_.constants = {_mm_set1_ps(step), _mm_set1_ps(2.0f * step * step), _mm_set1_ps(march.inverse_bucket_width_),
+                    march.inverse_bucket_width_};
+    h_.current = march.current_bucket_;
+    h_.position = march.slot_position_;
+    Refresh();
+  }
+
+  // Marches until the targets are frozen (all, or one for kAny; none: to
+  // the end): March's result.
+  absl::Status Run(const StopCondition& stop) {
+    if (Begin() == State::kDone) return status_;
+    while (true) {
+      Hot h = h_;
+      while (Step(h)) {
+      }
+      h_ = h;
+      if (Advance(stop) == State::kDone) return status_;
+    }
+  }
+
+ private:
+  enum class State { kRunning, kDone };
+  // What a Step reads and changes, apart from the rare events: a copy lives
+  // in the stepping loop's registers (a Step's stores of values could alias
+  // members, so the compiler would keep them in memory).
+  struct Hot {
+    struct Constants {
+      __m128 step;
+      __m128 two_step_squared;
+      __m128 inverse;
+      float inverse_width;
+    } constants;
+    float* t = nullptr;  // the window (FastMarcher::values_)
+    int64_t w = 0;
+    int64_t current = 0;  // the current bucket
+    size_t position = 0;  // of the next entry in it
+    // The ends of the current and next buckets.
+    int32_t* slot_cells = nullptr;
+    size_t slot_size = 0;
+    int32_t* next_cells = nullptr;
+    size_t next_size = 0;
+    __m128i slot_kb = _mm_setzero_si128();
+    __m128i next_kb = _mm_setzero_si128();
+    int64_t budget = 0;  // pops left in the stretch
+  };
+
+  // Before the first Step: kDone (status_) when the targets are frozen
+  // already, or the march ended.
+  State Begin() {
+    if (!targets_.empty() && TargetsFrozen()) return State::kDone;
+    return Advance(StopCondition());
+  }
+
+  // Pops the next queued cell of the stretch (stale entries skipped), with
+  // `h` Run's copy of h_ (written back before any other call); false when
+  // the stretch has ended (then Advance, before any more Steps).
+  [[gnu::always_inline]] bool Step(Hot& h) {
+    const __m128 half = _mm_set1_ps(0.5f);
+    const __m128 impassable = _mm_set1_ps(kImpassableValue);
+    const __m128 sign = _mm_set1_ps(-0.0f);
+    while (h.position < h.slot_size) {
+      const int64_t lc = h.slot_cells[h.position++];
+      const float raw_c = h.t[lc];
+      // Not queued: a stale entry. A queued cell with an entry here has its
+      // value in this bucket (no bucket check): values only fall, never
+      // below the popped value, and no push goes as far as the ring's size
+      // ahead (a uniform candidate is within a quarter bucket of the pop).
+      if (!std::signbit(raw_c)) [[unlikely]] continue;
+      const float v = -raw_c;
+      const float* below = h.t + lc - h.w;
+      const float* above = h.t + lc + h.w;
+      _mm_prefetch(reinterpret_cast<const char*>(above + 2 * h.w), _MM_HINT_T0);
+      _mm_prefetch(reinterpret_cast<const char*>(below - 2 * h.w), _MM_HINT_T0);
+      const __m128 below_row = _mm_loadu_ps(below - 1);  // b-1 b0 b1 b2
+      const __m128 row = _mm_loadu_ps(h.t + lc - 1);       // r-1 r0 r1 r2
+      const __m128 above_row = _mm_loadu_ps(above - 1);  // a-1 a0 a1 a2
+      const __m128 low_pairs = _mm_unpacklo_ps(below_row, above_row);  // b-1 a-1 b0 a0
+      const __m128 raw = _mm_shuffle_ps(row, low_pairs, _MM_SHUFFLE(3, 2, 2, 0));  // W E S N: r-1 r1 b0 a0
+      const __m128 magnitude = _mm_andnot_ps(sign, raw);
+      const int unusable = _mm_movemask_ps(_mm_cmpeq_ps(magnitude, impassable));  // blocked lanes
+      // The window's edge marker is the negative impassable magnitude.
+      if ((unusable & _mm_movemask_ps(raw)) != 0) [[unlikely]] {
+        --h.position;  // popped again once the window has grown
+        grow_at_ = lc;
+        return false;
+      }
+      const __m128 corners =
+          _mm_andnot_ps(sign, _mm_unpacklo_ps(low_pairs, _mm_unpackhi_ps(below_row, above_row)));  // b-1 b1 a-1 a1
+      const __m128 other = _mm_min_ps(_mm_shuffle_ps(corners, corners, _MM_SHUFFLE(2, 0, 1, 0)),   // b-1 b1 b-1 a-1
+                                      _mm_shuffle_ps(corners, corners, _MM_SHUFFLE(3, 1, 3, 2)));  // a-1 a1 b1 a1
+      h.t[lc] = v;  // after the loads that cover it: no store-to-load stall
+      --h.budget;
+      const __m128 value = _mm_set1_ps(v);
+      const __m128 lo = _mm_min_ps(value, other);
+      const __m128 hi = _mm_max_ps(value, other);
+      const __m128 gap = _mm_sub_ps(hi, lo);
+      const __m128 one_sided = _mm_add_ps(lo, h.constants.step);
+      const __m128 root = _mm_sqrt_ps(_mm_sub_ps(h.constants.two_step_squared, _mm_mul_ps(gap, gap)));
+      const __m128 two_sided = _mm_mul_ps(half, _mm_add_ps(_mm_add_ps(lo, hi), root));
+      const __m128 use_one_sided = _mm_cmpge_ps(gap, h.constants.step);
+      const __m128 candidate = _mm_max_ps(
+          _mm_or_ps(_mm_and_ps(use_one_sided, one_sided), _mm_andnot_ps(use_one_sided, two_sided)), value);
+      const int lower = _mm_movemask_ps(_mm_cmplt_ps(candidate, magnitude)) & ~unusable;
+      if (lower != 0) {
+        const __m128i kb = _mm_cvttps_epi32(_mm_mul_ps(candidate, h.constants.inverse));
+        const __m128i old_kb = _mm_cvttps_epi32(_mm_mul_ps(magnitude, h.constants.inverse));
+        const int queued = _mm_movemask_ps(raw);
+        const int same = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, old_kb)));
+        const int pushes = lower & ~(queued & same);
+        const int to_slot = pushes & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, h.slot_kb)));
+        const int to_next = pushes & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, h.next_kb)));
+        _mm_store_ps(negated_, _mm_xor_ps(candidate, sign));
+        int rest = lower;
+        do {
+          const int k = std::countr_zero(static_cast<unsigned>(rest));
+          rest &= rest - 1;
+          const int64_t n = lc + offsets_[k];
+          h.t[n] = negated_[k];
+          h.slot_cells[h.slot_size] = static_cast<int32_t>(n);
+          h.slot_size += (to_slot >> k) & 1;
+          h.next_cells[h.next_size] = static_cast<int32_t>(n);
+          h.next_size += (to_next >> k) & 1;
+        } while (rest != 0);
+        if ((pushes & ~(to_slot | to_next)) != 0) [[unlikely]] {
+          rare_ = pushes & ~(to_slot | to_next);
+          rare_cell_ = lc;
+          return false;
+        }
+      }
+      return h.budget != 0;
+    }
+    return false;
+  }
+
+  // Ends the stretch (the rare events, the stop check) and begins the next,
+  // moving on through the buckets: kRunning, or kDone with status_ — OK when
+  // the targets are frozen or the field is complete, the stop condition's
+  // status when it fired (the march is then resumable).
+  State Advance(const StopCondition& stop) {
+    if (in_stretch_ && EndStretch() && (pops_ & 4095) == 0 && stop.ShouldStop()) [[unlikely]] {
+      Save();
+      status_ = stop.Status();
+      return State::kDone;
+    }
+    while (true) {
+      if (slot_ != nullptr) {
+        if (h_.position < h_.slot_size) {
+          BeginStretch();
+          return State::kRunning;
+        }
+        // The current bucket is empty: every value below the next is final.
+        entries_ -= static_cast<int64_t>(slot_->size);
+        slot_->size = 0;
+        slot_ = nullptr;
+        h_.position = 0;
+        ++h_.current;
+        if (!targets_.empty()) {
+          Save();
+          if (TargetsFrozen()) return State::kDone;
+        }
+      }
+      if (entries_ <= 0) {
+        Save();
+        m_.Finish();
+        return State::kDone;
+      }
+      slot_ = &m_.buckets_[static_cast<size_t>(h_.current & bucket_mask_)];
+      next_ = &m_.buckets_[static_cast<size_t>((h_.current + 1) & bucket_mask_)];
+      h_.slot_kb = _mm_set1_epi32(static_cast<int32_t>(h_.current));
+      h_.next_kb = _mm_set1_epi32(static_cast<int32_t>(h_.current + 1));
+      LoadBuckets();
+    }
+  }
+
+
+  // Room in both buckets for this many pops' entries (four each, at most)
+  // at the start of a stretch.
+  static constexpr size_t kRoomPops = 256;
+
+  // Counts the stretch's pops, stores the buckets' sizes and handles the
+  // event that ended it; true when it popped at least one cell.
+  bool EndStretch() {
+    in_stretch_ = false;
+    pops_ += stretch_ - h_.budget;
+    StoreSizes();
+    if (grow_at_ >= 0) [[unlikely]] {
+      m_.GrowAround(grow_at_);
+      grow_at_ = -1;
+      Refresh();
+      LoadBuckets();
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (((rare_ >> k) & 1) == 0) continue;
+      Push(static_cast<int64_t>(-negated_[k] * h_.constants.inverse_width), rare_cell_ + offsets_[k]);
+      LoadBuckets();
+    }
+    rare_ = 0;
+    return h_.budget != stretch_;
+  }
+  bool TargetsFrozen() {
+    if constexpr (kAny) {
+      return std::any_of(targets_.begin(), targets_.end(), [&](int64_t p) { return m_.IsFrozenPadded(p); });
+    }
+    while (target_cursor_ < targets_.size() && m_.IsFrozenPadded(targets_[target_cursor_])) ++target_cursor_;
+    return target_cursor_ == targets_.size();
+  }
+  void Refresh() {
+    h_.t = m_.values_.data();
+    h_.w = m_.window_width_;
+    offsets_[0] = -1;
+    offsets_[1] = 1;
+    offsets_[2] = -h_.w;
+    offsets_[3] = h_.w;
+  }
+  // Writes the two buckets' sizes back, counting the entries pushed into
+  // them since the last store (Step only advances the local sizes).
+  void StoreSizes() {
+    entries_ += static_cast<int64_t>(h_.slot_size - slot_->size) + static_cast<int64_t>(h_.next_size - next_->size);
+    slot_->size = h_.slot_size;
+    next_->size = h_.next_size;
+  }
+  void LoadBuckets() {
+    h_.slot_cells = slot_->cells.data();
+    h_.slot_size = slot_->size;
+    h_.next_cells = next_->cells.data();
+    h_.next_size = next_->size;
+  }
+  void BeginStretch() {
+    if (slot_->cells.size() < h_.slot_size + 4 * kRoomPops || next_->cells.size() < h_.next_size + 4 * kRoomPops) {
+      Reserve(*slot_, 4 * kRoomPops);
+      Reserve(*next_, 4 * kRoomPops);
+      LoadBuckets();
+    }
+    const size_t room = std::min(slot_->cells.size() - h_.slot_size, next_->cells.size() - h_.next_size) / 4;
+    stretch_ = std::min(static_cast<int64_t>(room), 4096 - (pops_ & 4095));
+    h_.budget = stretch_;
+    in_stretch_ = true;
+  }
+  // Queues local cell `n` in bucket `kb` (the sizes are stored).
+  void Push(int64_t kb, int64_t n) {
+    Bucket& bucket = m_.buckets_[static_cast<size_t>(kb & bucket_mask_)];
+    Reserve(bucket, 1);
+    bucket.cells[bucket.size++] = static_cast<int32_t>(n);
+    ++entries_;
+  }
+  void Save() {
+    m_.entries_ = entries_;
+    m_.pops_ = pops_;
+    m_.current_bucket_ = h_.current;
+    m_.slot_position_ = h_.position;
+  }
+
+  FastMarcher& m_;
+  const absl::Span<const int64_t> targets_;
+  size_t target_cursor_ = 0;
+  const int64_t bucket_mask_;
+  Hot h_;
+  int64_t offsets_[4] = {};  // W E S N, refreshed whenever the window grows
+  // The queue's counters live here while marching; Save writes them back
+  // (with the current bucket and position).
+  int64_t entries_;
+  int64_t pops_;
+  // The current bucket (null between buckets) and the next.
+  Bucket* slot_ = nullptr;
+  Bucket* next_ = nullptr;
+  // The stretch: its length in pops (h_.budget: the pops left).
+  bool in_stretch_ = false;
+  int64_t stretch_ = 0;
+  // The event that ended it, if any.
+  int64_t grow_at_ = -1;  // a cell next to the window's edge, not popped yet
+  int rare_ = 0;          // lanes of the last pop queued in another bucket
+  int64_t rare_cell_ = 0;
+  alignas(16) float negated_[4] = {};
+  absl::Status status_;
+};
+#endif
+
 template <bool kUniform, bool kAny, bool kVector>
 absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCondition& stop) {
+#if RELAYPLAN_FMM_SSE2
+  if constexpr (kUniform && kVector) {
+    VectorMarch<kAny> march(*this, targets);
+    return march.Run(stop);
+  }
+#endif
   const float uniform_cost = static_cast<float>(domain_->resolution());
   const int64_t bucket_mask = static_cast<int64_t>(buckets_.size()) - 1;
   const float inverse_width = inverse_bucket_width_;
@@ -514,159 +832,6 @@ absl::Status FastMarcher::March(absl::Span<const int64_t> targets, const StopCon
     return update(lc - 1, w) && update(lc + 1, w) && update(lc - w, 1) && update(lc + w, 1);
   };
 
-#if RELAYPLAN_FMM_SSE2
-  if constexpr (kUniform && kVector) {
-    // The same four updates with the uniform speed, computed side by side:
-    // the 3 x 3 values around the popped cell (three 4-float loads) hold
-    // every neighbour and every neighbour's other-axis pair, and each lane
-    // performs exactly the scalar operations of SolveQuadratic (IEEE single
-    // precision, no fused multiply-add), so the values are bit for bit the
-    // scalar ones; the lowered lanes are stored and pushed in the scalar
-    // order W, E, S, N. With the uniform speed a candidate lies within one
-    // step cost (a quarter bucket) of the popped value, so its bucket is the
-    // current one or the next, whose ends are kept here with room for the
-    // four pushes of a pop (any other bucket goes through `push`). Which
-    // lowered lane goes to which bucket is decided four lanes at a time
-    // (bucket numbers as int32: below 2^31 because a distance is at most
-    // cells x step and a bucket is 4 steps); each lowered lane writes its
-    // index at the end of both buckets and advances the one it belongs to,
-    // without a branch (BM_FastMarching_LargeScenario 47-48 -> 45-46 ms).
-    // The loop over the lowered lanes stays a branch: most pops lower one
-    // lane, which it predicts well, while storing all four lanes (a
-    // blend) or a branch per lane measured 10 % and 40 % slower.
-    const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-    const __m128 step = _mm_set1_ps(uniform_cost);
-    const __m128 two_step_squared = _mm_set1_ps(2.0f * uniform_cost * uniform_cost);
-    const __m128 half = _mm_set1_ps(0.5f);
-    const __m128 impassable = _mm_set1_ps(kImpassableValue);
-    const __m128 inverse = _mm_set1_ps(inverse_width);
-    const __m128 sign = _mm_set1_ps(-0.0f);
-    int64_t offsets[4] = {-1, 1, -w, w};
-    while (entries > 0) {
-      Bucket& slot = buckets_[static_cast<size_t>(current & bucket_mask)];
-      Bucket& next = buckets_[static_cast<size_t>((current + 1) & bucket_mask)];
-      const __m128i slot_kb = _mm_set1_epi32(static_cast<int32_t>(current));
-      const __m128i next_kb = _mm_set1_epi32(static_cast<int32_t>(current + 1));
-      int32_t* slot_cells = slot.cells.data();
-      size_t slot_size = slot.size;
-      size_t slot_room = slot.cells.size() - 4;  // pushes while the size is at most this fit
-      int32_t* next_cells = next.cells.data();
-      size_t next_size = next.size;
-      size_t next_room = next.cells.size() - 4;
-      // Also counts the entries pushed into the two buckets since the last
-      // store (the pushes below only advance the local sizes).
-      const auto store_sizes = [&] {
-        entries += static_cast<int64_t>(slot_size - slot.size) + static_cast<int64_t>(next_size - next.size);
-        slot.size = slot_size;
-        next.size = next_size;
-      };
-      const auto load_buckets = [&] {
-        slot_cells = slot.cells.data();
-        slot_size = slot.size;
-        slot_room = slot.cells.size() - 4;
-        next_cells = next.cells.data();
-        next_size = next.size;
-        next_room = next.cells.size() - 4;
-      };
-      while (position < slot_size) {
-        int64_t lc = slot_cells[position++];
-        const float raw_c = t[lc];
-        if (!std::signbit(raw_c)) [[unlikely]] continue;  // not queued: a stale entry
-        const float v = -raw_c;
-        if (static_cast<int64_t>(v * inverse_width) != current) [[unlikely]] continue;  // stale
-        ++pops;
-        if (slot_size > slot_room || next_size > next_room) [[unlikely]] {
-          store_sizes();
-          Reserve(slot, 4);
-          Reserve(next, 4);
-          load_buckets();
-        }
-        __m128 raw;
-        __m128 magnitude;
-        int unusable;  // lanes of blocked cells (the impassable marker)
-        __m128 other;
-        while (true) {
-          const float* below = t + lc - w;
-          const float* above = t + lc + w;
-          _mm_prefetch(reinterpret_cast<const char*>(above + 2 * w), _MM_HINT_T0);
-          _mm_prefetch(reinterpret_cast<const char*>(below - 2 * w), _MM_HINT_T0);
-          const __m128 below_row = _mm_loadu_ps(below - 1);  // b-1 b0 b1 b2
-          const __m128 row = _mm_loadu_ps(t + lc - 1);        // r-1 r0 r1 r2
-          const __m128 above_row = _mm_loadu_ps(above - 1);  // a-1 a0 a1 a2
-          const __m128 low_pairs = _mm_unpacklo_ps(below_row, above_row);  // b-1 a-1 b0 a0
-          raw = _mm_shuffle_ps(row, low_pairs, _MM_SHUFFLE(3, 2, 2, 0));  // W E S N: r-1 r1 b0 a0
-          magnitude = _mm_and_ps(raw, abs_mask);
-          unusable = _mm_movemask_ps(_mm_cmpeq_ps(magnitude, impassable));
-          // The window's edge marker is the negative impassable magnitude.
-          if ((unusable & _mm_movemask_ps(raw)) == 0) [[likely]] {
-            const __m128 corners = _mm_and_ps(_mm_unpacklo_ps(low_pairs, _mm_unpackhi_ps(below_row, above_row)),
-                                              abs_mask);  // b-1 b1 a-1 a1
-            other = _mm_min_ps(_mm_shuffle_ps(corners, corners, _MM_SHUFFLE(2, 0, 1, 0)),   // b-1 b1 b-1 a-1
-                               _mm_shuffle_ps(corners, corners, _MM_SHUFFLE(3, 1, 3, 2)));  // a-1 a1 b1 a1
-            break;
-          }
-          t[lc] = v;
-          store_sizes();
-          lc = GrowAround(lc);
-          refresh();
-          load_buckets();
-          offsets[2] = -w;
-          offsets[3] = w;
-        }
-        t[lc] = v;  // after the loads that cover it: no store-to-load stall
-        const __m128 value = _mm_set1_ps(v);
-        const __m128 lo = _mm_min_ps(value, other);
-        const __m128 hi = _mm_max_ps(value, other);
-        const __m128 gap = _mm_sub_ps(hi, lo);
-        const __m128 one_sided = _mm_add_ps(lo, step);
-        const __m128 root = _mm_sqrt_ps(_mm_sub_ps(two_step_squared, _mm_mul_ps(gap, gap)));
-        const __m128 two_sided = _mm_mul_ps(half, _mm_add_ps(_mm_add_ps(lo, hi), root));
-        const __m128 use_one_sided = _mm_cmpge_ps(gap, step);
-        const __m128 candidate = _mm_max_ps(
-            _mm_or_ps(_mm_and_ps(use_one_sided, one_sided), _mm_andnot_ps(use_one_sided, two_sided)), value);
-        const int lower = _mm_movemask_ps(_mm_cmplt_ps(candidate, magnitude)) & ~unusable;
-        if (lower != 0) {
-          const __m128i kb = _mm_cvttps_epi32(_mm_mul_ps(candidate, inverse));
-          const __m128i old_kb = _mm_cvttps_epi32(_mm_mul_ps(magnitude, inverse));
-          const int queued = _mm_movemask_ps(raw);
-          const int same = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, old_kb)));
-          const int pushes = lower & ~(queued & same);
-          const int to_slot = pushes & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, slot_kb)));
-          const int to_next = pushes & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, next_kb)));
-          alignas(16) float negated[4];
-          _mm_store_ps(negated, _mm_xor_ps(candidate, sign));
-          int rest = lower;
-          do {
-            const int k = std::countr_zero(static_cast<unsigned>(rest));
-            rest &= rest - 1;
-            const int64_t n = lc + offsets[k];
-            t[n] = negated[k];
-            slot_cells[slot_size] = static_cast<int32_t>(n);
-            slot_size += (to_slot >> k) & 1;
-            next_cells[next_size] = static_cast<int32_t>(n);
-            next_size += (to_next >> k) & 1;
-          } while (rest != 0);
-          if (const int rare = pushes & ~(to_slot | to_next); rare != 0) [[unlikely]] {
-            for (int k = 0; k < 4; ++k) {
-              if (((rare >> k) & 1) == 0) continue;
-              store_sizes();
-              push(static_cast<int64_t>(-negated[k] * inverse_width), lc + offsets[k]);
-              load_buckets();
-            }
-          }
-        }
-        if ((pops & 4095) == 0 && stop.ShouldStop()) [[unlikely]] {
-          store_sizes();
-          save();
-          return stop.Status();
-        }
-      }
-      store_sizes();
-      if (bucket_done(slot)) return absl::OkStatus();
-    }
-    return finish();
-  }
-#endif
   while (entries > 0) {
     Bucket& slot = buckets_[static_cast<size_t>(current & bucket_mask)];
     while (position < slot.size) {

@@ -235,6 +235,14 @@ class FastMarcher {
   // has a window-edge marker for a neighbour; returns its new local index.
   int64_t GrowAround(int64_t local);
   void Finish();
+  // Grows the window to the bounding box of the padded targets not frozen
+  // yet (and the two cells a pop reads around it), which a march to them
+  // reaches: allocating it at once saves the copies of growing step by step.
+  void GrowToHold(absl::Span<const int64_t> padded_targets);
+  // The uniform speed's queue and pops, four neighbour updates at a time
+  // (fast_marching.cc).
+  template <bool kAny>
+  class VectorMarch;
   // Marches until every target (kAny: one target) is frozen; no targets:
   // to the end.
   // kVector: the uniform speed's neighbour updates four at a time (the same
