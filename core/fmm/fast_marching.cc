@@ -461,7 +461,7 @@ class FastMarcher::VectorMarch {
     h_.constants = {_mm_set1_ps(step), _mm_set1_ps(2.0f * step * step), _mm_set1_ps(march.inverse_bucket_width_),
                     march.inverse_bucket_width_};
     h_.current = march.current_bucket_;
-    h_.position = march.slot_position_;
+    position_ = march.slot_position_;
     Refresh();
   }
 
@@ -492,13 +492,10 @@ class FastMarcher::VectorMarch {
     } constants;
     float* t = nullptr;  // the window (FastMarcher::values_)
     int64_t w = 0;
-    int64_t current = 0;  // the current bucket
-    size_t position = 0;  // of the next entry in it
-    // The ends of the current and next buckets.
-    int32_t* slot_cells = nullptr;
-    size_t slot_size = 0;
-    int32_t* next_cells = nullptr;
-    size_t next_size = 0;
+    int64_t current = 0;             // the current bucket
+    const int32_t* read = nullptr;   // its next entry
+    int32_t* slot_end = nullptr;     // its end
+    int32_t* next_end = nullptr;     // the next bucket's end
     __m128i slot_kb = _mm_setzero_si128();
     __m128i next_kb = _mm_setzero_si128();
     int64_t budget = 0;  // pops left in the stretch
@@ -518,8 +515,8 @@ class FastMarcher::VectorMarch {
     const __m128 half = _mm_set1_ps(0.5f);
     const __m128 impassable = _mm_set1_ps(kImpassableValue);
     const __m128 sign = _mm_set1_ps(-0.0f);
-    while (h.position < h.slot_size) {
-      const int64_t lc = h.slot_cells[h.position++];
+    while (h.read < h.slot_end) {
+      const int64_t lc = *h.read++;
       const float raw_c = h.t[lc];
       // Not queued: a stale entry. A queued cell with an entry here has its
       // value in this bucket (no bucket check): values only fall, never
@@ -540,7 +537,7 @@ class FastMarcher::VectorMarch {
       const int unusable = _mm_movemask_ps(_mm_cmpeq_ps(magnitude, impassable));  // blocked lanes
       // The window's edge marker is the negative impassable magnitude.
       if ((unusable & _mm_movemask_ps(raw)) != 0) [[unlikely]] {
-        --h.position;  // popped again once the window has grown
+        --h.read;  // popped again once the window has grown
         grow_at_ = lc;
         return false;
       }
@@ -570,17 +567,27 @@ class FastMarcher::VectorMarch {
         const int to_slot = pushes & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, h.slot_kb)));
         const int to_next = pushes & _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(kb, h.next_kb)));
         _mm_store_ps(negated_, _mm_xor_ps(candidate, sign));
-        int rest = lower;
-        do {
-          const int k = std::countr_zero(static_cast<unsigned>(rest));
-          rest &= rest - 1;
+        if ((lower & (lower - 1)) == 0) [[likely]] {  // one lane, as in most pops
+          const int k = std::countr_zero(static_cast<unsigned>(lower));
           const int64_t n = lc + offsets_[k];
           h.t[n] = negated_[k];
-          h.slot_cells[h.slot_size] = static_cast<int32_t>(n);
-          h.slot_size += (to_slot >> k) & 1;
-          h.next_cells[h.next_size] = static_cast<int32_t>(n);
-          h.next_size += (to_next >> k) & 1;
-        } while (rest != 0);
+          *h.slot_end = static_cast<int32_t>(n);
+          h.slot_end += static_cast<unsigned>(to_slot) >> k;  // 1 when it goes there, else 0
+          *h.next_end = static_cast<int32_t>(n);
+          h.next_end += static_cast<unsigned>(to_next) >> k;
+        } else {
+          int rest = lower;
+          do {
+            const int k = std::countr_zero(static_cast<unsigned>(rest));
+            rest &= rest - 1;
+            const int64_t n = lc + offsets_[k];
+            h.t[n] = negated_[k];
+            *h.slot_end = static_cast<int32_t>(n);
+            h.slot_end += (to_slot >> k) & 1;
+            *h.next_end = static_cast<int32_t>(n);
+            h.next_end += (to_next >> k) & 1;
+          } while (rest != 0);
+        }
         if ((pushes & ~(to_slot | to_next)) != 0) [[unlikely]] {
           rare_ = pushes & ~(to_slot | to_next);
           rare_cell_ = lc;
@@ -604,7 +611,7 @@ class FastMarcher::VectorMarch {
     }
     while (true) {
       if (slot_ != nullptr) {
-        if (h_.position < h_.slot_size) {
+        if (h_.read < h_.slot_end) {
           BeginStretch();
           return State::kRunning;
         }
@@ -612,7 +619,7 @@ class FastMarcher::VectorMarch {
         entries_ -= static_cast<int64_t>(slot_->size);
         slot_->size = 0;
         slot_ = nullptr;
-        h_.position = 0;
+        position_ = 0;
         ++h_.current;
         if (!targets_.empty()) {
           Save();
@@ -675,23 +682,26 @@ class FastMarcher::VectorMarch {
   // Writes the two buckets' sizes back, counting the entries pushed into
   // them since the last store (Step only advances the local sizes).
   void StoreSizes() {
-    entries_ += static_cast<int64_t>(h_.slot_size - slot_->size) + static_cast<int64_t>(h_.next_size - next_->size);
-    slot_->size = h_.slot_size;
-    next_->size = h_.next_size;
+    const auto slot_size = static_cast<size_t>(h_.slot_end - slot_->cells.data());
+    const auto next_size = static_cast<size_t>(h_.next_end - next_->cells.data());
+    entries_ += static_cast<int64_t>(slot_size - slot_->size) + static_cast<int64_t>(next_size - next_->size);
+    slot_->size = slot_size;
+    next_->size = next_size;
+    position_ = static_cast<size_t>(h_.read - slot_->cells.data());
   }
   void LoadBuckets() {
-    h_.slot_cells = slot_->cells.data();
-    h_.slot_size = slot_->size;
-    h_.next_cells = next_->cells.data();
-    h_.next_size = next_->size;
+    h_.read = slot_->cells.data() + position_;
+    h_.slot_end = slot_->cells.data() + slot_->size;
+    h_.next_end = next_->cells.data() + next_->size;
   }
   void BeginStretch() {
-    if (slot_->cells.size() < h_.slot_size + 4 * kRoomPops || next_->cells.size() < h_.next_size + 4 * kRoomPops) {
+    // The sizes are stored here.
+    if (slot_->cells.size() < slot_->size + 4 * kRoomPops || next_->cells.size() < next_->size + 4 * kRoomPops) {
       Reserve(*slot_, 4 * kRoomPops);
       Reserve(*next_, 4 * kRoomPops);
       LoadBuckets();
     }
-    const size_t room = std::min(slot_->cells.size() - h_.slot_size, next_->cells.size() - h_.next_size) / 4;
+    const size_t room = std::min(slot_->cells.size() - slot_->size, next_->cells.size() - next_->size) / 4;
     stretch_ = std::min(static_cast<int64_t>(room), 4096 - (pops_ & 4095));
     h_.budget = stretch_;
     in_stretch_ = true;
@@ -707,7 +717,7 @@ class FastMarcher::VectorMarch {
     m_.entries_ = entries_;
     m_.pops_ = pops_;
     m_.current_bucket_ = h_.current;
-    m_.slot_position_ = h_.position;
+    m_.slot_position_ = position_;
   }
 
   FastMarcher& m_;
@@ -717,9 +727,10 @@ class FastMarcher::VectorMarch {
   Hot h_;
   int64_t offsets_[4] = {};  // W E S N, refreshed whenever the window grows
   // The queue's counters live here while marching; Save writes them back
-  // (with the current bucket and position).
+  // (with the current bucket).
   int64_t entries_;
   int64_t pops_;
+  size_t position_ = 0;  // of h_.read in the current bucket, as of the last StoreSizes
   // The current bucket (null between buckets) and the next.
   Bucket* slot_ = nullptr;
   Bucket* next_ = nullptr;
