@@ -439,15 +439,16 @@ absl::Status CompleteWithScalarUpdates(FastMarcher& march) {
 // decided four lanes at a time (bucket numbers as int32: below 2^31 because
 // a distance is at most cells x step and a bucket is 4 steps); each lowered
 // lane writes its index at the end of both buckets and advances the one it
-// belongs to, without a branch. The loop over the lowered lanes stays a
-// branch: most pops lower one lane, which it predicts well, while storing all
-// four lanes (a blend) or a branch per lane measured 10 % and 40 % slower.
+// belongs to, without a branch. A pop that lowers one lane (about 91 % of
+// them) stores it without the loop over the lowered lanes; storing all four
+// lanes (a blend) or a branch per lane measured 10 % and 40 % slower.
 //
 // The pops run in stretches (Step) with no call in them: a stretch ends at
 // the 4096th pop for the stop check, before the two buckets' room for four
 // entries a pop could run out, at the end of the bucket, and at the rare
-// events (the window's edge, another bucket), which Advance handles
-// (BM_FastMarching_LargeScenario 43.3-43.4 -> 41.9-42.6 ms).
+// events (the window's edge, another bucket), which Advance handles. With
+// the buckets walked through end pointers (BM_FastMarching_LargeScenario
+// 43.3-43.4 -> 38.9-39.7 ms with the one-lane path, 2026-12-25).
 template <bool kAny>
 class FastMarcher::VectorMarch {
  public:
