@@ -1079,14 +1079,13 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   }
   const int32_t block_mask = (int32_t{1} << block_bits) - 1;
   std::vector<Location> blocks;
-  std::vector<CellIndex> visited;
   const fmm_internal::DescentSteps steps(field);
   const auto locate = [&](int32_t node) {
     const Location& block = blocks[static_cast<size_t>(node >> block_bits)];
     return Location{block.segment, block.offset + (node & block_mask)};
   };
-  const auto fail = [&](const char* message) {
-    for (const CellIndex c : visited) node_of[static_cast<size_t>(c)] = 0;
+  const auto fail = [&](const char* message) {  // a broken invariant: rare, so all of the scratch is cleared
+    std::fill(node_of, node_of + cells, 0);
     return absl::InternalError(message);
   };
   // steps.CodeOf with the march's state read once (it does not change
@@ -1137,7 +1136,6 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       blocks.push_back(Location{lane.segment, lane.steps});
     }
     node_of[static_cast<size_t>(lane.cell)] = ++lane.next_id;  // 1 + the id taken
-    visited.push_back(lane.cell);
   };
   const auto end_segment = [&](int k, Location next) {
     Lane& lane = lanes[k];
@@ -1216,8 +1214,22 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       if (!begin_descent(k)) --active;
     }
   }
-  for (const CellIndex c : visited) node_of[static_cast<size_t>(c)] = 0;
-  tree.tree_cells_ = static_cast<int64_t>(visited.size());
+  // Clear the scratch along each segment, from its start (the start located
+  // at its offset 0; starts are unique). A segment holds its cells but the
+  // last when it ends on another segment.
+  for (size_t i = 0; i < tree.starts_.size(); ++i) {
+    const Location at = tree.locations_[i];
+    if (at.segment < 0 || at.offset != 0) continue;
+    const Segment& segment = tree.segments_[static_cast<size_t>(at.segment)];
+    CellIndex cell = tree.starts_[i];
+    node_of[static_cast<size_t>(cell)] = 0;
+    const uint8_t* const first = codes.data() + segment.first_code;
+    for (const uint8_t* code = first; code != first + segment.steps; ++code) {
+      cell += static_cast<CellIndex>(cell_step[*code]);
+      node_of[static_cast<size_t>(cell)] = 0;
+    }
+    tree.tree_cells_ += 1 + segment.steps - (segment.next_segment >= 0 ? 1 : 0);
+  }
   codes.push_back(0);  // pairs them up
   tree.codes_.resize(codes.size() / 2);
   const uint8_t* one_a_byte = codes.data();
