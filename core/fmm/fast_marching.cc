@@ -995,12 +995,15 @@ constexpr int kDescentLanes = 8;
 constexpr int64_t kPrefetchSteps = 3;
 // Node ids are taken in blocks of 2^kNodeBlockBits (fewer on huge maps).
 constexpr int kNodeBlockBits = 6;
+// Steps a descent's buffer holds at first (it doubles when full).
+constexpr int64_t kLaneRoom = 1024;
 
 #if RELAYPLAN_FMM_SSE2
-// DescentStep(v, n) of the cell at `c` in a window `ww` wide (its
-// value v is finite and > 0), computed without branches on the values, so
-// that one descent's unpredictable step does not flush the steps of the
-// others followed with it. DescentStep's choice is the first neighbour, in
+// DescentStep(v, n) of the cell at `c` in a window `ww` wide (its value v
+// is finite), true with *step; false when no neighbour is lower (stuck, or
+// v == 0 at the source), *step being meaningless then. It is computed
+// without branches on the values, so that one descent's unpredictable step
+// does not flush the steps of the others followed with it. DescentStep's choice is the first neighbour, in
 // tie order, whose slope equals the largest slope over all eight, where an
 // invalid neighbour's slope is 0 and a largest slope of 0 means stuck: axes
 // come first, so an axis wins a tie with a diagonal, and the largest diagonal
@@ -1008,7 +1011,8 @@ constexpr int kNodeBlockBits = 6;
 // monotonic. The same float operations give the same code. Neighbour values
 // are read as DescentSteps reads them: |raw| < v leaves out the impassable
 // marker (above every finite value) and +infinity.
-[[gnu::always_inline]] inline uint8_t SteepestStepWithoutBranches(const float* c, int64_t ww, float v) {
+[[gnu::always_inline]] inline bool SteepestStepWithoutBranches(const float* c, int64_t ww, float v,
+                                                               uint8_t* step) {
   // W, E, S, N and SW, SE, NW, NE (descent_internal::kSteps' order).
   const __m128 axis_raw = _mm_setr_ps(c[-1], c[1], c[-ww], c[ww]);
   const __m128 diagonal_raw = _mm_setr_ps(c[-ww - 1], c[-ww + 1], c[ww - 1], c[ww + 1]);
@@ -1029,8 +1033,8 @@ constexpr int kNodeBlockBits = 6;
   largest = _mm_max_ps(largest, _mm_shuffle_ps(largest, largest, _MM_SHUFFLE(1, 0, 3, 2)));
   const int at_largest = _mm_movemask_ps(_mm_cmpeq_ps(axis_slope, largest)) |
                          (_mm_movemask_ps(_mm_cmpeq_ps(diagonal_slope, largest)) << 4);
-  const auto step = static_cast<uint8_t>(std::countr_zero(static_cast<unsigned>(at_largest)) + 1);
-  return _mm_cvtss_f32(largest) > 0.0f ? step : descent_internal::kStuckCode;
+  *step = static_cast<uint8_t>(std::countr_zero(static_cast<unsigned>(at_largest)) + 1);
+  return _mm_cvtss_f32(largest) > 0.0f;
 }
 #endif
 
@@ -1107,51 +1111,74 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     const float* c = values + local;
     const float v = std::fabs(c[0]);  // below the impassable marker: finite
     if (!(v < kImpassableValue) || !(complete || field.BucketOf(v) < current_bucket)) return false;
-    *code = v > 0.0f ? SteepestStepWithoutBranches(c, window_width, v) : kSourceCode;
+    if (!(v > 0.0f)) {
+      *code = kSourceCode;
+    } else if (!SteepestStepWithoutBranches(c, window_width, v, code)) {
+      *code = kStuckCode;
+    }
     return true;
 #else
     return steps.CodeOf(local, code);
 #endif
   };
+  // code_of on a cell a descent stepped onto, true when its code is a step
+  // (else code_of tells which code it is). code_of's frozen check needs no
+  // repeating there: it held at the descent's start, and each step goes to a
+  // lower value, so to an equal or lower bucket.
+  const auto step_of = [=, &steps](int64_t local, uint8_t* code) {
+#if RELAYPLAN_FMM_SSE2
+    const float* c = values + local;
+    return SteepestStepWithoutBranches(c, window_width, std::fabs(c[0]), code);
+#else
+    return steps.CodeOf(local, code) && static_cast<unsigned>(*code - 1) < 8u;
+#endif
+  };
   // The descents being followed, each a segment in the making: its steps go
-  // to its own codes until it ends on the source or on a cell already on the
+  // to its own buffer until it ends on the source or on a cell already on the
   // tree (whose location is fixed once taken, even while the descent that
-  // took it goes on), then to `codes` in one piece.
+  // took it goes on), then to `codes` in one piece. The cell at offset s
+  // (steps from the segment's start) gets scratch value id_base + s, 1 + its
+  // node id, while s is below block_end.
   struct Lane {
+    int64_t local = 0;  // window index of `cell`
+    int64_t steps = 0;  // taken so far: the offset of `cell`
+    int64_t limit = 0;  // min(block_end, room): at this offset the block or the buffer needs more
+    int64_t id_base = 0;
+    uint8_t* codes = nullptr;  // the steps taken, room of them
     CellIndex cell = 0;
-    int64_t local = 0;      // window index of `cell`
-    int32_t segment = -1;   // -1: idle
-    int32_t steps = 0;      // taken so far
-    int32_t next_id = 0;    // the next node id of its block ...
-    int32_t block_end = 0;  // ... which ends here
-    uint8_t code = 0;       // the step from `cell`
+    uint8_t code = 0;  // the step from `cell`
+    int32_t segment = -1;
+    int64_t block_end = 0;
+    int64_t room = 0;
+    int buffer = 0;  // its index in lane_codes
   };
   Lane lanes[kDescentLanes];
   std::vector<uint8_t> lane_codes[kDescentLanes];
   std::vector<uint8_t> codes;  // one a byte while building
-  const auto take = [&, node_of](Lane& lane) {
-    if (lane.next_id == lane.block_end) {
-      lane.next_id = static_cast<int32_t>(blocks.size() << block_bits);
-      lane.block_end = lane.next_id + block_mask + 1;
-      blocks.push_back(Location{lane.segment, lane.steps});
-    }
-    node_of[static_cast<size_t>(lane.cell)] = ++lane.next_id;  // 1 + the id taken
+  const auto new_block = [&](Lane& lane) {
+    lane.id_base = static_cast<int64_t>(blocks.size() << block_bits) + 1 - lane.steps;
+    lane.block_end = lane.steps + block_mask + 1;
+    lane.limit = std::min(lane.block_end, lane.room);
+    blocks.push_back(Location{lane.segment, static_cast<int32_t>(lane.steps)});
   };
-  const auto end_segment = [&](int k, Location next) {
-    Lane& lane = lanes[k];
+  const auto grow = [&](Lane& lane) {
+    std::vector<uint8_t>& buffer = lane_codes[lane.buffer];
+    buffer.resize(2 * buffer.size());
+    lane.codes = buffer.data();
+    lane.room = static_cast<int64_t>(buffer.size());
+    lane.limit = std::min(lane.block_end, lane.room);
+  };
+  const auto end_segment = [&](Lane& lane, Location next) {
     Segment& segment = tree.segments_[static_cast<size_t>(lane.segment)];
     segment.first_code = static_cast<int64_t>(codes.size());
-    segment.steps = lane.steps;
+    segment.steps = static_cast<int32_t>(lane.steps);
     segment.next_segment = next.segment;
     segment.next_offset = next.offset;
-    codes.insert(codes.end(), lane_codes[k].begin(), lane_codes[k].end());
-    lane_codes[k].clear();
-    lane.segment = -1;
+    codes.insert(codes.end(), lane.codes, lane.codes + lane.steps);
   };
   size_t next_start = 0;
-  // Gives lane k the descent from the next start not on the tree yet, if any.
-  const auto begin_descent = [&](int k) {
-    Lane& lane = lanes[k];
+  // Gives the lane the descent from the next start not on the tree yet, if any.
+  const auto begin_descent = [&](Lane& lane) {
     while (next_start < tree.starts_.size()) {
       const size_t i = next_start++;
       const CellIndex start = tree.starts_[i];
@@ -1162,12 +1189,17 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       const int64_t p = domain.Padded(start);
       uint8_t code = 0;
       if (steps.Blocked(p) || !code_of(steps.Local(p), &code)) continue;  // not covered
-      lane = Lane{start, steps.Local(p), static_cast<int32_t>(tree.segments_.size()), 0, 0, 0, code};
+      lane.cell = start;
+      lane.local = steps.Local(p);
+      lane.segment = static_cast<int32_t>(tree.segments_.size());
+      lane.steps = 0;
+      lane.code = code;
       tree.segments_.push_back(Segment{});
       tree.locations_[i] = Location{lane.segment, 0};
-      take(lane);
+      new_block(lane);
+      node_of[static_cast<size_t>(start)] = static_cast<int32_t>(lane.id_base);
       if (code == kSourceCode) {
-        end_segment(k, Location{});
+        end_segment(lane, Location{});
         continue;
       }
       return true;
@@ -1175,44 +1207,95 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     return false;
   };
   tree.locations_.resize(tree.starts_.size());
-  // Per code: the cell and window index offsets of its step (0 for codes
-  // that are not steps, which end a descent before they are used).
+  // Per code: the cell and window index offsets of its step, and of
+  // kPrefetchSteps such steps (0 for codes that are not steps).
   const int w = domain.width();
   int64_t cell_step[16] = {};
   int64_t local_step[16] = {};
+  int64_t cell_ahead[16] = {};
+  int64_t local_ahead[16] = {};
   for (uint8_t code = 1; code <= 8; ++code) {
     cell_step[code] = int64_t{kSteps[code - 1].dy} * w + kSteps[code - 1].dx;
     local_step[code] = steps.LocalStep(code);
+    cell_ahead[code] = kPrefetchSteps * cell_step[code];
+    local_ahead[code] = kPrefetchSteps * local_step[code];
   }
-  int active = 0;
-  for (int k = 0; k < kDescentLanes; ++k) active += begin_descent(k) ? 1 : 0;
+  int active = 0;  // lanes[0, active) are following descents, in the order they take turns
+  while (active < kDescentLanes) {
+    Lane& lane = lanes[active];
+    lane_codes[active].resize(kLaneRoom);
+    lane.codes = lane_codes[active].data();
+    lane.room = kLaneRoom;
+    lane.buffer = active;
+    if (!begin_descent(lane)) break;
+    ++active;
+  }
+  int k = 0;
   while (active > 0) {
-    for (int k = 0; k < kDescentLanes; ++k) {
-      Lane& lane = lanes[k];
-      if (lane.segment < 0) continue;
-      const uint8_t code = lane.code;
-      if (static_cast<unsigned>(code - 1) >= 8u || lane.steps > cells) {
-        return fail("a descent found no lower neighbour");
-      }
-      lane.cell += static_cast<CellIndex>(cell_step[code]);
-      lane.local += local_step[code];
+    // One step of each descent in turn, without calls, until one needs more
+    // than a step: it ran onto the tree, its block or buffer is used up, or
+    // its new cell's code is not a step.
+    Lane* lane = &lanes[k];
+    bool taken;  // whether it took its new cell
+    for (;;) {
+      const uint8_t code = lane->code;
+      lane->cell += static_cast<CellIndex>(cell_step[code]);
+      lane->local += local_step[code];
       // Ask for the rows and the scratch a few steps on in this direction
       // (most steps keep it); the other descents' steps run meanwhile.
-      prefetch(lane.local + kPrefetchSteps * local_step[code]);
-      __builtin_prefetch(node_of + lane.cell + kPrefetchSteps * cell_step[code], 1);
-      lane_codes[k].push_back(code);
-      ++lane.steps;
-      const int32_t seen = node_of[static_cast<size_t>(lane.cell)];
-      if (seen != 0) {
-        end_segment(k, locate(seen - 1));
-      } else {
-        take(lane);
-        if (!code_of(lane.local, &lane.code)) return fail("a descent left the frozen cells");
-        if (lane.code != kSourceCode) continue;
-        end_segment(k, Location{});
+      prefetch(lane->local + local_ahead[code]);
+      __builtin_prefetch(node_of + lane->cell + cell_ahead[code], 1);
+      lane->codes[lane->steps] = code;
+      const int64_t offset = ++lane->steps;
+      if (node_of[static_cast<size_t>(lane->cell)] != 0 || offset == lane->limit) {
+        taken = false;
+        break;
       }
-      if (!begin_descent(k)) --active;
+      node_of[static_cast<size_t>(lane->cell)] = static_cast<int32_t>(lane->id_base + offset);
+      if (!step_of(lane->local, &lane->code)) {
+        taken = true;
+        break;
+      }
+      if (++k == active) k = 0;
+      lane = &lanes[k];
     }
+    if (!taken) {
+      // A stuck descent (code 14: no step) stays on its cell, which is on
+      // the tree: it fails here, on its first turn after the stuck cell.
+      if (static_cast<unsigned>(lane->codes[lane->steps - 1] - 1) >= 8u) {
+        return fail("a descent found no lower neighbour");
+      }
+      const int32_t seen = node_of[static_cast<size_t>(lane->cell)];
+      if (seen != 0) {
+        end_segment(*lane, locate(seen - 1));
+      } else {
+        if (lane->steps == lane->room) grow(*lane);
+        if (lane->steps == lane->block_end) new_block(*lane);
+        node_of[static_cast<size_t>(lane->cell)] = static_cast<int32_t>(lane->id_base + lane->steps);
+        taken = true;
+        if (step_of(lane->local, &lane->code)) {
+          if (++k == active) k = 0;
+          continue;
+        }
+      }
+    }
+    if (taken) {
+      uint8_t code = 0;
+      if (!code_of(lane->local, &code)) return fail("a descent left the frozen cells");
+      if (code != kSourceCode) {  // stuck: fails on its next turn
+        lane->code = code;
+        if (++k == active) k = 0;
+        continue;
+      }
+      end_segment(*lane, Location{});
+    }
+    if (begin_descent(*lane)) {
+      if (++k == active) k = 0;
+      continue;
+    }
+    // No start left for it: the others keep their turns' order.
+    std::rotate(lanes + k, lanes + k + 1, lanes + active);
+    if (--active == k) k = 0;
   }
   // Clear the scratch along each segment, from its start (the start located
   // at its offset 0; starts are unique). A segment holds its cells but the
