@@ -1010,14 +1010,20 @@ constexpr int64_t kLaneRoom = 1024;
 // slope is the largest v - n divided by the length, division being
 // monotonic. The same float operations give the same code. Neighbour values
 // are read as DescentSteps reads them: |raw| < v leaves out the impassable
-// marker (above every finite value) and +infinity.
+// marker (above every finite value) and +infinity. v may be given raw (its
+// sign is dropped).
 [[gnu::always_inline]] inline bool SteepestStepWithoutBranches(const float* c, int64_t ww, float v,
                                                                uint8_t* step) {
+  // The rows below and above through their own pointers, so that the eight
+  // reads need one register for ww, not one per offset.
+  const float* below = c - ww;
+  const float* above = c + ww;
+  asm("" : "+r"(below), "+r"(above));
   // W, E, S, N and SW, SE, NW, NE (descent_internal::kSteps' order).
-  const __m128 axis_raw = _mm_setr_ps(c[-1], c[1], c[-ww], c[ww]);
-  const __m128 diagonal_raw = _mm_setr_ps(c[-ww - 1], c[-ww + 1], c[ww - 1], c[ww + 1]);
+  const __m128 axis_raw = _mm_setr_ps(c[-1], c[1], below[0], above[0]);
+  const __m128 diagonal_raw = _mm_setr_ps(below[-1], below[1], above[-1], above[1]);
   const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-  const __m128 vv = _mm_set1_ps(v);
+  const __m128 vv = _mm_and_ps(_mm_set1_ps(v), abs_mask);
   const __m128 axis = _mm_and_ps(axis_raw, abs_mask);
   const __m128 diagonal = _mm_and_ps(diagonal_raw, abs_mask);
   // No corner cutting: SW beside W and S, SE beside E and S, and so on.
@@ -1033,7 +1039,8 @@ constexpr int64_t kLaneRoom = 1024;
   largest = _mm_max_ps(largest, _mm_shuffle_ps(largest, largest, _MM_SHUFFLE(1, 0, 3, 2)));
   const int at_largest = _mm_movemask_ps(_mm_cmpeq_ps(axis_slope, largest)) |
                          (_mm_movemask_ps(_mm_cmpeq_ps(diagonal_slope, largest)) << 4);
-  *step = static_cast<uint8_t>(std::countr_zero(static_cast<unsigned>(at_largest)) + 1);
+  // (0x100: no zero case; at_largest is not 0 when the largest slope is > 0.)
+  *step = static_cast<uint8_t>(std::countr_zero(static_cast<unsigned>(at_largest) | 0x100u) + 1);
   return _mm_cvtss_f32(largest) > 0.0f;
 }
 #endif
@@ -1128,7 +1135,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   const auto step_of = [=, &steps](int64_t local, uint8_t* code) {
 #if RELAYPLAN_FMM_SSE2
     const float* c = values + local;
-    return SteepestStepWithoutBranches(c, window_width, std::fabs(c[0]), code);
+    return SteepestStepWithoutBranches(c, window_width, c[0], code);
 #else
     return steps.CodeOf(local, code) && static_cast<unsigned>(*code - 1) < 8u;
 #endif
@@ -1150,10 +1157,9 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     int32_t segment = -1;
     int64_t block_end = 0;
     int64_t room = 0;
-    int buffer = 0;  // its index in lane_codes
   };
   Lane lanes[kDescentLanes];
-  std::vector<uint8_t> lane_codes[kDescentLanes];
+  std::vector<uint8_t> lane_codes[kDescentLanes];  // lane k's buffer is lane_codes[k]
   std::vector<uint8_t> codes;  // one a byte while building
   const auto new_block = [&](Lane& lane) {
     lane.id_base = static_cast<int64_t>(blocks.size() << block_bits) + 1 - lane.steps;
@@ -1162,7 +1168,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     blocks.push_back(Location{lane.segment, static_cast<int32_t>(lane.steps)});
   };
   const auto grow = [&](Lane& lane) {
-    std::vector<uint8_t>& buffer = lane_codes[lane.buffer];
+    std::vector<uint8_t>& buffer = lane_codes[&lane - lanes];
     buffer.resize(2 * buffer.size());
     lane.codes = buffer.data();
     lane.room = static_cast<int64_t>(buffer.size());
@@ -1226,16 +1232,15 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     lane_codes[active].resize(kLaneRoom);
     lane.codes = lane_codes[active].data();
     lane.room = kLaneRoom;
-    lane.buffer = active;
     if (!begin_descent(lane)) break;
     ++active;
   }
-  int k = 0;
-  while (active > 0) {
+  Lane* lane = lanes;
+  Lane* lanes_end = lanes + active;
+  while (lanes_end != lanes) {
     // One step of each descent in turn, without calls, until one needs more
     // than a step: it ran onto the tree, its block or buffer is used up, or
     // its new cell's code is not a step.
-    Lane* lane = &lanes[k];
     bool taken;  // whether it took its new cell
     for (;;) {
       const uint8_t code = lane->code;
@@ -1256,8 +1261,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
         taken = true;
         break;
       }
-      if (++k == active) k = 0;
-      lane = &lanes[k];
+      if (++lane == lanes_end) lane = lanes;
     }
     if (!taken) {
       // A stuck descent (code 14: no step) stays on its cell, which is on
@@ -1274,7 +1278,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
         node_of[static_cast<size_t>(lane->cell)] = static_cast<int32_t>(lane->id_base + lane->steps);
         taken = true;
         if (step_of(lane->local, &lane->code)) {
-          if (++k == active) k = 0;
+          if (++lane == lanes_end) lane = lanes;
           continue;
         }
       }
@@ -1284,18 +1288,20 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       if (!code_of(lane->local, &code)) return fail("a descent left the frozen cells");
       if (code != kSourceCode) {  // stuck: fails on its next turn
         lane->code = code;
-        if (++k == active) k = 0;
+        if (++lane == lanes_end) lane = lanes;
         continue;
       }
       end_segment(*lane, Location{});
     }
     if (begin_descent(*lane)) {
-      if (++k == active) k = 0;
+      if (++lane == lanes_end) lane = lanes;
       continue;
     }
     // No start left for it: the others keep their turns' order.
-    std::rotate(lanes + k, lanes + k + 1, lanes + active);
-    if (--active == k) k = 0;
+    const int64_t k = lane - lanes;
+    std::rotate(lanes + k, lanes + k + 1, lanes_end);
+    std::rotate(lane_codes + k, lane_codes + k + 1, lane_codes + (lanes_end - lanes));
+    if (--lanes_end == lane) lane = lanes;
   }
   // Clear the scratch along each segment, from its start (the start located
   // at its offset 0; starts are unique). A segment holds its cells but the
@@ -1307,7 +1313,8 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     CellIndex cell = tree.starts_[i];
     node_of[static_cast<size_t>(cell)] = 0;
     const uint8_t* const first = codes.data() + segment.first_code;
-    for (const uint8_t* code = first; code != first + segment.steps; ++code) {
+    const uint8_t* const last = first + segment.steps;
+    for (const uint8_t* code = first; code != last; ++code) {
       cell += static_cast<CellIndex>(cell_step[*code]);
       node_of[static_cast<size_t>(cell)] = 0;
     }
