@@ -994,7 +994,7 @@ constexpr int kDescentLanes = 8;
 // How far ahead a descent prefetches, in its own steps.
 constexpr int64_t kPrefetchSteps = 3;
 // Node ids are taken in blocks of 2^kNodeBlockBits (fewer on huge maps).
-constexpr int kNodeBlockBits = 6;
+constexpr int kNodeBlockBits = 8;
 // Steps a descent's buffer holds at first (it doubles when full).
 constexpr int64_t kLaneRoom = 1024;
 
