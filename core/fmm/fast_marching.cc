@@ -1148,39 +1148,50 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   // node id, while s is below block_end.
   struct Lane {
     int64_t local = 0;  // window index of `cell`
-    int64_t steps = 0;  // taken so far: the offset of `cell`
-    int64_t limit = 0;  // min(block_end, room): at this offset the block or the buffer needs more
-    int64_t id_base = 0;
-    uint8_t* codes = nullptr;  // the steps taken, room of them
     CellIndex cell = 0;
+    uint8_t* out = nullptr;    // where its next step goes: codes + the offset of `cell`
+    uint8_t* limit = nullptr;  // codes + min(block_end, room): there the block or the buffer needs more
+    // id_base - the address `codes`, so that cell's scratch value is id_bias
+    // + the address `out` (scratch_value()).
+    int64_t id_bias = 0;
     uint8_t code = 0;  // the step from `cell`
     int32_t segment = -1;
+    uint8_t* codes = nullptr;  // the steps taken, room of them
+    int64_t id_base = 0;
     int64_t block_end = 0;
     int64_t room = 0;
+    int64_t steps() const { return out - codes; }  // the offset of `cell`
+    int32_t scratch_value() const { return static_cast<int32_t>(id_bias + reinterpret_cast<intptr_t>(out)); }
+    void Refresh() {
+      limit = codes + std::min(block_end, room);
+      id_bias = id_base - reinterpret_cast<intptr_t>(codes);
+    }
   };
   Lane lanes[kDescentLanes];
   std::vector<uint8_t> lane_codes[kDescentLanes];  // lane k's buffer is lane_codes[k]
   std::vector<uint8_t> codes;  // one a byte while building
   const auto new_block = [&](Lane& lane) {
-    lane.id_base = static_cast<int64_t>(blocks.size() << block_bits) + 1 - lane.steps;
-    lane.block_end = lane.steps + block_mask + 1;
-    lane.limit = std::min(lane.block_end, lane.room);
-    blocks.push_back(Location{lane.segment, static_cast<int32_t>(lane.steps)});
+    lane.id_base = static_cast<int64_t>(blocks.size() << block_bits) + 1 - lane.steps();
+    lane.block_end = lane.steps() + block_mask + 1;
+    blocks.push_back(Location{lane.segment, static_cast<int32_t>(lane.steps())});
+    lane.Refresh();
   };
   const auto grow = [&](Lane& lane) {
+    const int64_t steps = lane.steps();
     std::vector<uint8_t>& buffer = lane_codes[&lane - lanes];
     buffer.resize(2 * buffer.size());
     lane.codes = buffer.data();
+    lane.out = lane.codes + steps;
     lane.room = static_cast<int64_t>(buffer.size());
-    lane.limit = std::min(lane.block_end, lane.room);
+    lane.Refresh();
   };
   const auto end_segment = [&](Lane& lane, Location next) {
     Segment& segment = tree.segments_[static_cast<size_t>(lane.segment)];
     segment.first_code = static_cast<int64_t>(codes.size());
-    segment.steps = static_cast<int32_t>(lane.steps);
+    segment.steps = static_cast<int32_t>(lane.steps());
     segment.next_segment = next.segment;
     segment.next_offset = next.offset;
-    codes.insert(codes.end(), lane.codes, lane.codes + lane.steps);
+    codes.insert(codes.end(), lane.codes, lane.out);
   };
   size_t next_start = 0;
   // Gives the lane the descent from the next start not on the tree yet, if any.
@@ -1198,12 +1209,12 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       lane.cell = start;
       lane.local = steps.Local(p);
       lane.segment = static_cast<int32_t>(tree.segments_.size());
-      lane.steps = 0;
+      lane.out = lane.codes;
       lane.code = code;
       tree.segments_.push_back(Segment{});
       tree.locations_[i] = Location{lane.segment, 0};
       new_block(lane);
-      node_of[static_cast<size_t>(start)] = static_cast<int32_t>(lane.id_base);
+      node_of[static_cast<size_t>(start)] = lane.scratch_value();
       if (code == kSourceCode) {
         end_segment(lane, Location{});
         continue;
@@ -1250,13 +1261,12 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       // (most steps keep it); the other descents' steps run meanwhile.
       prefetch(lane->local + local_ahead[code]);
       __builtin_prefetch(node_of + lane->cell + cell_ahead[code], 1);
-      lane->codes[lane->steps] = code;
-      const int64_t offset = ++lane->steps;
-      if (node_of[static_cast<size_t>(lane->cell)] != 0 || offset == lane->limit) {
+      *lane->out++ = code;
+      if (node_of[static_cast<size_t>(lane->cell)] != 0 || lane->out == lane->limit) {
         taken = false;
         break;
       }
-      node_of[static_cast<size_t>(lane->cell)] = static_cast<int32_t>(lane->id_base + offset);
+      node_of[static_cast<size_t>(lane->cell)] = lane->scratch_value();
       if (!step_of(lane->local, &lane->code)) {
         taken = true;
         break;
@@ -1266,16 +1276,16 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     if (!taken) {
       // A stuck descent (code 14: no step) stays on its cell, which is on
       // the tree: it fails here, on its first turn after the stuck cell.
-      if (static_cast<unsigned>(lane->codes[lane->steps - 1] - 1) >= 8u) {
+      if (static_cast<unsigned>(lane->out[-1] - 1) >= 8u) {
         return fail("a descent found no lower neighbour");
       }
       const int32_t seen = node_of[static_cast<size_t>(lane->cell)];
       if (seen != 0) {
         end_segment(*lane, locate(seen - 1));
       } else {
-        if (lane->steps == lane->room) grow(*lane);
-        if (lane->steps == lane->block_end) new_block(*lane);
-        node_of[static_cast<size_t>(lane->cell)] = static_cast<int32_t>(lane->id_base + lane->steps);
+        if (lane->steps() == lane->room) grow(*lane);
+        if (lane->steps() == lane->block_end) new_block(*lane);
+        node_of[static_cast<size_t>(lane->cell)] = lane->scratch_value();
         taken = true;
         if (step_of(lane->local, &lane->code)) {
           if (++lane == lanes_end) lane = lanes;
