@@ -995,6 +995,8 @@ constexpr int kDescentLanes = 8;
 constexpr int64_t kPrefetchSteps = 3;
 // Node ids are taken in blocks of 2^kNodeBlockBits (fewer on huge maps).
 constexpr int kNodeBlockBits = 8;
+// How many starts ahead a new descent asks for a start's data.
+constexpr size_t kPrefetchStarts = 4;
 // Steps a descent's buffer holds at first (it doubles when full).
 constexpr int64_t kLaneRoom = 1024;
 
@@ -1062,7 +1064,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   tree.starts_.assign(starts.begin(), starts.end());
   std::sort(tree.starts_.begin(), tree.starts_.end());
   tree.starts_.erase(std::unique(tree.starts_.begin(), tree.starts_.end()), tree.starts_.end());
-  for (const CellIndex s : tree.starts_) {
+  const auto check_start = [&](CellIndex s) {
     if (s < 0 || s >= cells) {
       return absl::InvalidArgumentError(absl::StrCat("start cell index ", s, " is outside the ", domain.width(),
                                                      " x ", domain.height(), " map"));
@@ -1070,6 +1072,17 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     if (!field.IsFrozen(s)) {
       return absl::FailedPreconditionError(absl::StrCat("start cell (", s % domain.width(), ", ",
                                                         s / domain.width(), ") is not frozen yet"));
+    }
+    return absl::OkStatus();
+  };
+  // The first start in order that fails check_start decides the error. With
+  // a start outside the map (first or last in order) that is found here;
+  // else the descents check each start when they reach it (in order; a start
+  // already on the tree is frozen, as all of it is), which reads its data
+  // once instead of twice.
+  if (!tree.starts_.empty() && (tree.starts_.front() < 0 || tree.starts_.back() >= cells)) {
+    for (const CellIndex s : tree.starts_) {
+      if (absl::Status status = check_start(s); !status.ok()) return status;
     }
   }
   std::vector<int32_t> own;
@@ -1095,9 +1108,15 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     const Location& block = blocks[static_cast<size_t>(node >> block_bits)];
     return Location{block.segment, block.offset + (node & block_mask)};
   };
-  const auto fail = [&](const char* message) {  // a broken invariant: rare, so all of the scratch is cleared
+  CellIndex not_frozen = -1;  // a start found not frozen, which ends the build
+  // A broken invariant or a start not frozen: rare, so all of the scratch is cleared.
+  const auto fail = [&](const char* message) {
     std::fill(node_of, node_of + cells, 0);
     return absl::InternalError(message);
+  };
+  const auto fail_not_frozen = [&] {
+    std::fill(node_of, node_of + cells, 0);
+    return check_start(not_frozen);
   };
   // steps.CodeOf with the march's state read once (it does not change
   // here), and a request for the three rows around a window index (any
@@ -1194,16 +1213,29 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     codes.insert(codes.end(), lane.codes, lane.out);
   };
   size_t next_start = 0;
-  // Gives the lane the descent from the next start not on the tree yet, if any.
+  // Gives the lane the descent from the next start not on the tree yet, if
+  // any (false, also when that start is not frozen).
   const auto begin_descent = [&](Lane& lane) {
     while (next_start < tree.starts_.size()) {
       const size_t i = next_start++;
       const CellIndex start = tree.starts_[i];
+      // Ask for the data of a later start, reached a few descents on.
+      if (const size_t later = i + kPrefetchStarts; later < tree.starts_.size()) {
+        const CellIndex s = tree.starts_[later];
+        const int64_t p = domain.Padded(s);
+        __builtin_prefetch(node_of + s);
+        __builtin_prefetch(domain.padded_blocked().data() + p);
+        __builtin_prefetch(values + steps.Local(p));
+      }
       if (node_of[static_cast<size_t>(start)] != 0) {
         tree.locations_[i] = locate(node_of[static_cast<size_t>(start)] - 1);
         continue;
       }
       const int64_t p = domain.Padded(start);
+      if (!field.IsFrozenPadded(p)) {
+        not_frozen = start;
+        return false;
+      }
       uint8_t code = 0;
       if (steps.Blocked(p) || !code_of(steps.Local(p), &code)) continue;  // not covered
       lane.cell = start;
@@ -1246,6 +1278,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     if (!begin_descent(lane)) break;
     ++active;
   }
+  if (not_frozen >= 0) return fail_not_frozen();
   Lane* lane = lanes;
   Lane* lanes_end = lanes + active;
   while (lanes_end != lanes) {
@@ -1307,6 +1340,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
       if (++lane == lanes_end) lane = lanes;
       continue;
     }
+    if (not_frozen >= 0) return fail_not_frozen();
     // No start left for it: the others keep their turns' order.
     const int64_t k = lane - lanes;
     std::rotate(lanes + k, lanes + k + 1, lanes_end);

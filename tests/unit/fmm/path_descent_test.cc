@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "core/fmm/fast_marching.h"
 #include "core/fmm/obstacle_distance.h"
 #include "core/grid/scenarios.h"
@@ -301,6 +302,50 @@ TEST(DescentTreeTest, ManyDescentsAtOnceGiveTheMapsPathsAndTheirUnion) {
       EXPECT_EQ(at_source.cells, std::vector<CellIndex>{source});
     }
   }
+}
+
+// Build reports the first start, in cell order, that is outside the map or
+// not frozen, whatever the others and wherever it lies among them, and leaves
+// the scratch all zeros.
+TEST(DescentTreeTest, TheFirstBadStartInOrderDecidesTheError) {
+  const OccupancyGrid grid = testing::RandomObstacleGrid(150, 110, 0.1, 2, 0.25, 6);
+  CellIndex source = grid.Index(75, 55);
+  while (grid.IsBlocked(source)) ++source;
+  const FastMarcher complete = Solved(grid, source);
+  ASSERT_OK_AND_ASSIGN(FastMarcher partial, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
+  ASSERT_OK(partial.EnsureFrozen({grid.Index(20, 55)}));
+  std::vector<CellIndex> frozen;
+  std::vector<CellIndex> not_frozen;  // ascending
+  for (CellIndex c = 0; c < grid.cell_count(); c += 37)
+    (partial.IsFrozen(c) ? frozen : not_frozen).push_back(c);
+  ASSERT_GT(frozen.size(), 100u);
+  ASSERT_GT(not_frozen.size(), 100u);
+  const CellIndex middle = not_frozen[not_frozen.size() / 2];  // frozen starts before and after it
+  const CellIndex later = not_frozen.back();
+  const CellIndex beyond = grid.cell_count() + 3;
+  const auto message_of = [&](CellIndex c) {
+    return absl::StrCat("start cell (", c % grid.width(), ", ", c / grid.width(), ") is not frozen yet");
+  };
+  std::vector<int32_t> scratch(static_cast<size_t>(grid.cell_count()), 0);
+  const auto build = [&](std::vector<CellIndex> extra) {
+    std::vector<CellIndex> starts = frozen;
+    starts.insert(starts.end(), extra.begin(), extra.end());
+    std::reverse(starts.begin(), starts.end());
+    absl::StatusOr<DescentTree> tree = DescentTree::Build(partial, starts, &scratch);
+    EXPECT_TRUE(std::all_of(scratch.begin(), scratch.end(), [](int32_t v) { return v == 0; }));
+    return tree.status();
+  };
+  EXPECT_THAT(build({later, middle}), StatusIs(absl::StatusCode::kFailedPrecondition, message_of(middle)));
+  EXPECT_THAT(build({beyond, later}), StatusIs(absl::StatusCode::kFailedPrecondition, message_of(later)));
+  EXPECT_THAT(build({beyond}),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       absl::StrCat("start cell index ", beyond, " is outside the 150 x 110 map")));
+  EXPECT_THAT(build({middle, -4}), StatusIs(absl::StatusCode::kInvalidArgument,
+                                            "start cell index -4 is outside the 150 x 110 map"));
+  EXPECT_OK(build({}));
+  // The complete field: the same starts are all frozen.
+  ASSERT_OK(DescentTree::Build(complete, not_frozen, &scratch));
+  EXPECT_TRUE(std::all_of(scratch.begin(), scratch.end(), [](int32_t v) { return v == 0; }));
 }
 
 TEST(PathDescentTest, NoCornerCuttingPastADiagonalGap) {
