@@ -1189,6 +1189,10 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   Lane lanes[kDescentLanes];
   std::vector<uint8_t> lane_codes[kDescentLanes];  // lane k's buffer is lane_codes[k]
   std::vector<uint8_t> codes;  // one a byte while building
+  // Room for the usual case (the travel table's trees: about 100 steps a
+  // start), which saves most of its regrowth copies.
+  codes.reserve(
+      static_cast<size_t>(std::min<int64_t>(cells, 128 * static_cast<int64_t>(tree.starts_.size()))));
   const auto new_block = [&](Lane& lane) {
     lane.id_base = static_cast<int64_t>(blocks.size() << block_bits) + 1 - lane.steps();
     lane.block_end = lane.steps() + block_mask + 1;
