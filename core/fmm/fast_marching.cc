@@ -1006,26 +1006,38 @@ constexpr int kDescentLanes = 8;
 // How far ahead a descent prefetches, in its own steps.
 constexpr int64_t kPrefetchSteps = 3;
 // Node ids are taken in blocks of 2^kNodeBlockBits (fewer on huge maps).
-constexpr int kNodeBlockBits = 6;
+constexpr int kNodeBlockBits = 8;
+// How many starts ahead a new descent asks for a start's data.
+constexpr size_t kPrefetchStarts = 4;
+// Steps a descent's buffer holds at first (it doubles when full).
+constexpr int64_t kLaneRoom = 1024;
 
 #if RELAYPLAN_FMM_SSE2
-// DescentStep(v, n) of the cell at `c` in a window `ww` wide (its
-// value v is finite and > 0), computed without branches on the values, so
-// that one descent's unpredictable step does not flush the steps of the
-// others followed with it. DescentStep's choice is the first neighbour, in
+// DescentStep(v, n) of the cell at `c` in a window `ww` wide (its value v
+// is finite), true with *step; false when no neighbour is lower (stuck, or
+// v == 0 at the source), *step being meaningless then. It is computed
+// without branches on the values, so that one descent's unpredictable step
+// does not flush the steps of the others followed with it. DescentStep's choice is the first neighbour, in
 // tie order, whose slope equals the largest slope over all eight, where an
 // invalid neighbour's slope is 0 and a largest slope of 0 means stuck: axes
 // come first, so an axis wins a tie with a diagonal, and the largest diagonal
 // slope is the largest v - n divided by the length, division being
 // monotonic. The same float operations give the same code. Neighbour values
 // are read as DescentSteps reads them: |raw| < v leaves out the impassable
-// marker (above every finite value) and +infinity.
-[[gnu::always_inline]] inline uint8_t SteepestStepWithoutBranches(const float* c, int64_t ww, float v) {
+// marker (above every finite value) and +infinity. v may be given raw (its
+// sign is dropped).
+[[gnu::always_inline]] inline bool SteepestStepWithoutBranches(const float* c, int64_t ww, float v,
+                                                               uint8_t* step) {
+  // The rows below and above through their own pointers, so that the eight
+  // reads need one register for ww, not one per offset.
+  const float* below = c - ww;
+  const float* above = c + ww;
+  asm("" : "+r"(below), "+r"(above));
   // W, E, S, N and SW, SE, NW, NE (descent_internal::kSteps' order).
-  const __m128 axis_raw = _mm_setr_ps(c[-1], c[1], c[-ww], c[ww]);
-  const __m128 diagonal_raw = _mm_setr_ps(c[-ww - 1], c[-ww + 1], c[ww - 1], c[ww + 1]);
+  const __m128 axis_raw = _mm_setr_ps(c[-1], c[1], below[0], above[0]);
+  const __m128 diagonal_raw = _mm_setr_ps(below[-1], below[1], above[-1], above[1]);
   const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-  const __m128 vv = _mm_set1_ps(v);
+  const __m128 vv = _mm_and_ps(_mm_set1_ps(v), abs_mask);
   const __m128 axis = _mm_and_ps(axis_raw, abs_mask);
   const __m128 diagonal = _mm_and_ps(diagonal_raw, abs_mask);
   // No corner cutting: SW beside W and S, SE beside E and S, and so on.
@@ -1041,8 +1053,9 @@ constexpr int kNodeBlockBits = 6;
   largest = _mm_max_ps(largest, _mm_shuffle_ps(largest, largest, _MM_SHUFFLE(1, 0, 3, 2)));
   const int at_largest = _mm_movemask_ps(_mm_cmpeq_ps(axis_slope, largest)) |
                          (_mm_movemask_ps(_mm_cmpeq_ps(diagonal_slope, largest)) << 4);
-  const auto step = static_cast<uint8_t>(std::countr_zero(static_cast<unsigned>(at_largest)) + 1);
-  return _mm_cvtss_f32(largest) > 0.0f ? step : descent_internal::kStuckCode;
+  // (0x100: no zero case; at_largest is not 0 when the largest slope is > 0.)
+  *step = static_cast<uint8_t>(std::countr_zero(static_cast<unsigned>(at_largest) | 0x100u) + 1);
+  return _mm_cvtss_f32(largest) > 0.0f;
 }
 #endif
 
@@ -1063,7 +1076,7 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   tree.starts_.assign(starts.begin(), starts.end());
   std::sort(tree.starts_.begin(), tree.starts_.end());
   tree.starts_.erase(std::unique(tree.starts_.begin(), tree.starts_.end()), tree.starts_.end());
-  for (const CellIndex s : tree.starts_) {
+  const auto check_start = [&](CellIndex s) {
     if (s < 0 || s >= cells) {
       return absl::InvalidArgumentError(absl::StrCat("start cell index ", s, " is outside the ", domain.width(),
                                                      " x ", domain.height(), " map"));
@@ -1071,6 +1084,17 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     if (!field.IsFrozen(s)) {
       return absl::FailedPreconditionError(absl::StrCat("start cell (", s % domain.width(), ", ",
                                                         s / domain.width(), ") is not frozen yet"));
+    }
+    return absl::OkStatus();
+  };
+  // The first start in order that fails check_start decides the error. With
+  // a start outside the map (first or last in order) that is found here;
+  // else the descents check each start when they reach it (in order; a start
+  // already on the tree is frozen, as all of it is), which reads its data
+  // once instead of twice.
+  if (!tree.starts_.empty() && (tree.starts_.front() < 0 || tree.starts_.back() >= cells)) {
+    for (const CellIndex s : tree.starts_) {
+      if (absl::Status status = check_start(s); !status.ok()) return status;
     }
   }
   std::vector<int32_t> own;
@@ -1091,15 +1115,20 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
   }
   const int32_t block_mask = (int32_t{1} << block_bits) - 1;
   std::vector<Location> blocks;
-  std::vector<CellIndex> visited;
   const fmm_internal::DescentSteps steps(field);
   const auto locate = [&](int32_t node) {
     const Location& block = blocks[static_cast<size_t>(node >> block_bits)];
     return Location{block.segment, block.offset + (node & block_mask)};
   };
+  CellIndex not_frozen = -1;  // a start found not frozen, which ends the build
+  // A broken invariant or a start not frozen: rare, so all of the scratch is cleared.
   const auto fail = [&](const char* message) {
-    for (const CellIndex c : visited) node_of[static_cast<size_t>(c)] = 0;
+    std::fill(node_of, node_of + cells, 0);
     return absl::InternalError(message);
+  };
+  const auto fail_not_frozen = [&] {
+    std::fill(node_of, node_of + cells, 0);
+    return check_start(not_frozen);
   };
   // steps.CodeOf with the march's state read once (it does not change
   // here), and a request for the three rows around a window index (any
@@ -1120,68 +1149,122 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     const float* c = values + local;
     const float v = std::fabs(c[0]);  // below the impassable marker: finite
     if (!(v < kImpassableValue) || !(complete || field.BucketOf(v) < current_bucket)) return false;
-    *code = v > 0.0f ? SteepestStepWithoutBranches(c, window_width, v) : kSourceCode;
+    if (!(v > 0.0f)) {
+      *code = kSourceCode;
+    } else if (!SteepestStepWithoutBranches(c, window_width, v, code)) {
+      *code = kStuckCode;
+    }
     return true;
 #else
     return steps.CodeOf(local, code);
 #endif
   };
+  // code_of on a cell a descent stepped onto, true when its code is a step
+  // (else code_of tells which code it is). code_of's frozen check needs no
+  // repeating there: it held at the descent's start, and each step goes to a
+  // lower value, so to an equal or lower bucket.
+  const auto step_of = [=, &steps](int64_t local, uint8_t* code) {
+#if RELAYPLAN_FMM_SSE2
+    const float* c = values + local;
+    return SteepestStepWithoutBranches(c, window_width, c[0], code);
+#else
+    return steps.CodeOf(local, code) && static_cast<unsigned>(*code - 1) < 8u;
+#endif
+  };
   // The descents being followed, each a segment in the making: its steps go
-  // to its own codes until it ends on the source or on a cell already on the
+  // to its own buffer until it ends on the source or on a cell already on the
   // tree (whose location is fixed once taken, even while the descent that
-  // took it goes on), then to `codes` in one piece.
+  // took it goes on), then to `codes` in one piece. The cell at offset s
+  // (steps from the segment's start) gets scratch value id_base + s, 1 + its
+  // node id, while s is below block_end.
   struct Lane {
+    int64_t local = 0;  // window index of `cell`
     CellIndex cell = 0;
-    int64_t local = 0;      // window index of `cell`
-    int32_t segment = -1;   // -1: idle
-    int32_t steps = 0;      // taken so far
-    int32_t next_id = 0;    // the next node id of its block ...
-    int32_t block_end = 0;  // ... which ends here
-    uint8_t code = 0;       // the step from `cell`
+    uint8_t* out = nullptr;    // where its next step goes: codes + the offset of `cell`
+    uint8_t* limit = nullptr;  // codes + min(block_end, room): there the block or the buffer needs more
+    // id_base - the address `codes`, so that cell's scratch value is id_bias
+    // + the address `out` (scratch_value()).
+    int64_t id_bias = 0;
+    uint8_t code = 0;  // the step from `cell`
+    int32_t segment = -1;
+    uint8_t* codes = nullptr;  // the steps taken, room of them
+    int64_t id_base = 0;
+    int64_t block_end = 0;
+    int64_t room = 0;
+    int64_t steps() const { return out - codes; }  // the offset of `cell`
+    int32_t scratch_value() const { return static_cast<int32_t>(id_bias + reinterpret_cast<intptr_t>(out)); }
+    void Refresh() {
+      limit = codes + std::min(block_end, room);
+      id_bias = id_base - reinterpret_cast<intptr_t>(codes);
+    }
   };
   Lane lanes[kDescentLanes];
-  std::vector<uint8_t> lane_codes[kDescentLanes];
+  std::vector<uint8_t> lane_codes[kDescentLanes];  // lane k's buffer is lane_codes[k]
   std::vector<uint8_t> codes;  // one a byte while building
-  const auto take = [&, node_of](Lane& lane) {
-    if (lane.next_id == lane.block_end) {
-      lane.next_id = static_cast<int32_t>(blocks.size() << block_bits);
-      lane.block_end = lane.next_id + block_mask + 1;
-      blocks.push_back(Location{lane.segment, lane.steps});
-    }
-    node_of[static_cast<size_t>(lane.cell)] = ++lane.next_id;  // 1 + the id taken
-    visited.push_back(lane.cell);
+  // Room for the usual case (the travel table's trees: about 100 steps a
+  // start), which saves most of its regrowth copies.
+  codes.reserve(
+      static_cast<size_t>(std::min<int64_t>(cells, 128 * static_cast<int64_t>(tree.starts_.size()))));
+  const auto new_block = [&](Lane& lane) {
+    lane.id_base = static_cast<int64_t>(blocks.size() << block_bits) + 1 - lane.steps();
+    lane.block_end = lane.steps() + block_mask + 1;
+    blocks.push_back(Location{lane.segment, static_cast<int32_t>(lane.steps())});
+    lane.Refresh();
   };
-  const auto end_segment = [&](int k, Location next) {
-    Lane& lane = lanes[k];
+  const auto grow = [&](Lane& lane) {
+    const int64_t steps = lane.steps();
+    std::vector<uint8_t>& buffer = lane_codes[&lane - lanes];
+    buffer.resize(2 * buffer.size());
+    lane.codes = buffer.data();
+    lane.out = lane.codes + steps;
+    lane.room = static_cast<int64_t>(buffer.size());
+    lane.Refresh();
+  };
+  const auto end_segment = [&](Lane& lane, Location next) {
     Segment& segment = tree.segments_[static_cast<size_t>(lane.segment)];
     segment.first_code = static_cast<int64_t>(codes.size());
-    segment.steps = lane.steps;
+    segment.steps = static_cast<int32_t>(lane.steps());
     segment.next_segment = next.segment;
     segment.next_offset = next.offset;
-    codes.insert(codes.end(), lane_codes[k].begin(), lane_codes[k].end());
-    lane_codes[k].clear();
-    lane.segment = -1;
+    codes.insert(codes.end(), lane.codes, lane.out);
   };
   size_t next_start = 0;
-  // Gives lane k the descent from the next start not on the tree yet, if any.
-  const auto begin_descent = [&](int k) {
-    Lane& lane = lanes[k];
+  // Gives the lane the descent from the next start not on the tree yet, if
+  // any (false, also when that start is not frozen).
+  const auto begin_descent = [&](Lane& lane) {
     while (next_start < tree.starts_.size()) {
       const size_t i = next_start++;
       const CellIndex start = tree.starts_[i];
+      // Ask for the data of a later start, reached a few descents on.
+      if (const size_t later = i + kPrefetchStarts; later < tree.starts_.size()) {
+        const CellIndex s = tree.starts_[later];
+        const int64_t p = domain.Padded(s);
+        __builtin_prefetch(node_of + s);
+        __builtin_prefetch(domain.padded_blocked().data() + p);
+        __builtin_prefetch(values + steps.Local(p));
+      }
       if (node_of[static_cast<size_t>(start)] != 0) {
         tree.locations_[i] = locate(node_of[static_cast<size_t>(start)] - 1);
         continue;
       }
       const int64_t p = domain.Padded(start);
+      if (!field.IsFrozenPadded(p)) {
+        not_frozen = start;
+        return false;
+      }
       uint8_t code = 0;
       if (steps.Blocked(p) || !code_of(steps.Local(p), &code)) continue;  // not covered
-      lane = Lane{start, steps.Local(p), static_cast<int32_t>(tree.segments_.size()), 0, 0, 0, code};
+      lane.cell = start;
+      lane.local = steps.Local(p);
+      lane.segment = static_cast<int32_t>(tree.segments_.size());
+      lane.out = lane.codes;
+      lane.code = code;
       tree.segments_.push_back(Segment{});
       tree.locations_[i] = Location{lane.segment, 0};
-      take(lane);
+      new_block(lane);
+      node_of[static_cast<size_t>(start)] = lane.scratch_value();
       if (code == kSourceCode) {
-        end_segment(k, Location{});
+        end_segment(lane, Location{});
         continue;
       }
       return true;
@@ -1189,47 +1272,114 @@ absl::StatusOr<DescentTree> DescentTree::Build(const FastMarcher& field, absl::S
     return false;
   };
   tree.locations_.resize(tree.starts_.size());
-  // Per code: the cell and window index offsets of its step (0 for codes
-  // that are not steps, which end a descent before they are used).
+  // Per code: the cell and window index offsets of its step, and of
+  // kPrefetchSteps such steps (0 for codes that are not steps).
   const int w = domain.width();
   int64_t cell_step[16] = {};
   int64_t local_step[16] = {};
+  int64_t cell_ahead[16] = {};
+  int64_t local_ahead[16] = {};
   for (uint8_t code = 1; code <= 8; ++code) {
     cell_step[code] = int64_t{kSteps[code - 1].dy} * w + kSteps[code - 1].dx;
     local_step[code] = steps.LocalStep(code);
+    cell_ahead[code] = kPrefetchSteps * cell_step[code];
+    local_ahead[code] = kPrefetchSteps * local_step[code];
   }
-  int active = 0;
-  for (int k = 0; k < kDescentLanes; ++k) active += begin_descent(k) ? 1 : 0;
-  while (active > 0) {
-    for (int k = 0; k < kDescentLanes; ++k) {
-      Lane& lane = lanes[k];
-      if (lane.segment < 0) continue;
-      const uint8_t code = lane.code;
-      if (static_cast<unsigned>(code - 1) >= 8u || lane.steps > cells) {
-        return fail("a descent found no lower neighbour");
-      }
-      lane.cell += static_cast<CellIndex>(cell_step[code]);
-      lane.local += local_step[code];
+  int active = 0;  // lanes[0, active) are following descents, in the order they take turns
+  while (active < kDescentLanes) {
+    Lane& lane = lanes[active];
+    lane_codes[active].resize(kLaneRoom);
+    lane.codes = lane_codes[active].data();
+    lane.room = kLaneRoom;
+    if (!begin_descent(lane)) break;
+    ++active;
+  }
+  if (not_frozen >= 0) return fail_not_frozen();
+  Lane* lane = lanes;
+  Lane* lanes_end = lanes + active;
+  while (lanes_end != lanes) {
+    // One step of each descent in turn, without calls, until one needs more
+    // than a step: it ran onto the tree, its block or buffer is used up, or
+    // its new cell's code is not a step.
+    bool taken;  // whether it took its new cell
+    for (;;) {
+      const uint8_t code = lane->code;
+      lane->cell += static_cast<CellIndex>(cell_step[code]);
+      lane->local += local_step[code];
       // Ask for the rows and the scratch a few steps on in this direction
       // (most steps keep it); the other descents' steps run meanwhile.
-      prefetch(lane.local + kPrefetchSteps * local_step[code]);
-      __builtin_prefetch(node_of + lane.cell + kPrefetchSteps * cell_step[code], 1);
-      lane_codes[k].push_back(code);
-      ++lane.steps;
-      const int32_t seen = node_of[static_cast<size_t>(lane.cell)];
-      if (seen != 0) {
-        end_segment(k, locate(seen - 1));
-      } else {
-        take(lane);
-        if (!code_of(lane.local, &lane.code)) return fail("a descent left the frozen cells");
-        if (lane.code != kSourceCode) continue;
-        end_segment(k, Location{});
+      prefetch(lane->local + local_ahead[code]);
+      __builtin_prefetch(node_of + lane->cell + cell_ahead[code], 1);
+      *lane->out++ = code;
+      if (node_of[static_cast<size_t>(lane->cell)] != 0 || lane->out == lane->limit) {
+        taken = false;
+        break;
       }
-      if (!begin_descent(k)) --active;
+      node_of[static_cast<size_t>(lane->cell)] = lane->scratch_value();
+      if (!step_of(lane->local, &lane->code)) {
+        taken = true;
+        break;
+      }
+      if (++lane == lanes_end) lane = lanes;
     }
+    if (!taken) {
+      // A stuck descent (code 14: no step) stays on its cell, which is on
+      // the tree: it fails here, on its first turn after the stuck cell.
+      if (static_cast<unsigned>(lane->out[-1] - 1) >= 8u) {
+        return fail("a descent found no lower neighbour");
+      }
+      const int32_t seen = node_of[static_cast<size_t>(lane->cell)];
+      if (seen != 0) {
+        end_segment(*lane, locate(seen - 1));
+      } else {
+        if (lane->steps() == lane->room) grow(*lane);
+        if (lane->steps() == lane->block_end) new_block(*lane);
+        node_of[static_cast<size_t>(lane->cell)] = lane->scratch_value();
+        taken = true;
+        if (step_of(lane->local, &lane->code)) {
+          if (++lane == lanes_end) lane = lanes;
+          continue;
+        }
+      }
+    }
+    if (taken) {
+      uint8_t code = 0;
+      if (!code_of(lane->local, &code)) return fail("a descent left the frozen cells");
+      if (code != kSourceCode) {  // stuck: fails on its next turn
+        lane->code = code;
+        if (++lane == lanes_end) lane = lanes;
+        continue;
+      }
+      end_segment(*lane, Location{});
+    }
+    if (begin_descent(*lane)) {
+      if (++lane == lanes_end) lane = lanes;
+      continue;
+    }
+    if (not_frozen >= 0) return fail_not_frozen();
+    // No start left for it: the others keep their turns' order.
+    const int64_t k = lane - lanes;
+    std::rotate(lanes + k, lanes + k + 1, lanes_end);
+    std::rotate(lane_codes + k, lane_codes + k + 1, lane_codes + (lanes_end - lanes));
+    if (--lanes_end == lane) lane = lanes;
   }
-  for (const CellIndex c : visited) node_of[static_cast<size_t>(c)] = 0;
-  tree.tree_cells_ = static_cast<int64_t>(visited.size());
+  // Clear the scratch along each segment, from its start (the start located
+  // at its offset 0; starts are unique). A segment holds its cells but the
+  // last when it ends on another segment.
+  for (size_t i = 0; i < tree.starts_.size(); ++i) {
+    const Location at = tree.locations_[i];
+    if (at.segment < 0 || at.offset != 0) continue;
+    const Segment& segment = tree.segments_[static_cast<size_t>(at.segment)];
+    CellIndex cell = tree.starts_[i];
+    node_of[static_cast<size_t>(cell)] = 0;
+    const uint8_t* const first = codes.data() + segment.first_code;
+    const uint8_t* const last = first + segment.steps;
+    for (const uint8_t* code = first; code != last; ++code) {
+      cell += static_cast<CellIndex>(cell_step[*code]);
+      node_of[static_cast<size_t>(cell)] = 0;
+    }
+    tree.tree_cells_ += 1 + segment.steps - (segment.next_segment >= 0 ? 1 : 0);
+  }
   codes.push_back(0);  // pairs them up
   tree.codes_.resize(codes.size() / 2);
   const uint8_t* one_a_byte = codes.data();
