@@ -325,6 +325,11 @@ TEST(FastMarchingTest, EarlyStopThenResumeEqualsFullSolveExactly) {
   EXPECT_EQ(m.FrozenValues(), full);
   EXPECT_GT(m.bytes_held(), partial_bytes / 4);
   ExpectMatchesReference(m.FrozenValues(), ref);
+  // Stopping, growing the window around the front and resuming leave the
+  // pops as they were: the same pops as one march over the whole window.
+  ASSERT_OK_AND_ASSIGN(FastMarcher straight, FastMarcher::Create(SpeedGrid::Uniform(grid), {source}));
+  ASSERT_OK(straight.Complete());
+  EXPECT_EQ(m.pops(), straight.pops());
 }
 
 TEST(FastMarchingTest, EnsureAnyFrozenKnowsTheNearestTargetsAndMarchesLess) {
