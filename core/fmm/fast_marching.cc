@@ -640,7 +640,6 @@ class FastMarcher::VectorMarch {
     }
   }
 
-
   // Room in both buckets for this many pops' entries (four each, at most)
   // at the start of a stretch.
   static constexpr size_t kRoomPops = 256;
