@@ -459,8 +459,7 @@ class FastMarcher::VectorMarch {
         entries_(march.entries_),
         pops_(march.pops_) {
     const auto step = static_cast<float>(march.domain_->resolution());
-    h_.constants = {_mm_set1_ps(step), _mm_set1_ps(2.0f * step * step), _mm_set1_ps(march.inverse_bucket_width_),
-                    march.inverse_bucket_width_};
+    h_.constants = {_mm_set1_ps(step), _mm_set1_ps(2.0f * step * step), _mm_set1_ps(march.inverse_bucket_width_)};
     h_.current = march.current_bucket_;
     position_ = march.slot_position_;
     Refresh();
@@ -489,7 +488,6 @@ class FastMarcher::VectorMarch {
       __m128 step;
       __m128 two_step_squared;
       __m128 inverse;
-      float inverse_width;
     } constants;
     float* t = nullptr;  // the window (FastMarcher::values_)
     int64_t w = 0;
@@ -658,7 +656,7 @@ class FastMarcher::VectorMarch {
     }
     for (int k = 0; k < 4; ++k) {
       if (((rare_ >> k) & 1) == 0) continue;
-      Push(static_cast<int64_t>(-negated_[k] * h_.constants.inverse_width), rare_cell_ + offsets_[k]);
+      Push(m_.BucketOf(-negated_[k]), rare_cell_ + offsets_[k]);
       LoadBuckets();
     }
     rare_ = 0;
